@@ -9,7 +9,9 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::json;
 use std::process::ExitCode;
+use walker_prove::convergence::{self, ConvergenceSettings};
 use walker_prove::model;
+use walker_prove::plot;
 use walker_prove::params::ParamFile;
 use walker_prove::search::{self, Method, TaylorControl};
 use walker_prove::taylor::WalkerSeries;
@@ -49,6 +51,9 @@ enum Format {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The rigorous commands: enclose, certify, verify.
+    #[command(flatten)]
+    Proof(crate::cli_proof::ProofCommand),
     /// Newton on the shooting map H from the guess (f64, approximate).
     Search {
         /// Parameter file (TOML).
@@ -81,6 +86,37 @@ enum Command {
         #[arg(long, value_enum, default_value = "csv")]
         format: Format,
     },
+    /// The paper's Fig. 3: RK4 root error against step size (f64); writes convergence.svg and
+    /// convergence.csv into DIR.
+    Convergence {
+        file: String,
+        /// Output directory (created if missing).
+        #[arg(short = 'o', long = "out", default_value = ".")]
+        out: String,
+        /// log10 of the largest RK4 step.
+        #[arg(long, default_value_t = -1.0, allow_hyphen_values = true)]
+        log10_h_max: f64,
+        /// log10 of the smallest RK4 step.
+        #[arg(long, default_value_t = -5.4, allow_hyphen_values = true)]
+        log10_h_min: f64,
+    },
+    /// Figures of the gait found by search (f64): the paper's Fig. 2 and its time series.
+    Plot {
+        /// What to draw.
+        #[arg(value_enum)]
+        what: PlotWhat,
+        file: String,
+        /// Output directory (created if missing).
+        #[arg(short = 'o', long = "out", default_value = ".")]
+        out: String,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PlotWhat {
+    /// gait.svg (snapshots over one step, Fig. 2) and gait-series.svg (angles, rates, ground
+    /// reaction, swing-foot height).
+    Gait,
 }
 
 /// Run the command line; never panics on bad input.
@@ -94,6 +130,7 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::Proof(c) => crate::cli_proof::run(c),
         Command::Search {
             file,
             method,
@@ -108,10 +145,19 @@ pub fn run() -> ExitCode {
             samples,
             format,
         } => cmd_simulate(&file, half_phi, torso_rate, duration, samples, format),
+        Command::Convergence {
+            file,
+            out,
+            log10_h_max,
+            log10_h_min,
+        } => cmd_convergence(&file, &out, log10_h_max, log10_h_min),
+        Command::Plot { what, file, out } => match what {
+            PlotWhat::Gait => cmd_plot_gait(&file, &out),
+        },
     }
 }
 
-fn read_params(file: &str) -> Result<ParamFile, ExitCode> {
+pub(crate) fn read_params(file: &str) -> Result<ParamFile, ExitCode> {
     ParamFile::read(file).map_err(|e| {
         eprintln!("error: {e}");
         ExitCode::from(BAD_INPUT)
@@ -234,6 +280,151 @@ fn cmd_search(file: &str, method: MethodArg, step: Option<f64>, json: bool) -> E
         }
     }
     ExitCode::SUCCESS
+}
+
+/// The default (Taylor) root from the file's guess, or the exit code of the failure.
+fn taylor_root(pf: &ParamFile, ws: &WalkerSeries, what: &str) -> Result<search::Root, ExitCode> {
+    let p = pf.params_f64();
+    let ctl = TaylorControl::default();
+    let map = |aw| search::shooting_map_taylor(ws, &p, aw, &ctl);
+    search::newton(pf.guess_f64(), pf.search.max_iterations, pf.search.tolerance, &map).map_err(
+        |e| {
+            eprintln!("{what}: no root from the guess: {e}");
+            ExitCode::from(NEGATIVE)
+        },
+    )
+}
+
+fn create_dir(dir: &str) -> Result<(), ExitCode> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        eprintln!("error: cannot create output directory {dir}: {e}");
+        ExitCode::from(BAD_INPUT)
+    })
+}
+
+fn cmd_convergence(file: &str, out: &str, log10_h_max: f64, log10_h_min: f64) -> ExitCode {
+    if !(log10_h_max.is_finite()
+        && log10_h_min.is_finite()
+        && log10_h_min < log10_h_max
+        && log10_h_max <= 0.0
+        && log10_h_min >= -7.0)
+    {
+        eprintln!("error: need -7 <= --log10-h-min < --log10-h-max <= 0");
+        return ExitCode::from(BAD_INPUT);
+    }
+    let pf = match read_params(file) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let ws = WalkerSeries::new();
+    let reference = match taylor_root(&pf, &ws, "convergence") {
+        Ok(r) => r.aw,
+        Err(c) => return c,
+    };
+    if let Err(c) = create_dir(out) {
+        return c;
+    }
+    let settings = ConvergenceSettings {
+        log10_h_max,
+        log10_h_min,
+        max_iterations: pf.search.max_iterations,
+        ..ConvergenceSettings::default()
+    };
+    let study = convergence::study(&pf.params_f64(), pf.guess_f64(), reference, &settings);
+    let csv = std::path::Path::new(out).join("convergence.csv");
+    let svg = std::path::Path::new(out).join("convergence.svg");
+    if let Err(e) = std::fs::write(&csv, study.to_csv()) {
+        eprintln!("error: cannot write {}: {e}", csv.display());
+        return ExitCode::from(BAD_INPUT);
+    }
+    if let Err(e) = plot::convergence_figure(&study, &svg) {
+        eprintln!("error: {e}");
+        return ExitCode::from(BAD_INPUT);
+    }
+    println!(
+        "reference (Taylor search): half_phi = {:.16}, torso_rate = {:.15}",
+        reference[0], reference[1]
+    );
+    println!("  log10 h   rel. error half_phi   rel. error torso_rate   |H| at the RK4 root");
+    for q in &study.points {
+        match &q.root {
+            Ok(_) => println!(
+                "  {:7.2}   {:19.3e}   {:21.3e}   {:.1e}",
+                q.log10_h, q.rel_err[0], q.rel_err[1], q.residual
+            ),
+            Err(e) => println!("  {:7.2}   no root: {e}", q.log10_h),
+        }
+    }
+    let names = ["half_phi", "torso_rate"];
+    for c in 0..2 {
+        match study.fit[c] {
+            Some(f) => println!(
+                "{}: slope {:.3} over log10 h in [{:.1}, {:.1}] ({} runs); round-off floor {:.1e}",
+                names[c], f.slope, f.log10_h_range[0], f.log10_h_range[1], f.points, study.floor[c]
+            ),
+            None => println!(
+                "{}: no straight-line region of at least three runs; floor {:.1e}",
+                names[c], study.floor[c]
+            ),
+        }
+    }
+    println!("wrote {} and {}", svg.display(), csv.display());
+    ExitCode::SUCCESS
+}
+
+fn cmd_plot_gait(file: &str, out: &str) -> ExitCode {
+    let pf = match read_params(file) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let ws = WalkerSeries::new();
+    let root = match taylor_root(&pf, &ws, "plot") {
+        Ok(r) => r,
+        Err(c) => return c,
+    };
+    if let Err(c) = create_dir(out) {
+        return c;
+    }
+    let g = match plot::GaitSamples::compute(
+        &ws,
+        &pf.params_f64(),
+        root.aw,
+        root.map.half_period,
+        2001,
+    ) {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("plot: root found but the full step could not be integrated: {e}");
+            return ExitCode::from(NEGATIVE);
+        }
+    };
+    match plot::write_gait_figures(&g, std::path::Path::new(out)) {
+        Ok(files) => {
+            println!(
+                "gait: half_phi = {:.15}, torso_rate = {:.14}, period {:.12}",
+                root.aw[0],
+                root.aw[1],
+                g.period()
+            );
+            if !g.pull_intervals.is_empty() {
+                let share: f64 =
+                    g.pull_intervals.iter().map(|[a, b]| b - a).sum::<f64>() / g.period();
+                println!(
+                    "normal force negative (shaded) over {:.1}% of the step, in {} stretches",
+                    100.0 * share,
+                    g.pull_intervals.len()
+                );
+            }
+            for f in files {
+                println!("wrote {f}");
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(BAD_INPUT)
+        }
+    }
 }
 
 fn cmd_simulate(

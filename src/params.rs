@@ -25,6 +25,7 @@
 //! link's own centre of mass), given directly: no radius of gyration, so no ambiguity about which
 //! mass it refers to (see `MODEL.md` on the paper's torso inertia).
 
+use crate::interval::Interval;
 use crate::model::{Params, PARAM_NAMES};
 use std::ops::Range;
 use thiserror::Error;
@@ -266,6 +267,26 @@ impl ParamFile {
         self.model.map(|v| v.mid())
     }
 
+    /// The model parameters as enclosures of the decimals written (ranges as their hulls).
+    ///
+    /// # Soundness
+    /// Each enclosure is the tightest interval of doubles around the exact decimal value, so the
+    /// parameters of the proof are the ones written, not their nearest doubles.
+    pub fn params_interval(&self) -> Params<Interval> {
+        self.model.map(|v| {
+            let lo = Interval::from_decimal(&v.lo.text).expect("validated at parse time");
+            let hi = Interval::from_decimal(&v.hi.text).expect("validated at parse time");
+            lo.hull(hi)
+        })
+    }
+
+    /// The guess as enclosures of the decimals written.
+    pub fn guess_interval(&self) -> [Interval; 2] {
+        self.guess
+            .clone()
+            .map(|n| Interval::from_decimal(&n.text).expect("validated at parse time"))
+    }
+
     /// The guess as doubles.
     pub fn guess_f64(&self) -> [f64; 2] {
         [self.guess[0].value, self.guess[1].value]
@@ -343,6 +364,11 @@ fn number_from_value(
     if lower.starts_with("0x") || lower.starts_with("0o") || lower.starts_with("0b") {
         return Err(err(format!(
             "`{key}` (line {line}): write numbers in decimal, found {text}"
+        )));
+    }
+    if let Err(e) = Interval::from_decimal(&text) {
+        return Err(err(format!(
+            "`{key}` (line {line}): cannot enclose {text} exactly: {e}"
         )));
     }
     Ok(Number { text, value, line })

@@ -1,0 +1,807 @@
+//! The validated flow: rigorous enclosures of the walker's single-stance flow from a box of
+//! initial conditions to the section θ1 = 0, with the derivative of the shooting map over the box.
+//!
+//! # Method (ALGORITHMS.md §§2–6)
+//!
+//! Each step of size `h` (chosen in f64 from the series at the set's centre, Jorba–Zou; it steers
+//! and never enters a claim):
+//!
+//! 1. **Taylor coefficients over the set.** The model's own code is replayed on the tape with
+//!    duals of intervals seeded with the identity, on the interval hull of the current set: this
+//!    encloses the coefficients `x_[i]` and their Jacobians `∂x_[i]/∂x_k` over the whole set.
+//! 2. **A-priori enclosure** (Nedialkov–Jackson–Corliss; Zgliczyński 2002): a box `Y` with
+//!    `Σ_{i≤p} x_[i]([x_k]) [0,h]^i + [0,h]^{p+1} x_[p+1](Y) ⊆ int Y`, found by iteration with
+//!    inflation. If it holds, every solution from the set exists on `[t_k, t_k + h]` and stays in
+//!    `Y`, and `x_[p+1](Y)` bounds the Lagrange remainder (the system is autonomous, so the
+//!    remainder's (p+1)-th derivative is the (p+1)-th coefficient at some point of the
+//!    trajectory). With C¹, the same is proved jointly for the variational matrix with a box `W`.
+//! 3. **Lohner's wrapping control.** The set is `x = c + B r` (a point `c`, an f64 matrix `B`, an
+//!    interval vector `r`). The step is taken in mean-value form,
+//!    `x(t_k + s) ∈ T_s(c) + J_s B r + s^{p+1} x_[p+1](Y)`, where `T_s(c)` is the Taylor
+//!    polynomial from the thin centre and `J_s` encloses its Jacobian over the set. The new basis
+//!    is `mid(J_s B)` itself (the parallelepiped method) while it is well conditioned, else the
+//!    `Q` of a QR factorisation with Lohner's column pivoting; its inverse is enclosed rigorously
+//!    (a verified inverse, `B'⁻¹ ∈ X ± δ` from an approximate inverse `X`).
+//! 4. **C¹.** `DΦ E`, the flow's Jacobian applied to the embedding `E` of the unknowns, is carried
+//!    as `V_{k+1} = (J_h + h^{p+1} V_[p+1](Y, W)) V_k`.
+//! 5. **The section.** Before the crossing, θ1 > 0 is proved over every step's `Y` (no earlier
+//!    crossing). On the last step, `θ̇1 < 0` over the whole `Y` (transversality: at most one zero),
+//!    θ1 > 0 at its start and θ1 < 0 at its end over the set (existence). The crossing time is
+//!    `τ = s̃ − θ1(s̃)/θ̇1(ξ)`, and `H` is evaluated in the affine form
+//!    `H_j ∈ (c_j − ρ_j c_1) + (A_j − ρ_j A_1) r`, `ρ_j ∈ ẋ_j(Y)/θ̇1(Y)`, which keeps the
+//!    correlation between the state and the crossing time (CAPD's affine section, Kapela et al.
+//!    2022). `DH = P (DΦ E + f ∇τ)`, `∇τ = −(e1ᵀ DΦ E)/θ̇1`.
+//!
+//! # Soundness
+//! Every number that enters a returned enclosure is computed in outward-rounded interval
+//! arithmetic, from parameter enclosures of the decimal inputs. Midpoints, `B`, `Q`, step sizes
+//! and the predicted crossing time only steer: each enclosure is proved for whatever values they
+//! took. Any failed proof is an [`EncloseError`], never a warning.
+
+use crate::dual::Dual;
+use crate::interval::Interval as I;
+use crate::model::{self, Params};
+use crate::search::jorba_zou_step;
+use crate::taylor::{StateSeries, WalkerSeries};
+use nalgebra::{Matrix6, Vector6};
+use num_traits::{One, Zero};
+use thiserror::Error;
+
+/// An interval vector of the state.
+pub type IVec = [I; 6];
+/// An interval 6×6 matrix.
+pub type IMat = [[I; 6]; 6];
+/// Jacobian of the state with respect to the two unknowns `(a, w)`.
+pub type IJac = [[I; 2]; 6];
+
+/// Why an enclosure could not be proved.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum EncloseError {
+    #[error("a-priori enclosure not proved at t ≈ {t:.6} even with step {h:.3e}")]
+    APrioriFailed { t: f64, h: f64 },
+    #[error("the section θ1 = 0 was not reached before t = {t_max}")]
+    SectionNotReached { t_max: f64 },
+    #[error("more than {max_steps} steps")]
+    TooManySteps { max_steps: usize },
+    #[error("θ1 > 0 could not be proved before the crossing at t ≈ {t:.6} (θ1 ∈ {theta1}): a crossing may happen earlier")]
+    EarlierCrossingNotExcluded { t: f64, theta1: I },
+    #[error("grazing or non-transversal crossing near t ≈ {t:.6}: θ̇1 ∈ {rate} is not certainly negative over the last step")]
+    Grazing { t: f64, rate: I },
+    #[error("the crossing near t ≈ {t:.6} could not be separated: {reason}")]
+    CrossingNotSeparated { t: f64, reason: String },
+    #[error("the enclosure blew up (non-finite) at t ≈ {t:.6}")]
+    BlowUp { t: f64 },
+}
+
+/// Settings of the validated integrator (they steer only).
+#[derive(Clone, Debug)]
+pub struct EncloseSettings {
+    /// Taylor order `p`.
+    pub order: usize,
+    /// Jorba–Zou tolerance for the step size.
+    pub step_tolerance: f64,
+    /// Give up after this many steps.
+    pub max_steps: usize,
+    /// Give up after this time.
+    pub t_max: f64,
+    /// How the set's shape is carried from step to step.
+    pub wrapping: Wrapping,
+    /// With [`Wrapping::Parallelepiped`], fall back to QR when `cond(B')` exceeds this.
+    pub max_condition: f64,
+}
+
+/// The shape of the Lohner set's basis `B`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrapping {
+    /// `B' = mid(J B)`: the parallelepiped method (Lohner 1988, §3; Nedialkov & Jackson 2001).
+    /// Propagates the set's shape without re-wrapping; on this half step it is about 35 times
+    /// tighter than QR. Falls back to QR when `B'` becomes ill-conditioned.
+    Parallelepiped,
+    /// `B' = Q` of a pivoted QR factorisation of `mid(J B)` (Lohner's QR method).
+    Qr,
+}
+
+impl Default for EncloseSettings {
+    fn default() -> Self {
+        EncloseSettings {
+            order: 20,
+            step_tolerance: 1e-18,
+            max_steps: 2000,
+            t_max: 20.0,
+            wrapping: Wrapping::Parallelepiped,
+            max_condition: 1e8,
+        }
+    }
+}
+
+/// The set `c + B r` of Lohner's method.
+#[derive(Clone, Debug)]
+pub struct LohnerSet {
+    pub c: Vector6<f64>,
+    pub b: Matrix6<f64>,
+    pub r: IVec,
+}
+
+impl LohnerSet {
+    /// The box `[x0]` itself as a Lohner set: centre `mid`, `B = I`, `r = [x0] − mid`.
+    pub fn from_box(x0: &IVec) -> Self {
+        let c = Vector6::from_fn(|i, _| x0[i].mid());
+        let r = std::array::from_fn(|i| x0[i] - I::point(c[i]));
+        LohnerSet {
+            c,
+            b: Matrix6::identity(),
+            r,
+        }
+    }
+
+    /// The interval hull `c + B r`.
+    pub fn hull(&self) -> IVec {
+        std::array::from_fn(|i| {
+            let mut s = I::point(self.c[i]);
+            for j in 0..6 {
+                s = s + I::point(self.b[(i, j)]) * self.r[j];
+            }
+            s
+        })
+    }
+}
+
+/// A record of one validated step, for diagnostics and plots.
+#[derive(Clone, Debug)]
+pub struct StepRecord {
+    /// Enclosure of the step's start time.
+    pub t: I,
+    /// Step size.
+    pub h: f64,
+    /// Widths of the state's hull at the step's start.
+    pub width: [f64; 6],
+    /// The a-priori enclosure over the step.
+    pub apriori: IVec,
+    /// Stance normal force over the step (from `Y`).
+    pub normal_force: I,
+    /// Tangential ground force over the step.
+    pub tangential_force: I,
+    /// Normal force at the step's start (from the narrow hull).
+    pub normal_force_start: I,
+    /// θ1's lower bound over the step.
+    pub theta1: I,
+}
+
+/// The enclosure of the shooting map over a box.
+#[derive(Clone, Debug)]
+pub struct MapEnclosure {
+    /// `H(a, w) = (θ2(t*), θ3(t*) − π)` over the box.
+    pub h: [I; 2],
+    /// `DH` over the box (`dh[i][j] = ∂H_i/∂(a, w)_j`), when requested.
+    pub dh: Option<[[I; 2]; 2]>,
+    /// The crossing time over the box.
+    pub crossing_time: I,
+    /// The state at the crossing over the box (θ1 = 0 exactly).
+    pub state_at_section: IVec,
+    /// θ̇1 over the last step's a-priori box (certainly negative).
+    pub transversal_rate: I,
+    /// The smallest lower bound of θ1 over the steps before the crossing step (certainly > 0).
+    pub theta1_min_before: f64,
+    /// Energy at the section over the box.
+    pub energy_at_section: I,
+    /// Energy at the start over the box.
+    pub energy_initial: I,
+    pub steps: Vec<StepRecord>,
+    pub order: usize,
+}
+
+impl MapEnclosure {
+    /// `[lo, hi]` with `lo` = the smallest lower bound and `hi` = the smallest upper bound of the
+    /// stance normal force over all step enclosures (and the section). The pair encloses the
+    /// minimum of the normal force over `[0, t*]` for every initial state in the box.
+    pub fn normal_force_min(&self, p: &Params<I>) -> [f64; 2] {
+        let at_section = model::ground_reaction(p, &self.state_at_section)[1];
+        let mut lo = at_section.inf();
+        let mut hi = at_section.sup();
+        for s in &self.steps {
+            lo = lo.min(s.normal_force.inf());
+            hi = hi.min(s.normal_force.sup()).min(s.normal_force_start.sup());
+        }
+        [lo, hi]
+    }
+}
+
+/// Interval enclosure of `[0, h]^n` for `h ≥ 0`.
+fn pow_interval(h: I, n: usize) -> I {
+    let mut s = I::one();
+    for _ in 0..n {
+        s = s * h;
+    }
+    s
+}
+
+fn ivec_add(a: &IVec, b: &IVec) -> IVec {
+    std::array::from_fn(|i| a[i] + b[i])
+}
+
+fn scale(a: &IVec, s: I) -> IVec {
+    std::array::from_fn(|i| a[i] * s)
+}
+
+fn finite(v: &IVec) -> bool {
+    v.iter().all(|x| x.inf().is_finite() && x.sup().is_finite())
+}
+
+/// `a ⊂ int b` componentwise.
+fn interior(a: &IVec, b: &IVec) -> bool {
+    a.iter().zip(b).all(|(x, y)| x.interior(*y))
+}
+
+/// Hull then inflate (relative 1e-2 of the width, plus a tiny absolute amount).
+fn widen(a: &IVec, b: &IVec) -> IVec {
+    std::array::from_fn(|i| {
+        let h = a[i].hull(b[i]);
+        h.inflate(1e-2 * h.wid() + 1e-15 * h.mag() + 1e-300, 0.0)
+    })
+}
+
+/// The value part of a dual series.
+fn values(s: &StateSeries<Dual<I, 6>>) -> StateSeries<I> {
+    StateSeries {
+        coef: s.coef.iter().map(|c| std::array::from_fn(|i| c[i].v)).collect(),
+    }
+}
+
+/// `Σ_{k≤p} ∂x_[k]/∂x0 · t^k`: the Jacobian of the Taylor polynomial, by Horner.
+fn jacobian_poly(s: &StateSeries<Dual<I, 6>>, t: I, p: usize) -> IMat {
+    let mut m: IMat = std::array::from_fn(|i| s.coef[p][i].d);
+    for k in (0..p).rev() {
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = *e * t + s.coef[k][i].d[j];
+            }
+        }
+    }
+    m
+}
+
+fn imat_add(a: &IMat, b: &IMat) -> IMat {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + b[i][j]))
+}
+
+fn imat_scale(a: &IMat, s: I) -> IMat {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] * s))
+}
+
+/// Interval matrix times a point matrix.
+fn imat_fmat(a: &IMat, b: &Matrix6<f64>) -> IMat {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let mut s = I::zero();
+            for k in 0..6 {
+                s = s + a[i][k] * I::point(b[(k, j)]);
+            }
+            s
+        })
+    })
+}
+
+fn imat_ivec(a: &IMat, v: &IVec) -> IVec {
+    std::array::from_fn(|i| {
+        let mut s = I::zero();
+        for k in 0..6 {
+            s = s + a[i][k] * v[k];
+        }
+        s
+    })
+}
+
+fn imat_ijac(a: &IMat, v: &IJac) -> IJac {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let mut s = I::zero();
+            for k in 0..6 {
+                s = s + a[i][k] * v[k][j];
+            }
+            s
+        })
+    })
+}
+
+fn imat_mid(a: &IMat) -> Matrix6<f64> {
+    Matrix6::from_fn(|i, j| a[i][j].mid())
+}
+
+/// A rigorous enclosure of `Q⁻¹` for a nearly orthogonal `Q`: with `X = Qᵀ` and
+/// `E = I − X Q` (in interval arithmetic), `‖E‖∞ < 1` gives
+/// `Q⁻¹ = (I − E)⁻¹ X ∈ X ± ‖E‖∞ ‖X‖∞ / (1 − ‖E‖∞)` entrywise.
+/// Returns `None` if `‖E‖∞ < 1` cannot be proved.
+fn verified_inverse_orthogonal(q: &Matrix6<f64>) -> Option<IMat> {
+    verified_inverse_with(q, &q.transpose())
+}
+
+/// A rigorous enclosure of `M⁻¹` from an approximate inverse `X`, as in
+/// [`verified_inverse_orthogonal`].
+fn verified_inverse_with(q: &Matrix6<f64>, x: &Matrix6<f64>) -> Option<IMat> {
+    let mut e_norm = I::zero();
+    let mut x_norm = I::zero();
+    for i in 0..6 {
+        let mut row = I::zero();
+        let mut xrow = I::zero();
+        for j in 0..6 {
+            let mut s = if i == j { I::one() } else { I::zero() };
+            for k in 0..6 {
+                s = s - I::point(x[(i, k)]) * I::point(q[(k, j)]);
+            }
+            row = row + I::point(s.mag());
+            xrow = xrow + I::point(x[(i, j)].abs());
+        }
+        e_norm = I::point(e_norm.sup().max(row.sup()));
+        x_norm = I::point(x_norm.sup().max(xrow.sup()));
+    }
+    let one_minus = I::one() - e_norm;
+    if !one_minus.is_certainly_positive() {
+        return None;
+    }
+    let delta = (e_norm * x_norm / one_minus).sup();
+    let d = I::new(-delta, delta)?;
+    Some(std::array::from_fn(|i| {
+        std::array::from_fn(|j| I::point(x[(i, j)]) + d)
+    }))
+}
+
+/// QR of `mid(A)` with Lohner's pivoting: columns sorted by `‖a_i‖ · wid(r_i)`, decreasing.
+fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
+    let mut idx: Vec<usize> = (0..6).collect();
+    let key = |j: usize| a_mid.column(j).norm() * r[j].wid();
+    idx.sort_by(|&i, &j| key(j).partial_cmp(&key(i)).unwrap_or(std::cmp::Ordering::Equal));
+    let permuted = Matrix6::from_fn(|i, j| a_mid[(i, idx[j])]);
+    let qr = permuted.qr();
+    qr.q()
+}
+
+/// The proved a-priori enclosure of one step.
+struct APriori {
+    /// `Y`: every solution from the set stays in it on `[0, h]`.
+    y: IVec,
+    /// `x_[p+1](Y)`, the remainder coefficient.
+    z: IVec,
+    /// With C¹: `V_[p+1](Y, W)`, the variational remainder coefficient.
+    zd: Option<IMat>,
+}
+
+/// The validated integrator for one parameter enclosure.
+pub struct FlowEncloser<'a> {
+    params: &'a Params<I>,
+    params_dual: Params<Dual<I, 6>>,
+    params_mid: Params<f64>,
+    ws: WalkerSeries,
+    settings: EncloseSettings,
+}
+
+impl<'a> FlowEncloser<'a> {
+    /// Prepare for the parameter enclosure `params`.
+    pub fn new(params: &'a Params<I>, settings: EncloseSettings) -> Self {
+        FlowEncloser {
+            params,
+            params_dual: params.map(Dual::constant),
+            params_mid: params.map(|v| v.mid()),
+            ws: WalkerSeries::new(),
+            settings,
+        }
+    }
+
+    /// Taylor coefficients with duals seeded by `w` (rows = state components).
+    fn dual_series(&self, x: &IVec, w: &IMat) -> StateSeries<Dual<I, 6>> {
+        let x0: [Dual<I, 6>; 6] = std::array::from_fn(|i| Dual { v: x[i], d: w[i] });
+        self.ws.series(&self.params_dual, &x0, self.settings.order)
+    }
+
+    /// Find and prove the a-priori enclosure over `[0, h]`, given the coefficients over the
+    /// set's hull. With `c1`, the variational box is proved jointly.
+    fn apriori(&self, over_set: &StateSeries<Dual<I, 6>>, h: f64, c1: bool) -> Option<APriori> {
+        let p = self.settings.order;
+        let t = I::new(0.0, h)?;
+        let tp1 = pow_interval(t, p + 1);
+        let poly = values(over_set);
+        let p_enc = poly.eval(&t, p);
+        let vpoly = jacobian_poly(over_set, t, p);
+        let identity: IMat =
+            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }));
+        // First guess: the polynomial part plus the remainder estimated over the set.
+        let z0: IVec = std::array::from_fn(|i| over_set.coef[p + 1][i].v);
+        let mut y = widen(&p_enc, &ivec_add(&p_enc, &scale(&z0, tp1)));
+        let mut w = if c1 {
+            let zd: IMat = std::array::from_fn(|i| over_set.coef[p + 1][i].d);
+            let g = imat_add(&vpoly, &imat_scale(&zd, tp1));
+            std::array::from_fn(|i| widen(&vpoly[i], &g[i]))
+        } else {
+            identity
+        };
+        for _ in 0..10 {
+            if !finite(&y) {
+                return None;
+            }
+            let (z, zd) = if c1 {
+                let s = self.dual_series(&y, &w);
+                let z: IVec = std::array::from_fn(|i| s.coef[p + 1][i].v);
+                let zd: IMat = std::array::from_fn(|i| s.coef[p + 1][i].d);
+                (z, Some(zd))
+            } else {
+                // Without C¹ only the values are needed.
+                (self.ws.series(self.params, &y, p).coef[p + 1], None)
+            };
+            let y_new = ivec_add(&p_enc, &scale(&z, tp1));
+            let ok_y = interior(&y_new, &y);
+            let (ok_w, w_new) = match &zd {
+                Some(zd) => {
+                    let w_new = imat_add(&vpoly, &imat_scale(zd, tp1));
+                    ((0..6).all(|i| interior(&w_new[i], &w[i])), w_new)
+                }
+                None => (true, w),
+            };
+            if ok_y && ok_w {
+                return Some(APriori { y: y_new, z, zd });
+            }
+            y = widen(&y, &y_new);
+            if c1 {
+                w = std::array::from_fn(|i| widen(&w[i], &w_new[i]));
+            }
+        }
+        None
+    }
+
+    /// Enclose the shooting map over the box `a × w` (with `dh` if `c1`).
+    ///
+    /// # Soundness
+    /// On success, for every `(a, w)` in the box and every parameter value in the parameter
+    /// enclosures: the solution from the symmetric state reaches θ1 = 0 for the first time at a
+    /// time in `crossing_time`, θ̇1 < 0 there, `H(a, w) ∈ h`, and (with C¹) `DH(a, w) ∈ dh`.
+    ///
+    /// # Errors
+    /// Any step whose a-priori enclosure, first-crossing, transversality or existence proof fails.
+    pub fn enclose_map(
+        &self,
+        a: I,
+        w: I,
+        c1: bool,
+        mut progress: impl FnMut(f64),
+    ) -> Result<MapEnclosure, EncloseError> {
+        let p = self.settings.order;
+        let x0: IVec = model::symmetric_initial_state(a, w);
+        let energy_initial = model::energy(self.params, &x0);
+        let mut set = LohnerSet::from_box(&x0);
+        // V E, with E = [e1 − e2, e6]: the state's Jacobian with respect to (a, w).
+        let mut ve: IJac = std::array::from_fn(|i| match i {
+            0 => [I::one(), I::zero()],
+            1 => [-I::one(), I::zero()],
+            5 => [I::zero(), I::one()],
+            _ => [I::zero(), I::zero()],
+        });
+        let identity: IMat =
+            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }));
+        let mut t = I::zero();
+        let mut steps: Vec<StepRecord> = Vec::new();
+        let mut theta1_min_before = f64::INFINITY;
+        loop {
+            if steps.len() >= self.settings.max_steps {
+                return Err(EncloseError::TooManySteps {
+                    max_steps: self.settings.max_steps,
+                });
+            }
+            if t.inf() > self.settings.t_max {
+                return Err(EncloseError::SectionNotReached {
+                    t_max: self.settings.t_max,
+                });
+            }
+            progress(t.mid());
+            let hull = set.hull();
+            if !finite(&hull) {
+                return Err(EncloseError::BlowUp { t: t.mid() });
+            }
+            let centre: [f64; 6] = std::array::from_fn(|i| set.c[i]);
+            let s64 = self.ws.series(&self.params_mid, &centre, p);
+            let mut h = jorba_zou_step(&s64, p, self.settings.step_tolerance);
+            // Does the centre cross θ1 = 0 within this step?
+            if let Some(s_cross) = first_root_theta1(&s64, p, h * 1.02) {
+                match self.crossing_step(&set, &ve, t, s_cross, c1, &mut steps, energy_initial, theta1_min_before) {
+                    Ok(m) => return Ok(m),
+                    Err(CrossingFallback::Shorten) if s_cross > 1e-3 => {
+                        h = 0.5 * s_cross;
+                    }
+                    Err(CrossingFallback::Shorten) => {
+                        return Err(EncloseError::CrossingNotSeparated {
+                            t: t.mid() + s_cross,
+                            reason: "the crossing step could not be proved even when short".into(),
+                        })
+                    }
+                    Err(CrossingFallback::Fail(e)) => return Err(e),
+                }
+            }
+            let over_set = self.dual_series(&hull, &identity);
+            let mut attempt = 0;
+            let ap = loop {
+                if let Some(ap) = self.apriori(&over_set, h, c1) {
+                    if ap.y[0].is_certainly_positive() {
+                        break ap;
+                    }
+                }
+                attempt += 1;
+                h *= 0.5;
+                if attempt > 12 {
+                    let y = self
+                        .apriori(&over_set, h, false)
+                        .map(|a| a.y[0])
+                        .unwrap_or_else(I::entire);
+                    if !y.is_certainly_positive() && y.inf().is_finite() {
+                        return Err(EncloseError::EarlierCrossingNotExcluded { t: t.mid(), theta1: y });
+                    }
+                    return Err(EncloseError::APrioriFailed { t: t.mid(), h });
+                }
+            };
+            theta1_min_before = theta1_min_before.min(ap.y[0].inf());
+            steps.push(self.record(t, h, &hull, &ap.y));
+            let (next, jh) = self.advance(&set, &over_set, &ap, h);
+            if c1 {
+                let zd = ap.zd.as_ref().expect("C¹ a-priori has the variational remainder");
+                let hp1 = pow_interval(I::point(h), p + 1);
+                let jstep = imat_add(&jh, &imat_scale(zd, hp1));
+                ve = imat_ijac(&jstep, &ve);
+            }
+            set = next;
+            t = t + I::point(h);
+        }
+    }
+
+    fn record(&self, t: I, h: f64, hull: &IVec, y: &IVec) -> StepRecord {
+        let [fx, fy] = model::ground_reaction(self.params, y);
+        let [_, fy0] = model::ground_reaction(self.params, hull);
+        StepRecord {
+            t,
+            h,
+            width: std::array::from_fn(|i| hull[i].wid()),
+            apriori: *y,
+            normal_force: fy,
+            tangential_force: fx,
+            normal_force_start: fy0,
+            theta1: y[0],
+        }
+    }
+
+    /// The new basis `B'` for the image `A = J B` of the set, and an enclosure of `B'⁻¹`.
+    ///
+    /// Any invertible `B'` is sound (the coefficients `r' = (B'⁻¹ A) r + B'⁻¹ (y − c')` are
+    /// enclosed rigorously); the choice only decides how much wrapping is left.
+    fn new_basis(&self, a_mid: &Matrix6<f64>, r: &IVec) -> (Matrix6<f64>, IMat) {
+        if self.settings.wrapping == Wrapping::Parallelepiped {
+            if let Some(x) = a_mid.try_inverse() {
+                let cond = a_mid.norm() * x.norm();
+                if cond < self.settings.max_condition {
+                    if let Some(inv) = verified_inverse_with(a_mid, &x) {
+                        return (*a_mid, inv);
+                    }
+                }
+            }
+        }
+        let q = lohner_basis(a_mid, r);
+        match verified_inverse_orthogonal(&q) {
+            Some(qi) => (q, qi),
+            // The identity basis (an interval box) is always invertible exactly.
+            None => (Matrix6::identity(), identity_imat()),
+        }
+    }
+
+    /// The Lohner step to time `s ∈ [0, h]`: the new set and `J_s`.
+    fn advance(
+        &self,
+        set: &LohnerSet,
+        over_set: &StateSeries<Dual<I, 6>>,
+        ap: &APriori,
+        s: f64,
+    ) -> (LohnerSet, IMat) {
+        let (y, a, js) = self.affine_at(set, over_set, ap, s);
+        let c_new = Vector6::from_fn(|i, _| y[i].mid());
+        let a_mid = imat_mid(&a);
+        let (b_new, qinv) = self.new_basis(&a_mid, &set.r);
+        let qa: IMat = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let mut acc = I::zero();
+                for k in 0..6 {
+                    acc = acc + qinv[i][k] * a[k][j];
+                }
+                acc
+            })
+        });
+        let shift: IVec = std::array::from_fn(|i| y[i] - I::point(c_new[i]));
+        let r_new = ivec_add(&imat_ivec(&qa, &set.r), &imat_ivec(&qinv, &shift));
+        (
+            LohnerSet {
+                c: c_new,
+                b: b_new,
+                r: r_new,
+            },
+            js,
+        )
+    }
+
+    /// The affine enclosure at time `s`: `x(s) ∈ y + A r` with `y = T_s(c) + s^{p+1} x_[p+1](Y)`
+    /// and `A = J_s B`. Also returns `J_s`.
+    fn affine_at(
+        &self,
+        set: &LohnerSet,
+        over_set: &StateSeries<Dual<I, 6>>,
+        ap: &APriori,
+        s: f64,
+    ) -> (IVec, IMat, IMat) {
+        let p = self.settings.order;
+        let si = I::point(s);
+        let centre: IVec = std::array::from_fn(|i| I::point(set.c[i]));
+        let point_series = self.ws.series(self.params, &centre, p);
+        let tc = point_series.eval(&si, p);
+        let y = ivec_add(&tc, &scale(&ap.z, pow_interval(si, p + 1)));
+        let js = jacobian_poly(over_set, si, p);
+        let a = imat_fmat(&js, &set.b);
+        (y, a, js)
+    }
+
+    /// Try to prove the crossing within a step of the centre's predicted crossing offset
+    /// `s_cross`, and evaluate H (and DH) there.
+    #[allow(clippy::too_many_arguments)]
+    fn crossing_step(
+        &self,
+        set: &LohnerSet,
+        ve: &IJac,
+        t: I,
+        s_cross: f64,
+        c1: bool,
+        steps: &mut Vec<StepRecord>,
+        energy_initial: I,
+        theta1_min_before: f64,
+    ) -> Result<MapEnclosure, CrossingFallback> {
+        let p = self.settings.order;
+        let hull = set.hull();
+        if !hull[0].is_certainly_positive() {
+            return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
+                t: t.mid(),
+                reason: format!("θ1 ∈ {} is not certainly positive at the start of the crossing step", hull[0]),
+            }));
+        }
+        let identity = identity_imat();
+        let over_set = self.dual_series(&hull, &identity);
+        // Margin past the predicted crossing: enough for θ1 to be certainly negative at the end.
+        let rate = hull[3].mid().abs().max(1e-300);
+        let margin = (1e-6 * (1.0 + s_cross)).max(8.0 * hull[0].wid() / rate);
+        let h_y = s_cross + margin;
+        let ap = self.apriori(&over_set, h_y, c1).ok_or(CrossingFallback::Shorten)?;
+        let u1 = ap.y[3];
+        if !u1.is_certainly_negative() {
+            // θ̇1 may vanish in this step: if the step is long, shorten it; else it is grazing.
+            if s_cross > 1e-3 {
+                return Err(CrossingFallback::Shorten);
+            }
+            return Err(CrossingFallback::Fail(EncloseError::Grazing {
+                t: t.mid() + s_cross,
+                rate: u1,
+            }));
+        }
+        // θ1 < 0 at the end of [0, h_y] over the whole set: a crossing exists.
+        let (y_end, a_end, _) = self.affine_at(set, &over_set, &ap, h_y);
+        let theta1_end = affine_row(&y_end, &a_end, &set.r, 0);
+        if !theta1_end.is_certainly_negative() {
+            return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
+                t: t.mid() + h_y,
+                reason: format!("θ1 ∈ {theta1_end} at the end of the crossing step is not certainly negative"),
+            }));
+        }
+        steps.push(self.record(t, h_y, &hull, &ap.y));
+        // The affine enclosure at the predicted crossing.
+        let (ys, a_s, _) = self.affine_at(set, &over_set, &ap, s_cross);
+        let theta1_s = affine_row(&ys, &a_s, &set.r, 0);
+        let rho2 = ap.y[4] / u1;
+        let rho3 = ap.y[5] / u1;
+        let h_of = |j: usize, rho: I| -> I {
+            let mut acc = ys[j] - rho * ys[0];
+            for k in 0..6 {
+                acc = acc + (a_s[j][k] - rho * a_s[0][k]) * set.r[k];
+            }
+            acc
+        };
+        let h1 = h_of(1, rho2);
+        let h2 = h_of(2, rho3);
+        // τ − t_k = s̃ − θ1(s̃)/θ̇1(ξ), within [0, h_y].
+        let offset = (I::point(s_cross) - theta1_s / u1)
+            .intersect(I::new(0.0, h_y).expect("h_y > 0"))
+            .ok_or(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
+                t: t.mid() + s_cross,
+                reason: "the crossing-time enclosure is empty".into(),
+            }))?;
+        let crossing_time = t + offset;
+        // The state over the crossing times: x(τ) ∈ x(s̃) + (τ − s̃) f(Y).
+        let xs_hull: IVec = std::array::from_fn(|i| affine_row(&ys, &a_s, &set.r, i));
+        let fy = model::vector_field(self.params, &ap.y);
+        let dt = offset - I::point(s_cross);
+        let mut x_tau: IVec = std::array::from_fn(|i| xs_hull[i] + dt * fy[i]);
+        x_tau[0] = I::zero();
+        x_tau[1] = x_tau[1].intersect(h1).unwrap_or(h1);
+        x_tau[2] = x_tau[2].intersect(h2).unwrap_or(h2);
+        let dh = if c1 {
+            // DΦ at τ: J_S V_k with J_S = Σ V_[i](hull) S^i + S^{p+1} V_[p+1](Y, W).
+            let js = jacobian_poly(&over_set, offset, p);
+            let zd = ap.zd.as_ref().expect("C¹ a-priori has the variational remainder");
+            let j_step = imat_add(&js, &imat_scale(zd, pow_interval(offset, p + 1)));
+            let dphi_e = imat_ijac(&j_step, ve);
+            let f = model::vector_field(self.params, &x_tau);
+            let grad_tau: [I; 2] = std::array::from_fn(|j| -(dphi_e[0][j] / f[0]));
+            Some(std::array::from_fn(|i| {
+                std::array::from_fn(|j| dphi_e[1 + i][j] + f[1 + i] * grad_tau[j])
+            }))
+        } else {
+            None
+        };
+        Ok(MapEnclosure {
+            h: [h1, h2],
+            dh,
+            crossing_time,
+            state_at_section: x_tau,
+            transversal_rate: u1,
+            theta1_min_before: theta1_min_before.min(hull[0].inf()),
+            energy_at_section: model::energy(self.params, &x_tau),
+            energy_initial,
+            steps: std::mem::take(steps),
+            order: p,
+        })
+    }
+}
+
+/// Why a crossing step was not taken.
+enum CrossingFallback {
+    /// Take a shorter ordinary step first.
+    Shorten,
+    Fail(EncloseError),
+}
+
+fn identity_imat() -> IMat {
+    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }))
+}
+
+/// Row `i` of the affine enclosure `y + A r`.
+fn affine_row(y: &IVec, a: &IMat, r: &IVec, i: usize) -> I {
+    let mut acc = y[i];
+    for k in 0..6 {
+        acc = acc + a[i][k] * r[k];
+    }
+    acc
+}
+
+/// The first root in `(0, h_max]` of the centre's θ1 polynomial, in f64 (steering only).
+fn first_root_theta1(s: &StateSeries<f64>, p: usize, h_max: f64) -> Option<f64> {
+    let n = 16;
+    let mut prev = s.coef[0][0];
+    let mut t_prev = 0.0;
+    for k in 1..=n {
+        let tk = h_max * k as f64 / n as f64;
+        let v = s.eval(&tk, p)[0];
+        if prev > 0.0 && v <= 0.0 {
+            // Bisection then Newton.
+            let (mut lo, mut hi) = (t_prev, tk);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if s.eval(&m, p)[0] > 0.0 {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            return Some(0.5 * (lo + hi));
+        }
+        prev = v;
+        t_prev = tk;
+    }
+    None
+}
+
+/// Enclose the shooting map over `a × w` for parameters `params`: the library entry point.
+pub fn enclose_map(
+    params: &Params<I>,
+    a: I,
+    w: I,
+    settings: &EncloseSettings,
+    c1: bool,
+) -> Result<MapEnclosure, EncloseError> {
+    FlowEncloser::new(params, settings.clone()).enclose_map(a, w, c1, |_| {})
+}
