@@ -11,8 +11,8 @@ use serde_json::json;
 use std::process::ExitCode;
 use walker_prove::convergence::{self, ConvergenceSettings};
 use walker_prove::model;
-use walker_prove::plot;
 use walker_prove::params::ParamFile;
+use walker_prove::plot;
 use walker_prove::search::{self, Method, TaylorControl};
 use walker_prove::taylor::WalkerSeries;
 
@@ -287,12 +287,16 @@ fn taylor_root(pf: &ParamFile, ws: &WalkerSeries, what: &str) -> Result<search::
     let p = pf.params_f64();
     let ctl = TaylorControl::default();
     let map = |aw| search::shooting_map_taylor(ws, &p, aw, &ctl);
-    search::newton(pf.guess_f64(), pf.search.max_iterations, pf.search.tolerance, &map).map_err(
-        |e| {
-            eprintln!("{what}: no root from the guess: {e}");
-            ExitCode::from(NEGATIVE)
-        },
+    search::newton(
+        pf.guess_f64(),
+        pf.search.max_iterations,
+        pf.search.tolerance,
+        &map,
     )
+    .map_err(|e| {
+        eprintln!("{what}: no root from the guess: {e}");
+        ExitCode::from(NEGATIVE)
+    })
 }
 
 fn create_dir(dir: &str) -> Result<(), ExitCode> {
@@ -355,16 +359,15 @@ fn cmd_convergence(file: &str, out: &str, log10_h_max: f64, log10_h_min: f64) ->
             Err(e) => println!("  {:7.2}   no root: {e}", q.log10_h),
         }
     }
-    let names = ["half_phi", "torso_rate"];
-    for c in 0..2 {
+    for (c, name) in ["half_phi", "torso_rate"].iter().enumerate() {
         match study.fit[c] {
             Some(f) => println!(
-                "{}: slope {:.3} over log10 h in [{:.1}, {:.1}] ({} runs); round-off floor {:.1e}",
-                names[c], f.slope, f.log10_h_range[0], f.log10_h_range[1], f.points, study.floor[c]
+                "{name}: slope {:.3} over log10 h in [{:.1}, {:.1}] ({} runs); round-off floor {:.1e}",
+                f.slope, f.log10_h_range[0], f.log10_h_range[1], f.points, study.floor[c]
             ),
             None => println!(
-                "{}: no straight-line region of at least three runs; floor {:.1e}",
-                names[c], study.floor[c]
+                "{name}: no straight-line region of at least three runs; floor {:.1e}",
+                study.floor[c]
             ),
         }
     }

@@ -6,7 +6,10 @@ use serde_json::json;
 use num_traits::{One, Zero};
 use std::process::ExitCode;
 use std::time::Instant;
+use walker_prove::certificate::Certificate;
+use walker_prove::certify::Unilateral;
 use walker_prove::enclose::{EncloseSettings, FlowEncloser};
+use walker_prove::krawczyk::KrawczykOutcome;
 use walker_prove::interval::Interval as I;
 use walker_prove::search::{self, TaylorControl};
 use walker_prove::taylor::WalkerSeries;
@@ -14,8 +17,40 @@ use walker_prove::taylor::WalkerSeries;
 const NEGATIVE: u8 = 1;
 const BAD_INPUT: u8 = 2;
 
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Requirement {
+    /// Also require unilateral contact (a positive stance normal force).
+    Unilateral,
+}
+
 #[derive(Subcommand)]
 pub enum ProofCommand {
+    /// Prove that a box holds exactly one gait, and prove or refute its conditions.
+    Certify {
+        file: String,
+        /// Print one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Write a certificate (JSON) that `verify` re-checks.
+        #[arg(short = 'o', long = "out")]
+        out: Option<String>,
+        /// Working precision in bits of the point enclosure (53 = double).
+        #[arg(long)]
+        precision: Option<u32>,
+        /// Taylor order (default: [certify] order).
+        #[arg(long)]
+        order: Option<usize>,
+        /// Conditions that must also hold for exit code 0.
+        #[arg(long, value_enum)]
+        require: Vec<Requirement>,
+    },
+    /// Re-check a certificate from its stored parameters and boxes with the current code.
+    Verify {
+        cert: String,
+        /// Print one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Enclose H (and DH) rigorously over the box of radius R around the guess.
     Enclose {
         file: String,
@@ -40,6 +75,15 @@ pub enum ProofCommand {
 /// Dispatch a rigorous subcommand.
 pub fn run(c: ProofCommand) -> ExitCode {
     match c {
+        ProofCommand::Certify {
+            file,
+            json,
+            out,
+            precision,
+            order,
+            require,
+        } => cmd_certify(&file, json, out.as_deref(), precision, order, &require),
+        ProofCommand::Verify { cert, json } => cmd_verify(&cert, json),
         ProofCommand::Enclose {
             file,
             radius,
@@ -107,6 +151,12 @@ fn cmd_enclose(
         }
     };
     let elapsed = start.elapsed().as_secs_f64();
+    if trace {
+        println!(
+            "a-priori iterations: {}",
+            walker_prove::enclose::APRIORI_ITERATIONS.with(|c| c.get())
+        );
+    }
     // Krawczyk contraction ‖I − C·DH(X)‖∞ with C the f64 inverse of DH at the centre.
     let contraction = m.dh.and_then(|dh| {
         let ws = WalkerSeries::new();
@@ -193,4 +243,303 @@ fn cmd_enclose(
         println!("  Krawczyk contraction ‖I − C·DH(X)‖∞ = {c:.3e}");
     }
     ExitCode::SUCCESS
+}
+
+/// A progress bar on a terminal; nothing otherwise.
+fn progress_bar() -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let pb = indicatif::ProgressBar::new(1000);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg:20} [{bar:40}] {elapsed_precise}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    Some(pb)
+}
+
+fn ijson(x: I) -> serde_json::Value {
+    json!([x.inf(), x.sup()])
+}
+
+fn cmd_certify(
+    file: &str,
+    json_out: bool,
+    out: Option<&str>,
+    precision: Option<u32>,
+    order: Option<usize>,
+    require: &[Requirement],
+) -> ExitCode {
+    let start = Instant::now();
+    let pf = match read_params(file) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let precision = precision.unwrap_or(pf.certify.precision);
+    if precision < 53 {
+        eprintln!("error: --precision must be at least 53 (53 = double)");
+        return ExitCode::from(BAD_INPUT);
+    }
+    if precision != 53 {
+        eprintln!("error: --precision {precision}: the extended-precision point enclosure is not available in this build");
+        return ExitCode::from(BAD_INPUT);
+    }
+    let mut settings = walker_prove::certify::settings_from(&pf);
+    if let Some(o) = order {
+        if !(4..=60).contains(&o) {
+            eprintln!("error: --order must be in 4..=60");
+            return ExitCode::from(BAD_INPUT);
+        }
+        settings.order = o;
+    }
+    let pb = progress_bar();
+    let mut progress = |stage: &str, f: f64| {
+        if let Some(pb) = &pb {
+            pb.set_message(stage.to_string());
+            pb.set_position((f * 1000.0) as u64);
+        }
+    };
+    let run = walker_prove::certify::certify(&pf, &settings, &mut progress);
+    if let Some(pb) = &pb {
+        pb.finish_and_clear();
+    }
+    let run = match run {
+        Ok(r) => r,
+        Err(e) => {
+            if json_out {
+                println!("{}", json!({"certified": false, "admissible": false, "reason": e.to_string()}));
+            }
+            eprintln!("certify: NOT certified: {e}");
+            return ExitCode::from(NEGATIVE);
+        }
+    };
+    let cond = &run.conditions;
+    let certified = run.certified();
+    let admissible = certified && cond.admissible();
+    let cert = Certificate::from_run(&pf, &run);
+    if let Some(path) = out {
+        if let Err(e) = cert.write(path) {
+            eprintln!("error: cannot write {path}: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let x = match &run.tight {
+        KrawczykOutcome::Unique { x, .. }
+        | KrawczykOutcome::NoZero { x, .. }
+        | KrawczykOutcome::Inconclusive { x, .. } => *x,
+    };
+    let k = run.tight.k();
+    let unilateral_ok = cond.unilateral == Unilateral::Holds;
+    let required_ok = !require.contains(&Requirement::Unilateral) || unilateral_ok;
+    if json_out {
+        let mut o = json!({
+            "certified": certified,
+            "admissible": admissible,
+            "box": [ijson(x[0]), ijson(x[1])],
+            "krawczyk_image": [ijson(k[0]), ijson(k[1])],
+            "box_radius": [x[0].rad(), x[1].rad()],
+            "contraction": run.tight_contraction,
+            "h_at_m": [ijson(run.h_m[0]), ijson(run.h_m[1])],
+            "m": run.m,
+            "half_period": ijson(cond.half_period),
+            "period": ijson(cond.half_period + cond.half_period),
+            "lift_off_acceleration": ijson(cond.lift_off_acceleration),
+            "transversal_rate": ijson(cond.transversal_rate),
+            "first_crossing_theta1_min": cond.theta1_min_before,
+            "unilateral": cond.unilateral,
+            "stance_normal_force_min": cond.stance_normal_force_min,
+            "friction_ratio_max": cond.friction_ratio_max,
+            "energy_initial": ijson(cond.energy_initial),
+            "energy_at_section": ijson(cond.energy_at_section),
+            "digits_proved": run.digits.inside,
+            "order": run.settings.order,
+            "point_steps": run.point_steps,
+            "box_steps": run.box_steps,
+            "precision": precision,
+            "seconds": elapsed,
+        });
+        if let KrawczykOutcome::Inconclusive { reason, .. } = &run.tight {
+            o["reason"] = json!(reason);
+        }
+        if let KrawczykOutcome::NoZero { .. } = &run.tight {
+            o["reason"] = json!("K(X) ∩ X = ∅: no zero in the box");
+        }
+        match &run.isolating {
+            Some(KrawczykOutcome::Unique { x, .. }) => {
+                o["isolating_box"] = json!([ijson(x[0]), ijson(x[1])]);
+                o["isolating_radius"] = json!(x[0].rad().max(x[1].rad()));
+                o["isolating_contraction"] = json!(run.isolating_contraction);
+            }
+            _ => o["isolating_box"] = serde_json::Value::Null,
+        }
+        if let Some(p) = &cond.pull {
+            o["pull"] = json!({"time": ijson(p.time), "force": ijson(p.force)});
+        }
+        println!("{o}");
+    } else {
+        print_theorem(&pf, &run, x, k, elapsed, precision);
+    }
+    if !certified {
+        eprintln!("certify: NOT certified");
+        return ExitCode::from(NEGATIVE);
+    }
+    if !admissible {
+        eprintln!("certify: a root exists, but the gait is NOT admissible");
+        return ExitCode::from(NEGATIVE);
+    }
+    if !required_ok {
+        eprintln!("certify: certified and admissible, but unilateral contact is {:?} (required)", cond.unilateral);
+        return ExitCode::from(NEGATIVE);
+    }
+    ExitCode::SUCCESS
+}
+
+fn print_theorem(
+    pf: &walker_prove::params::ParamFile,
+    run: &walker_prove::certify::Certification,
+    x: [I; 2],
+    k: [I; 2],
+    elapsed: f64,
+    precision: u32,
+) {
+    let cond = &run.conditions;
+    println!("walker-prove certify {}", pf.path);
+    println!(
+        "  parameters enclosed as written (spring = {}, torso_inertia = {}, ...)",
+        pf.model.spring.text(),
+        pf.model.torso_inertia.text()
+    );
+    match &run.tight {
+        KrawczykOutcome::Unique { .. } => {
+            println!("THEOREM. The shooting map H has exactly one zero in the box");
+        }
+        KrawczykOutcome::NoZero { .. } => println!("PROVED: H has NO zero in the box"),
+        KrawczykOutcome::Inconclusive { reason, .. } => {
+            println!("NOT CERTIFIED ({reason}). The box tried was")
+        }
+    }
+    println!("    half_phi   ∈ {}   (radius {:.2e})", x[0], x[0].rad());
+    println!("    torso_rate ∈ {}   (radius {:.2e})", x[1], x[1].rad());
+    println!("  Krawczyk: K(X) = {} × {}", k[0], k[1]);
+    println!(
+        "            ‖I − C·DH(X)‖∞ = {:.3e};  H(m) ∈ {} × {}",
+        run.tight_contraction, run.h_m[0], run.h_m[1]
+    );
+    match &run.isolating {
+        Some(KrawczykOutcome::Unique { x, .. }) => println!(
+            "  uniqueness also holds in the isolating box of radius {:.2e} (‖I − C·DH‖∞ = {:.3e})",
+            x[0].rad().max(x[1].rad()),
+            run.isolating_contraction.unwrap_or(f64::NAN)
+        ),
+        _ => println!("  no larger isolating box was proved"),
+    }
+    println!("  For every point of the box:");
+    println!(
+        "    the half period t* ∈ {} (period ∈ {})",
+        cond.half_period,
+        cond.half_period + cond.half_period
+    );
+    println!(
+        "    lift-off acceleration ∈ {}: {}",
+        cond.lift_off_acceleration,
+        if cond.lift_off_positive { "positive (the new swing foot lifts off)" } else { "NOT proved positive" }
+    );
+    println!(
+        "    the crossing of θ1 = 0 is {} (θ̇1 ∈ {}) and {} (θ1 ≥ {:.4} before it)",
+        if cond.transversal { "transversal" } else { "NOT proved transversal" },
+        cond.transversal_rate,
+        if cond.first_crossing { "the first" } else { "NOT proved the first" },
+        cond.theta1_min_before
+    );
+    println!(
+        "    energy ∈ {} at the start and ∈ {} at the section",
+        cond.energy_initial, cond.energy_at_section
+    );
+    println!(
+        "  Paper's conditions: {}",
+        if run.certified() && cond.admissible() { "ADMISSIBLE" } else { "NOT admissible" }
+    );
+    let [lo, hi] = cond.stance_normal_force_min;
+    match cond.unilateral {
+        Unilateral::Holds => println!(
+            "  Unilateral contact HOLDS: normal force ≥ {lo:.6} > 0; friction needed |F_x/F_y| ≤ {:.6}",
+            cond.friction_ratio_max.unwrap_or(f64::NAN)
+        ),
+        Unilateral::Violated => {
+            let p = cond.pull.as_ref().expect("violated has a witness");
+            println!(
+                "  Unilateral contact FAILS (proved): the normal force is in {} < 0 for t ∈ {}; \
+the ground must pull on the stance foot (minimum ∈ [{lo:.4}, {hi:.4}], body weight {:.4})",
+                p.force,
+                p.time,
+                model_weight(pf)
+            );
+        }
+        Unilateral::Undecided => {
+            println!("  Unilateral contact undecided (normal force minimum ∈ [{lo:.4}, {hi:.4}])")
+        }
+    }
+    for i in 0..2 {
+        println!(
+            "  published digit check: {} {} the rounding interval {} of {}",
+            ["half_phi", "torso_rate"][i],
+            if run.digits.inside[i] { "lies inside" } else { "is NOT inside" },
+            run.digits.intervals[i],
+            run.digits.texts[i]
+        );
+    }
+    println!(
+        "  Taylor order {}, {} steps (point) and {} steps (box), precision {precision} bits, {elapsed:.3} s",
+        run.settings.order, run.point_steps, run.box_steps
+    );
+}
+
+fn model_weight(pf: &walker_prove::params::ParamFile) -> f64 {
+    walker_prove::model::body_weight(&pf.params_f64())
+}
+
+fn cmd_verify(path: &str, json_out: bool) -> ExitCode {
+    let cert = match Certificate::read(path) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    let pb = progress_bar();
+    let v = walker_prove::certificate::verify(&cert, |stage, f| {
+        if let Some(pb) = &pb {
+            pb.set_message(stage.to_string());
+            pb.set_position((f * 1000.0) as u64);
+        }
+    });
+    if let Some(pb) = &pb {
+        pb.finish_and_clear();
+    }
+    let v = match v {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: malformed certificate {path}: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    if json_out {
+        println!("{}", json!({"holds": v.all_hold(), "checks": v.checks, "tool_version_matches": v.tool_version_matches}));
+    } else {
+        for c in &v.checks {
+            println!("  [{}] {} — {}", if c.holds { "ok" } else { "FAILS" }, c.claim, c.detail);
+        }
+        if !v.tool_version_matches {
+            println!("  note: written by walker-prove {}, re-checked with {}", cert.tool_version, env!("CARGO_PKG_VERSION"));
+        }
+        println!("{}", if v.all_hold() { "all claims hold" } else { "A CLAIM FAILS" });
+    }
+    if v.all_hold() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(NEGATIVE)
+    }
 }

@@ -241,7 +241,11 @@ impl ConvergenceStudy {
         for q in &self.points {
             let (a, w, note) = match &q.root {
                 Ok([a, w]) => (format!("{a:.17e}"), format!("{w:.17e}"), String::new()),
-                Err(e) => ("nan".into(), "nan".into(), e.to_string().replace([',', '"'], " ")),
+                Err(e) => (
+                    "nan".into(),
+                    "nan".into(),
+                    e.to_string().replace([',', '"'], " "),
+                ),
             };
             s += &format!(
                 "{:.2},{:.17e},{a},{w},{:.6e},{:.6e},{:.6e},{:.6e},{:.3e},{},{note}\n",

@@ -27,7 +27,10 @@ impl<S: Scalar, const N: usize> Dual<S, N> {
     /// # Panics
     /// If `i >= N`.
     pub fn variable(v: S, i: usize) -> Self {
-        assert!(i < N, "Dual::variable: index {i} out of range for {N} directions");
+        assert!(
+            i < N,
+            "Dual::variable: index {i} out of range for {N} directions"
+        );
         Dual {
             v,
             d: array::from_fn(|j| if j == i { S::one() } else { S::zero() }),
@@ -70,6 +73,7 @@ impl<S: Scalar, const N: usize> Sub for Dual<S, N> {
 impl<S: Scalar, const N: usize> Mul for Dual<S, N> {
     type Output = Self;
     /// `(uv)' = u'v + uv'`.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn mul(self, rhs: Self) -> Self {
         let (a, b) = (&self, &rhs);
         Dual {
@@ -82,6 +86,7 @@ impl<S: Scalar, const N: usize> Mul for Dual<S, N> {
 impl<S: Scalar, const N: usize> Div for Dual<S, N> {
     type Output = Self;
     /// `(u/v)' = (u' − (u/v)·v') / v`.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn div(self, rhs: Self) -> Self {
         let q = self.v.clone() / rhs.v.clone();
         let (a, b) = (&self, &rhs);

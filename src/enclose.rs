@@ -281,6 +281,18 @@ fn imat_fmat(a: &IMat, b: &Matrix6<f64>) -> IMat {
     })
 }
 
+fn imat_mul(a: &IMat, b: &IMat) -> IMat {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let mut s = I::zero();
+            for k in 0..6 {
+                s = s + a[i][k] * b[k][j];
+            }
+            s
+        })
+    })
+}
+
 fn imat_ivec(a: &IMat, v: &IVec) -> IVec {
     std::array::from_fn(|i| {
         let mut s = I::zero();
@@ -405,15 +417,23 @@ impl<'a> FlowEncloser<'a> {
             std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }));
         // First guess: the polynomial part plus the remainder estimated over the set.
         let z0: IVec = std::array::from_fn(|i| over_set.coef[p + 1][i].v);
-        let mut y = widen(&p_enc, &ivec_add(&p_enc, &scale(&z0, tp1)));
+        // The remainder over Y is larger than over the set; a generous slack (tiny next to the
+        // box itself) makes the first inclusion test succeed in most steps.
+        let slack = |enc: &IVec, z: &IVec| -> IVec {
+            std::array::from_fn(|i| {
+                let r = (z[i] * tp1).mag();
+                enc[i].inflate(1e3 * r + 1e-9 * enc[i].wid() + 1e-14 * enc[i].mag() + 1e-300, 0.0)
+            })
+        };
+        let mut y = slack(&p_enc, &z0);
         let mut w = if c1 {
             let zd: IMat = std::array::from_fn(|i| over_set.coef[p + 1][i].d);
-            let g = imat_add(&vpoly, &imat_scale(&zd, tp1));
-            std::array::from_fn(|i| widen(&vpoly[i], &g[i]))
+            std::array::from_fn(|i| slack(&vpoly[i], &zd[i]))
         } else {
             identity
         };
-        for _ in 0..10 {
+        for _iteration in 0..10 {
+            APRIORI_ITERATIONS.with(|c| c.set(c.get() + 1));
             if !finite(&y) {
                 return None;
             }
@@ -466,7 +486,8 @@ impl<'a> FlowEncloser<'a> {
         let x0: IVec = model::symmetric_initial_state(a, w);
         let energy_initial = model::energy(self.params, &x0);
         let mut set = LohnerSet::from_box(&x0);
-        // V E, with E = [e1 − e2, e6]: the state's Jacobian with respect to (a, w).
+        // R_V with DΦ E = B R_V, E = [e1 − e2, e6]: the state's Jacobian with respect to (a, w),
+        // in the coordinates of the set's basis B (the identity at the start).
         let mut ve: IJac = std::array::from_fn(|i| match i {
             0 => [I::one(), I::zero()],
             1 => [-I::one(), I::zero()],
@@ -536,12 +557,15 @@ impl<'a> FlowEncloser<'a> {
             };
             theta1_min_before = theta1_min_before.min(ap.y[0].inf());
             steps.push(self.record(t, h, &hull, &ap.y));
-            let (next, jh) = self.advance(&set, &over_set, &ap, h);
+            let (next, jh, binv) = self.advance(&set, &over_set, &ap, h);
             if c1 {
+                // DΦ E = B R_V: carried in the state's own basis, so that the interval product
+                // B'⁻¹ J_step B ≈ I wraps little (the same idea as Lohner's method for the state).
                 let zd = ap.zd.as_ref().expect("C¹ a-priori has the variational remainder");
                 let hp1 = pow_interval(I::point(h), p + 1);
                 let jstep = imat_add(&jh, &imat_scale(zd, hp1));
-                ve = imat_ijac(&jstep, &ve);
+                let m = imat_mul(&binv, &imat_fmat(&jstep, &set.b));
+                ve = imat_ijac(&m, &ve);
             }
             set = next;
             t = t + I::point(h);
@@ -593,20 +617,12 @@ impl<'a> FlowEncloser<'a> {
         over_set: &StateSeries<Dual<I, 6>>,
         ap: &APriori,
         s: f64,
-    ) -> (LohnerSet, IMat) {
+    ) -> (LohnerSet, IMat, IMat) {
         let (y, a, js) = self.affine_at(set, over_set, ap, s);
         let c_new = Vector6::from_fn(|i, _| y[i].mid());
         let a_mid = imat_mid(&a);
         let (b_new, qinv) = self.new_basis(&a_mid, &set.r);
-        let qa: IMat = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                let mut acc = I::zero();
-                for k in 0..6 {
-                    acc = acc + qinv[i][k] * a[k][j];
-                }
-                acc
-            })
-        });
+        let qa = imat_mul(&qinv, &a);
         let shift: IVec = std::array::from_fn(|i| y[i] - I::point(c_new[i]));
         let r_new = ivec_add(&imat_ivec(&qa, &set.r), &imat_ivec(&qinv, &shift));
         (
@@ -616,6 +632,7 @@ impl<'a> FlowEncloser<'a> {
                 r: r_new,
             },
             js,
+            qinv,
         )
     }
 
@@ -724,7 +741,7 @@ impl<'a> FlowEncloser<'a> {
             let js = jacobian_poly(&over_set, offset, p);
             let zd = ap.zd.as_ref().expect("C¹ a-priori has the variational remainder");
             let j_step = imat_add(&js, &imat_scale(zd, pow_interval(offset, p + 1)));
-            let dphi_e = imat_ijac(&j_step, ve);
+            let dphi_e = imat_ijac(&imat_fmat(&j_step, &set.b), ve);
             let f = model::vector_field(self.params, &x_tau);
             let grad_tau: [I; 2] = std::array::from_fn(|j| -(dphi_e[0][j] / f[0]));
             Some(std::array::from_fn(|i| {
@@ -746,6 +763,11 @@ impl<'a> FlowEncloser<'a> {
             order: p,
         })
     }
+}
+
+thread_local! {
+    /// Number of a-priori iterations, for diagnostics.
+    pub static APRIORI_ITERATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 /// Why a crossing step was not taken.

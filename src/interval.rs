@@ -188,7 +188,10 @@ impl Interval {
     /// # Panics
     /// If `abs` or `rel` is negative or NaN.
     pub fn inflate(self, abs: f64, rel: f64) -> Self {
-        assert!(abs >= 0.0 && rel >= 0.0, "inflate: negative or NaN widening");
+        assert!(
+            abs >= 0.0 && rel >= 0.0,
+            "inflate: negative or NaN widening"
+        );
         if self.0.is_empty() {
             return self;
         }
@@ -271,10 +274,7 @@ impl Interval {
         if !(self.inf() < m && m < self.sup()) {
             return None;
         }
-        Some((
-            Interval::new(self.inf(), m)?,
-            Interval::new(m, self.sup())?,
-        ))
+        Some((Interval::new(self.inf(), m)?, Interval::new(m, self.sup())?))
     }
 }
 
@@ -420,120 +420,275 @@ impl Scalar for Interval {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Double + interval error ("Dd"): the working precision of the sin/cos kernel
+// Kernel arithmetic of sin/cos: next-after intervals and double-plus-error numbers
 // ---------------------------------------------------------------------------------------------
 
-/// The set `{hi + e : e ∈ err}`: a leading double plus a (tiny) interval error term.
+/// A double `≥ succ(c)` for a finite `c` (the next double above `c`, or the one after).
 ///
-/// Products and sums of the leading parts are split exactly with the error-free transformations
-/// TwoSum (Knuth, TAOCP vol. 2, §4.2.2) and TwoProduct via FMA (Ogita, Rump & Oishi, "Accurate sum
-/// and dot product", SIAM J. Sci. Comput. 26, 2005); everything else is interval arithmetic on the
-/// error terms. Every operation returns a set containing all exact results, so the accuracy is
-/// about twice the double precision while soundness never depends on an error analysis.
-#[derive(Clone, Copy, Debug)]
-struct Dd {
-    hi: f64,
-    err: Iv,
+/// The gap `succ(c) − c` is at most `2⁻⁵²|c| + 2⁻¹⁰⁷⁴`. With `φ = 2⁻⁵²(1 + 2⁻⁵²)` and
+/// `η = 2⁻¹⁰⁷³`, `e = fl(φ|c| + η)` still exceeds that bound after its own rounding (relative
+/// error ≤ 2⁻⁵³, or absolute ≤ 2⁻¹⁰⁷⁵ in the subnormal range), so `c + e ≥ succ(c)`; rounding
+/// to nearest is monotone and fixes the double `succ(c)`, hence `fl(c + e) ≥ succ(c)`.
+/// (Same idea as Rump, Zimmermann, Boldo & Melquiond, "Computing predecessor and successor in
+/// rounding to nearest", BIT 49, 2009.) Branch-free, unlike `f64::next_up`.
+#[inline(always)]
+fn up(c: f64) -> f64 {
+    debug_assert!(c.is_finite());
+    c + c.abs().mul_add(UP_PHI, UP_ETA)
 }
 
-/// Bound under which the leading parts are kept (avoids overflow in the error-free transforms).
-const DD_BIG: f64 = 1.0e300;
-/// Bound above which an FMA product error is exactly representable (no underflow of the error).
-const DD_TINY: f64 = 1.0e-280;
+const UP_PHI: f64 = f64::from_bits(0x3cb0_0000_0000_0001); // 2^-52 (1 + 2^-52)
+const UP_ETA: f64 = f64::from_bits(2); // 2^-1073
 
-impl Dd {
+/// A double `≤ pred(c)` for a finite `c`; see [`up`].
+#[inline(always)]
+fn down(c: f64) -> f64 {
+    debug_assert!(c.is_finite());
+    c - c.abs().mul_add(UP_PHI, UP_ETA)
+}
+
+#[inline(always)]
+fn min2(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+#[inline(always)]
+fn max2(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// A real interval `[lo, hi]` with cheap outward rounding: each bound is computed in the default
+/// round-to-nearest mode and then moved outward past the neighbouring double ([`up`], [`down`]).
+/// Since a correctly rounded result is within half an ulp of the exact one, this brackets it.
+/// It costs one or two ulps per operation, negligible for the tiny error terms it is used for,
+/// and avoids switching the rounding mode (which is what makes inari's operations slow on CPUs
+/// without AVX-512). Only finite bounds occur (the kernel's quantities are bounded).
+#[derive(Clone, Copy, Debug)]
+struct Niv {
+    lo: f64,
+    hi: f64,
+}
+
+impl Niv {
+    const ZERO: Niv = Niv { lo: 0.0, hi: 0.0 };
+
     #[inline]
     fn point(x: f64) -> Self {
-        Dd {
-            hi: x,
-            err: ipt(0.0),
-        }
+        Niv { lo: x, hi: x }
     }
 
-    /// The set `x` (all of it in the error term).
     #[inline]
     fn from_iv(x: Iv) -> Self {
-        Dd { hi: 0.0, err: x }
+        Niv {
+            lo: x.inf(),
+            hi: x.sup(),
+        }
     }
 
-    /// `a + b` exactly, as `s + [e, e]` (TwoSum; exact in round-to-nearest without overflow).
     #[inline]
-    fn two_sum(a: f64, b: f64) -> Self {
-        if !(a.abs() < DD_BIG && b.abs() < DD_BIG) {
-            return Dd::from_iv(ipt(a) + ipt(b));
-        }
-        let s = a + b;
-        let bb = s - a;
-        let e = (a - (s - bb)) + (b - bb);
-        Dd { hi: s, err: ipt(e) }
-    }
-
-    /// `a · b` exactly, as `p + [e, e]` with `e = fma(a, b, -p)` (exact when the product neither
-    /// overflows nor is so small that the error term would underflow); otherwise the product is
-    /// enclosed by interval multiplication.
-    #[inline]
-    fn two_prod(a: f64, b: f64) -> Self {
-        let p = a * b;
-        let ap = p.abs();
-        if (DD_TINY..DD_BIG).contains(&ap) {
-            let e = a.mul_add(b, -p);
-            Dd { hi: p, err: ipt(e) }
-        } else if a == 0.0 || b == 0.0 {
-            Dd::point(0.0)
-        } else {
-            Dd::from_iv(ipt(a) * ipt(b))
-        }
+    fn to_iv(self) -> Iv {
+        Iv::try_from((self.lo, self.hi)).unwrap_or(Iv::ENTIRE)
     }
 
     #[inline]
     fn add(self, o: Self) -> Self {
-        let s = Dd::two_sum(self.hi, o.hi);
-        Dd {
-            hi: s.hi,
-            err: s.err + self.err + o.err,
+        Niv {
+            lo: down(self.lo + o.lo),
+            hi: up(self.hi + o.hi),
         }
     }
 
     #[inline]
     fn neg(self) -> Self {
-        Dd {
-            hi: -self.hi,
-            err: -self.err,
+        Niv {
+            lo: -self.hi,
+            hi: -self.lo,
         }
-    }
-
-    #[inline]
-    fn sub(self, o: Self) -> Self {
-        self.add(o.neg())
     }
 
     #[inline]
     fn mul(self, o: Self) -> Self {
-        // (a + ea)(b + eb) = ab + a·eb + ea·b + ea·eb
-        let p = Dd::two_prod(self.hi, o.hi);
-        Dd {
-            hi: p.hi,
-            err: p.err + ipt(self.hi) * o.err + self.err * ipt(o.hi) + self.err * o.err,
+        let (a, b, c, d) = (
+            self.lo * o.lo,
+            self.lo * o.hi,
+            self.hi * o.lo,
+            self.hi * o.hi,
+        );
+        Niv {
+            lo: down(min2(min2(a, b), min2(c, d))),
+            hi: up(max2(max2(a, b), max2(c, d))),
         }
     }
 
-    /// An interval enclosing the set (one outward rounding).
+    /// Multiplication by an interval `o` with `o.lo ≥ 0`.
     #[inline]
-    fn to_iv(self) -> Iv {
-        ipt(self.hi) + self.err
+    fn mul_nonneg(self, o: Self) -> Self {
+        debug_assert!(o.lo >= 0.0);
+        let lo = if self.lo >= 0.0 {
+            self.lo * o.lo
+        } else {
+            self.lo * o.hi
+        };
+        let hi = if self.hi >= 0.0 {
+            self.hi * o.hi
+        } else {
+            self.hi * o.lo
+        };
+        Niv {
+            lo: down(lo),
+            hi: up(hi),
+        }
+    }
+
+    /// Multiplication by a double.
+    #[inline]
+    fn scale(self, x: f64) -> Self {
+        let (a, b) = (self.lo * x, self.hi * x);
+        Niv {
+            lo: down(min2(a, b)),
+            hi: up(max2(a, b)),
+        }
+    }
+
+    /// An upper bound of `max |e|` over the interval.
+    #[inline]
+    fn mag(self) -> f64 {
+        max2(self.lo.abs(), self.hi.abs())
     }
 }
 
-/// `1/n` as a [`Dd`] for a small positive integer `n`: `hi = fl(1/n)`, and the residual
-/// `1 - n·hi` is exactly representable (it is a multiple of `ulp(hi)` bounded by `n·ulp(hi)/2`),
-/// so the FMA computes it exactly; the error term is then the interval quotient `[residual]/[n]`.
-/// (The unit test `dd_reciprocals_are_exact_enclosures` re-checks these with exact rationals.)
-fn dd_recip(n: f64) -> Dd {
-    let hi = 1.0 / n;
-    let residual = (-n).mul_add(hi, 1.0);
-    Dd {
-        hi,
-        err: ipt(residual) / ipt(n),
+/// The set `{hi + e : e ∈ err}`: a leading double plus a tiny interval error term.
+///
+/// Products and sums of the leading parts are split exactly with the error-free transformations
+/// TwoSum (Knuth, TAOCP vol. 2, §4.2.2) and TwoProduct via FMA (Ogita, Rump & Oishi, "Accurate sum
+/// and dot product", SIAM J. Sci. Comput. 26, 2005); everything else is interval arithmetic on the
+/// error terms. Every operation returns a set containing all exact results, so the accuracy is
+/// about twice the double precision while soundness never rests on a rounding-error analysis.
+#[derive(Clone, Copy, Debug)]
+struct Dd {
+    hi: f64,
+    err: Niv,
+}
+
+/// Bound under which the leading parts are kept (no overflow in the error-free transformations).
+const DD_BIG: f64 = 1.0e300;
+/// Bound above which an FMA product error is exactly representable (no underflow of the error).
+const DD_TINY: f64 = 1.0e-280;
+
+impl Dd {
+    #[inline(always)]
+    fn point(x: f64) -> Self {
+        Dd {
+            hi: x,
+            err: Niv::ZERO,
+        }
+    }
+
+    /// The set `x`, as its midpoint plus the offsets of the bounds (so that the error term stays
+    /// small and the outward steps of [`Niv`] stay negligible).
+    #[inline(always)]
+    fn from_niv(x: Niv) -> Self {
+        let m = 0.5 * x.lo + 0.5 * x.hi;
+        Dd {
+            hi: m,
+            err: Niv {
+                lo: down(x.lo - m),
+                hi: up(x.hi - m),
+            },
+        }
+    }
+
+    /// `a + b` exactly, as `s + [e, e]` (TwoSum; exact in round-to-nearest without overflow).
+    #[inline(always)]
+    fn two_sum(a: f64, b: f64) -> Self {
+        if a.is_nan() || b.is_nan() || a.abs() >= DD_BIG || b.abs() >= DD_BIG {
+            return Dd::from_niv(Niv::point(a).add(Niv::point(b)));
+        }
+        let s = a + b;
+        let bb = s - a;
+        let e = (a - (s - bb)) + (b - bb);
+        Dd {
+            hi: s,
+            err: Niv::point(e),
+        }
+    }
+
+    /// `a · b` as `p + err` with `p = fl(a·b)` and `e = fma(a, b, −p) = fl(a·b − p)`. The FMA
+    /// result is exact when `DD_TINY ≤ |p| < DD_BIG` (the error `a·b − p` is then a multiple of
+    /// at least 2⁻¹⁰³⁵ with at most 53 significant bits); for smaller products it may be rounded
+    /// (underflow), so it is widened to its neighbours. Huge or non-finite products are enclosed
+    /// by interval multiplication.
+    #[inline(always)]
+    fn two_prod(a: f64, b: f64) -> Self {
+        let p = a * b;
+        let ap = p.abs();
+        if (DD_TINY..DD_BIG).contains(&ap) {
+            let e = a.mul_add(b, -p);
+            Dd {
+                hi: p,
+                err: Niv::point(e),
+            }
+        } else if a == 0.0 || b == 0.0 {
+            Dd::point(0.0)
+        } else if ap < DD_TINY {
+            let e = a.mul_add(b, -p);
+            Dd {
+                hi: p,
+                err: Niv {
+                    lo: down(e),
+                    hi: up(e),
+                },
+            }
+        } else {
+            Dd::from_niv(Niv::point(a).scale(b))
+        }
+    }
+
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        let s = Dd::two_sum(self.hi, o.hi);
+        Dd {
+            hi: s.hi,
+            err: s.err.add(self.err.add(o.err)),
+        }
+    }
+
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Dd {
+            hi: -self.hi,
+            err: self.err.neg(),
+        }
+    }
+
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self.add(o.neg())
+    }
+
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        // (a + ea)(b + eb) = ab + a·eb + ea·(b + eb)
+        let p = Dd::two_prod(self.hi, o.hi);
+        let b_full = o.err.add(Niv::point(o.hi));
+        Dd {
+            hi: p.hi,
+            err: p.err.add(o.err.scale(self.hi).add(self.err.mul(b_full))),
+        }
+    }
+
+    /// A tight inari interval enclosing the set (one directed-rounding addition).
+    #[inline(always)]
+    fn to_iv(self) -> Iv {
+        ipt(self.hi) + self.err.to_iv()
     }
 }
 
@@ -542,9 +697,10 @@ fn dd_recip(n: f64) -> Dd {
 // ---------------------------------------------------------------------------------------------
 
 /// π/2 = P1 + P2 + P3 + P4 + τ with τ ∈ [TAU_LO, TAU_HI]. P1, P2, P3 have at most 32 significant
-/// bits (so `k·Pi` is exact for `|k| < 2^21`), P4 is a full double. Cody & Waite's multi-part
-/// constant (Muller, "Elementary Functions", 3rd ed. 2016, §11.2); the digits are re-derived from
-/// Machin's formula with exact integers in the unit test `pi_over_2_split_encloses_pi_over_2`.
+/// bits (so `k·Pi` is exact for `|k| < 2^21`), P4 is a full double. This is Cody & Waite's
+/// multi-part constant (Muller, "Elementary Functions", 3rd ed. 2016, §11.2); the bits are
+/// re-derived from Machin's formula with exact integers in the unit test
+/// `pi_over_2_split_encloses_pi_over_2`.
 const PIO2_P1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000); // 0x1.921fb544p+0
 const PIO2_P2: f64 = f64::from_bits(0x3dd0_b461_1a60_0000); // 0x1.0b4611a6p-34
 const PIO2_P3: f64 = f64::from_bits(0x3ba3_198a_2e00_0000); // 0x1.3198a2ep-69
@@ -552,48 +708,75 @@ const PIO2_P4: f64 = f64::from_bits(0x397b_839a_2520_49c1); // 0x1.b839a252049c1
 const PIO2_TAU_LO: f64 = f64::from_bits(0x35f1_4cf9_8e80_4177); // 0x1.14cf98e804177p-160
 const PIO2_TAU_HI: f64 = f64::from_bits(0x35f1_4cf9_8e80_4178); // 0x1.14cf98e804178p-160
 
-/// Largest |x| reduced accurately; beyond it `sin_cos` returns `[-1, 1]` (still sound). It keeps
+/// Largest |x| reduced accurately; beyond it `sin_cos` returns `[−1, 1]` (still sound). It keeps
 /// `|k| = |round(2x/π)| < 2^21`, where the products `k·P1`, `k·P2`, `k·P3` are exact.
 pub const SIN_COS_MAX_ARG: f64 = 3.0e6;
 
 /// Number of Taylor terms of each series (degrees ≤ 21 for sin, ≤ 20 for cos).
 const TAYLOR_TERMS: usize = 11;
+/// The first `DD_TERMS` terms of each series are evaluated in [`Dd`], the rest in [`Niv`]
+/// (for `|r| ≤ π/4` that tail is below 3·10⁻⁸ relative, so its coarser rounding stays ~10⁻⁷ ulp).
+const DD_TERMS: usize = 5;
+const N_FACT: usize = 2 * TAYLOR_TERMS + 2;
 
 struct SinCosTables {
-    /// `1/n!` enclosures for `n = 0..=2·TAYLOR_TERMS + 1`, by interval recurrence `c_n = c_{n-1}/n`.
-    inv_fact: [Iv; 2 * TAYLOR_TERMS + 2],
-    /// `1/6`, `1/120`, `1/24`, `1/720` in [`Dd`] form.
-    r6: Dd,
-    r120: Dd,
-    r24: Dd,
-    r720: Dd,
-    /// `τ` as an interval.
-    tau: Iv,
+    /// `1/n!` for `n < N_FACT` in [`Dd`] form.
+    inv_fact: [Dd; N_FACT],
+    /// The signed coefficients `(−1)^j / (2j+1)!` (sin) and `(−1)^j / (2j)!` (cos).
+    sin_dd: [Dd; TAYLOR_TERMS],
+    cos_dd: [Dd; TAYLOR_TERMS],
+    /// The same as plain enclosures, for the tails.
+    sin_tail: [Niv; TAYLOR_TERMS],
+    cos_tail: [Niv; TAYLOR_TERMS],
+    /// `τ`.
+    tau: Niv,
+}
+
+/// `c/n` for a [`Dd`] `c` and a small positive integer `n`: `hi = fl(c.hi/n)`; the residual
+/// `c.hi − n·hi` is a multiple of `ulp(hi)` of magnitude at most `n·ulp(hi)/2`, hence exactly
+/// representable and computed exactly by the FMA; the error term is the interval quotient
+/// `([residual] + c.err)/[n]`. (The unit test `dd_tables_are_exact_enclosures` re-checks the
+/// resulting table with exact rationals.)
+fn dd_div_small(c: Dd, n: f64) -> Dd {
+    let hi = c.hi / n;
+    let residual = (-n).mul_add(hi, c.hi);
+    Dd {
+        hi,
+        err: Niv::from_iv((ipt(residual) + c.err.to_iv()) / ipt(n)),
+    }
 }
 
 fn tables() -> &'static SinCosTables {
     static T: OnceLock<SinCosTables> = OnceLock::new();
     T.get_or_init(|| {
-        let mut inv_fact = [ipt(1.0); 2 * TAYLOR_TERMS + 2];
-        for n in 1..inv_fact.len() {
-            inv_fact[n] = inv_fact[n - 1] / ipt(n as f64);
+        let mut inv_fact = [Dd::point(1.0); N_FACT];
+        for n in 1..N_FACT {
+            inv_fact[n] = dd_div_small(inv_fact[n - 1], n as f64);
         }
+        let signed = |j: usize, c: Dd| if j.is_multiple_of(2) { c } else { c.neg() };
+        let sin_dd = std::array::from_fn(|j| signed(j, inv_fact[2 * j + 1]));
+        let cos_dd = std::array::from_fn(|j| signed(j, inv_fact[2 * j]));
+        let plain = |c: &Dd| Niv::from_iv(c.to_iv());
         SinCosTables {
             inv_fact,
-            r6: dd_recip(6.0),
-            r120: dd_recip(120.0),
-            r24: dd_recip(24.0),
-            r720: dd_recip(720.0),
-            tau: Iv::try_from((PIO2_TAU_LO, PIO2_TAU_HI)).expect("tau bounds are ordered"),
+            sin_tail: std::array::from_fn(|j| plain(&sin_dd[j])),
+            cos_tail: std::array::from_fn(|j| plain(&cos_dd[j])),
+            sin_dd,
+            cos_dd,
+            tau: Niv {
+                lo: PIO2_TAU_LO,
+                hi: PIO2_TAU_HI,
+            },
         }
     })
 }
 
-/// A reduced argument: `x = k·π/2 + r` with the exact `r` in the set `r`.
+/// A reduced argument: `x = k·π/2 + r` with the exact `r` in the set `r`, `|r| < 1.5 < π/2`.
 #[derive(Clone, Copy, Debug)]
 struct Reduced {
     k: i64,
     r: Dd,
+    side: Side,
 }
 
 /// Where the exact `x` lies relative to the multiple `k·π/2`.
@@ -603,36 +786,23 @@ enum Side {
     Above,
     /// `x < k·π/2` proved.
     Below,
-    /// Not decided (only possible when `x` is exactly, or extremely close to, `k·π/2`).
+    /// Not decided (only when `x` is exactly, or extremely close to, `k·π/2`).
     Unknown,
 }
 
-impl Reduced {
-    fn side(&self) -> Side {
-        let r = self.r.to_iv();
-        if r.inf() > 0.0 {
-            Side::Above
-        } else if r.sup() < 0.0 {
-            Side::Below
-        } else {
-            Side::Unknown
-        }
-    }
-}
-
 /// Cody–Waite reduction of a double `x` with `|x| ≤ SIN_COS_MAX_ARG`:
-/// `r = x − k·(P1 + P2 + P3 + P4 + τ)` with every product and sum split exactly ([`Dd`]).
+/// `r = x − k·(P1 + P2 + P3 + P4 + τ)`, every product and sum split exactly ([`Dd`]).
 ///
 /// # Soundness
 /// `x − k·π/2 ∈ r` for the returned `k` (any integer `k` would be sound; the nearest one makes
-/// `|r| ≤ π/4 + tiny`). The error term stays ~2⁻¹⁰⁰ relative, so the sign of `r` is decided
-/// for every double in range except `x = 0`.
+/// `|r| ≤ π/4 + tiny`), and `|r| < 1.5` is checked, so `Above` proves
+/// `k·π/2 < x < (k+1)·π/2` and `Below` proves `(k−1)·π/2 < x < k·π/2`. The error term stays
+/// ~2⁻¹⁰⁰ relative to `x`, so the side is decided for every double in range except `x = 0`.
 fn reduce(x: f64) -> Option<Reduced> {
-    if !(x.abs() <= SIN_COS_MAX_ARG) {
+    if x.is_nan() || x.abs() > SIN_COS_MAX_ARG {
         return None;
     }
     let kf = (x * std::f64::consts::FRAC_2_PI).round();
-    let t = tables();
     let mut r = Dd::point(x);
     if kf != 0.0 {
         r = r
@@ -640,67 +810,114 @@ fn reduce(x: f64) -> Option<Reduced> {
             .sub(Dd::two_prod(kf, PIO2_P2))
             .sub(Dd::two_prod(kf, PIO2_P3))
             .sub(Dd::two_prod(kf, PIO2_P4));
-        r.err = r.err - ipt(kf) * t.tau;
+        r.err = r.err.add(tables().tau.scale(-kf));
     }
-    Some(Reduced { k: kf as i64, r })
+    let ri = r.to_iv();
+    if ri.is_empty() || ri.mag() >= 1.5 {
+        return None; // never happens for the nearest k; stay sound regardless
+    }
+    let side = if ri.inf() > 0.0 {
+        Side::Above
+    } else if ri.sup() < 0.0 {
+        Side::Below
+    } else {
+        Side::Unknown
+    };
+    Some(Reduced {
+        k: kf as i64,
+        r,
+        side,
+    })
 }
 
-/// Upper bound of `|r|^n / n!` from an enclosure of `|r|`.
-fn lagrange_bound(rmag: Iv, n: usize) -> f64 {
-    let mut p = ipt(1.0);
-    for _ in 0..n {
-        p = p * rmag;
+/// An upper bound of `m^n / n!` for `m ≥ 0` (binary powering, every product rounded upward).
+fn lagrange_bound(m: f64, n: usize) -> f64 {
+    let mut acc = tables().inv_fact[n].to_iv().sup();
+    let mut base = m;
+    let mut e = n;
+    while e > 0 {
+        if e & 1 == 1 {
+            acc = up(acc * base);
+        }
+        base = up(base * base);
+        e >>= 1;
     }
-    (p * tables().inv_fact[n]).sup()
+    acc
 }
 
-/// Enclosures of `(sin r, cos r)` for the exact `r` in the set `r` (intended for `|r| ≲ π/4`).
+/// Enclosures of `(sin r, cos r)` for every exact `r` in the set `r` (meant for `|r| ≲ π/4`).
 ///
-/// `sin r = r·(1 − r²/3! + r⁴/5! − …)` and `cos r = 1 − r²/2! + r⁴/4! − …`, truncated after
-/// [`TAYLOR_TERMS`] terms. The leading terms are evaluated in [`Dd`], the tails (relative size
-/// below 10⁻⁴) in plain interval arithmetic. Since every derivative of sin and cos is bounded by 1,
-/// the Lagrange remainder of the degree-`n−1` polynomial is at most `|r|ⁿ/n!` (Tucker, "Validated
-/// Numerics", Princeton 2011, §3.2 and ch. 4), added as `[−R, R]`.
+/// `sin r = r·(1 − r²/3! + r⁴/5! − …)` and `cos r = 1 − r²/2! + r⁴/4! − …` are truncated after
+/// [`TAYLOR_TERMS`] terms and evaluated by Horner's rule, the first [`DD_TERMS`] terms in
+/// [`Dd`], the tails (relative size below 3·10⁻⁸) in [`Niv`] interval arithmetic. Every
+/// derivative of sin and cos is bounded by 1, so the Lagrange remainder of the polynomial of
+/// degree `n − 1` is at most `|r|ⁿ/n!` (Tucker, "Validated Numerics", Princeton 2011, ch. 3–4);
+/// it is added as `[−R, R]`.
 fn sin_cos_kernel(r: Dd) -> (Iv, Iv) {
     let t = tables();
-    let u = r.mul(r); // r²
-    let ui = u.to_iv();
-    let rmag = (ipt(r.hi).abs() + r.err.abs()).abs();
-
-    // sin tail T_s(u) = Σ_{j=3}^{N-1} (−1)^j u^{j−3} / (2j+1)!
     let n = TAYLOR_TERMS;
-    let sign = |j: usize| if j % 2 == 0 { 1.0 } else { -1.0 };
-    let mut ts = ipt(sign(n - 1)) * t.inv_fact[2 * (n - 1) + 1];
-    for j in (3..n - 1).rev() {
-        ts = ipt(sign(j)) * t.inv_fact[2 * j + 1] + ui * ts;
+    // u = r² ≥ 0, so its plain enclosure may be cut at 0.
+    let u = r.mul(r);
+    let mut ui = u.err.add(Niv::point(u.hi));
+    ui.lo = max2(ui.lo, 0.0);
+    ui.hi = max2(ui.hi, 0.0);
+    let rmag = up(r.hi.abs() + r.err.mag());
+
+    let d = DD_TERMS;
+    // sin r = r·S(u), S(u) = Σ_{j<n} (−1)^j u^j / (2j+1)!, by Horner: tail in Niv, head in Dd.
+    let mut ts = t.sin_tail[n - 1];
+    for j in (d..n - 1).rev() {
+        ts = t.sin_tail[j].add(ts.mul_nonneg(ui));
     }
-    // sin r = r·(1 + u·(−1/6 + u·(1/120 + u·T_s)))
-    let p = t.r120.add(u.mul(Dd::from_iv(ts)));
-    let p = t.r6.neg().add(u.mul(p));
-    let p = Dd::point(1.0).add(u.mul(p));
+    let mut p = Dd::from_niv(ts);
+    for j in (0..d).rev() {
+        p = t.sin_dd[j].add(u.mul(p));
+    }
     let mut s = r.mul(p);
     let rs = lagrange_bound(rmag, 2 * n + 1);
-    s.err = s.err + Iv::try_from((-rs, rs)).unwrap_or(Iv::ENTIRE);
+    s.err = s.err.add(Niv { lo: -rs, hi: rs });
 
-    // cos tail T_c(u) = Σ_{j=4}^{N-1} (−1)^j u^{j−4} / (2j)!
-    let mut tc = ipt(sign(n - 1)) * t.inv_fact[2 * (n - 1)];
-    for j in (4..n - 1).rev() {
-        tc = ipt(sign(j)) * t.inv_fact[2 * j] + ui * tc;
+    // cos r = C(u), C(u) = Σ_{j<n} (−1)^j u^j / (2j)!.
+    let mut tc = t.cos_tail[n - 1];
+    for j in (d..n - 1).rev() {
+        tc = t.cos_tail[j].add(tc.mul_nonneg(ui));
     }
-    // cos r = 1 + u·(−1/2 + u·(1/24 + u·(−1/720 + u·T_c)))
-    let q = t.r720.neg().add(u.mul(Dd::from_iv(tc)));
-    let q = t.r24.add(u.mul(q));
-    let q = Dd::point(-0.5).add(u.mul(q));
-    let mut c = Dd::point(1.0).add(u.mul(q));
+    let mut c = Dd::from_niv(tc);
+    for j in (0..d).rev() {
+        c = t.cos_dd[j].add(u.mul(c));
+    }
     let rc = lagrange_bound(rmag, 2 * n);
-    c.err = c.err + Iv::try_from((-rc, rc)).unwrap_or(Iv::ENTIRE);
+    c.err = c.err.add(Niv { lo: -rc, hi: rc });
 
     (s.to_iv(), c.to_iv())
 }
 
-/// `(sin x, cos x)` for a reduced point: quadrant `k mod 4` applied to the kernel.
+/// Below this magnitude [`sin_cos_tiny`] is used.
+const TINY_ARG: f64 = f64::from_bits(0x3e10_0000_0000_0000); // 2^-30
+
+/// The tightest enclosures of `(sin x, cos x)` for a double `0 < |x| < 2⁻³⁰`.
+///
+/// For `0 < x`: `x − x³/6 < sin x < x` and `1 − x²/2 < cos x < 1` (alternating series with
+/// decreasing terms). The gap below `x` is at least `max(2⁻⁵³x, 2⁻¹⁰⁷⁴) > x³/6`, and the gap
+/// below 1 is `2⁻⁵³ > x²/2`, so `sin x ∈ [pred(x), x]` and `cos x ∈ [pred(1), 1]`; sin is odd.
+fn sin_cos_tiny(x: f64) -> (Iv, Iv) {
+    let s = if x > 0.0 {
+        (x.next_down(), x)
+    } else {
+        (x, x.next_up())
+    };
+    let s = Iv::try_from(s).unwrap_or(Interval::UNIT.0);
+    let c = Iv::try_from((1.0f64.next_down(), 1.0)).unwrap_or(Interval::UNIT.0);
+    (s, c)
+}
+
+/// `(sin x, cos x)` for a reduced point: the quadrant `k mod 4` applied to the kernel.
 fn sin_cos_reduced(red: &Reduced) -> (Iv, Iv) {
-    let (s, c) = sin_cos_kernel(red.r);
+    let r = red.r;
+    if red.k == 0 && r.err.lo == 0.0 && r.err.hi == 0.0 && r.hi != 0.0 && r.hi.abs() < TINY_ARG {
+        return sin_cos_tiny(r.hi);
+    }
+    let (s, c) = sin_cos_kernel(r);
     match red.k.rem_euclid(4) {
         0 => (s, c),
         1 => (c, -s),
@@ -715,29 +932,33 @@ impl Interval {
     /// # Method
     /// 1. Each endpoint `x` is reduced, `x = k·π/2 + r`, with a four-part Cody–Waite
     ///    representation of π/2 and error-free transformations, so `r` is known to ~2⁻¹⁰⁰
-    ///    relative for `|x| ≤` [`SIN_COS_MAX_ARG`] (Muller, "Elementary Functions", §11).
+    ///    relative for `|x| ≤` [`SIN_COS_MAX_ARG`] (Muller, "Elementary Functions", ch. 11).
     /// 2. `sin r`, `cos r` are Taylor polynomials in double-plus-error arithmetic with a
     ///    rigorous Lagrange remainder (Tucker, "Validated Numerics", 2011), so a point argument
-    ///    gets an enclosure of one or two ulps.
+    ///    gets an enclosure one ulp wide (the tightest possible: `sin x`, `cos x` are irrational
+    ///    for doubles `x ≠ 0`).
     /// 3. For a non-point `X = [a, b]`, the critical points of sin and cos are the multiples
     ///    `m·π/2`; which of them lie in `[a, b]` is decided from the signs of the reduced
     ///    endpoints (undecided ones are included). Between consecutive critical points both
-    ///    functions are monotone, so the range is the hull of the endpoint enclosures and of
-    ///    the extreme values `±1` attained at the included critical points. Four or more
-    ///    critical points (in particular `b − a ≥ 2π`) give `[−1, 1]`.
+    ///    functions are monotone, so the range is the hull of the endpoint enclosures and of the
+    ///    extreme values `±1` at the included critical points. Four or more critical points (in
+    ///    particular whenever `b − a ≥ 2π`) give `[−1, 1]`.
     /// 4. Every result is intersected with `[−1, 1]`.
     ///
     /// Unbounded, non-finite or too large (`|x| >` [`SIN_COS_MAX_ARG`]) arguments give
     /// `([−1, 1], [−1, 1])`; the empty interval gives empty results.
     ///
     /// # Soundness
-    /// For every real `x ∈ X`, `sin x` is in the first and `cos x` in the second result.
+    /// For every real `x ∈ X`, `sin x` lies in the first and `cos x` in the second result.
     pub fn sin_cos(self) -> (Self, Self) {
         if self.0.is_empty() {
             return (self, self);
         }
         let unit = (Self::UNIT, Self::UNIT);
         let (a, b) = (self.inf(), self.sup());
+        if a == 0.0 && b == 0.0 {
+            return (Interval::point(0.0), Interval::point(1.0));
+        }
         let (Some(ra), Some(rb)) = (reduce(a), reduce(b)) else {
             return unit;
         };
@@ -746,12 +967,12 @@ impl Interval {
             return (clamp_unit(s), clamp_unit(c));
         }
         // Smallest m with m·π/2 ≥ a and largest m with m·π/2 ≤ b (supersets when undecided).
-        let m_min = if ra.side() == Side::Above {
+        let m_min = if ra.side == Side::Above {
             ra.k + 1
         } else {
             ra.k
         };
-        let m_max = if rb.side() == Side::Below {
+        let m_max = if rb.side == Side::Below {
             rb.k - 1
         } else {
             rb.k
@@ -1105,7 +1326,7 @@ mod tests {
             if term.sign() == Sign::NoSign {
                 break;
             }
-            if k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 sum += term;
             } else {
                 sum -= term;
@@ -1150,19 +1371,9 @@ mod tests {
     }
 
     #[test]
-    fn dd_reciprocals_are_exact_enclosures() {
-        // 1/n ∈ hi + err ⇔ n·(hi + err.inf) ≤ 1 ≤ n·(hi + err.sup), checked exactly.
-        let shift = 1200;
-        for n in [6.0, 24.0, 120.0, 720.0] {
-            let d = dd_recip(n);
-            let nn = BigInt::from(n as u64);
-            let one = BigInt::from(1) << shift;
-            let lo = (f64_scaled(d.hi, shift) + f64_scaled(d.err.inf(), shift)) * &nn;
-            let hi = (f64_scaled(d.hi, shift) + f64_scaled(d.err.sup(), shift)) * &nn;
-            assert!(lo <= one && one <= hi, "1/{n}");
-            assert!(d.err.wid() < 1e-30);
-        }
-        // 1/n! table.
+    fn dd_tables_are_exact_enclosures() {
+        // 1/n! ∈ hi + err ⇔ n!·(hi + err.lo) ≤ 1 ≤ n!·(hi + err.hi), checked exactly.
+        let shift = 1300;
         let t = tables();
         let mut fact = BigInt::from(1);
         for (n, c) in t.inv_fact.iter().enumerate() {
@@ -1170,8 +1381,18 @@ mod tests {
                 fact *= n as u64;
             }
             let one = BigInt::from(1) << shift;
-            assert!(f64_scaled(c.inf(), shift) * &fact <= one);
-            assert!(f64_scaled(c.sup(), shift) * &fact >= one);
+            let lo = (f64_scaled(c.hi, shift) + f64_scaled(c.err.lo, shift)) * &fact;
+            let hi = (f64_scaled(c.hi, shift) + f64_scaled(c.err.hi, shift)) * &fact;
+            assert!(lo <= one && one <= hi, "1/{n}!");
+            // Twice double precision.
+            assert!(c.err.hi - c.err.lo <= c.hi * 1e-29, "1/{n}!: {c:?}");
+        }
+        for j in 0..TAYLOR_TERMS {
+            let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+            assert_eq!(t.sin_dd[j].hi, sign * t.inv_fact[2 * j + 1].hi);
+            assert_eq!(t.cos_dd[j].hi, sign * t.inv_fact[2 * j].hi);
+            assert!(t.sin_tail[j].to_iv().contains(t.sin_dd[j].hi));
+            assert!(t.cos_tail[j].to_iv().contains(t.cos_dd[j].hi));
         }
     }
 
@@ -1180,15 +1401,15 @@ mod tests {
         let shift = 1200;
         for &(a, b) in &[(1.0, 1e-17), (0.1, 0.2), (1e10, -3.3e-7), (-2.5, 2.5)] {
             let s = Dd::two_sum(a, b);
-            assert_eq!(s.err.wid(), 0.0);
+            assert_eq!(s.err.lo, s.err.hi);
             assert_eq!(
-                f64_scaled(s.hi, shift) + f64_scaled(s.err.inf(), shift),
+                f64_scaled(s.hi, shift) + f64_scaled(s.err.lo, shift),
                 f64_scaled(a, shift) + f64_scaled(b, shift)
             );
             let p = Dd::two_prod(a, b);
-            assert_eq!(p.err.wid(), 0.0);
+            assert_eq!(p.err.lo, p.err.hi);
             assert_eq!(
-                f64_scaled(p.hi, 2 * shift) + f64_scaled(p.err.inf(), 2 * shift),
+                f64_scaled(p.hi, 2 * shift) + f64_scaled(p.err.lo, 2 * shift),
                 f64_scaled(a, shift) * f64_scaled(b, shift)
             );
         }
@@ -1210,22 +1431,36 @@ mod tests {
             100.0,
             -0.3,
             1e-8,
-            1.5707963267948966,
-            3.141592653589793,
+            std::f64::consts::FRAC_PI_2,
+            std::f64::consts::PI,
             10.0,
             -10.0,
             0.785,
             2.356,
             1e5,
             2.9e6,
+            7.0921936459584005, // true sin within 3e-20 of a double
         ] {
             let (s, c) = Interval::point(x).sin_cos();
-            assert!(s.contains(x.sin()) || s.contains(x.sin().next_up()) || s.contains(x.sin().next_down()), "sin {x} {s}");
-            assert!(c.contains(x.cos()) || c.contains(x.cos().next_up()) || c.contains(x.cos().next_down()), "cos {x} {c}");
-            assert!(s.wid() <= 2.0 * ulp(s.mag()).max(1e-300), "sin {x}: {s} width {}", s.wid());
-            assert!(c.wid() <= 2.0 * ulp(c.mag()).max(1e-300), "cos {x}: {c} width {}", c.wid());
+            assert!(
+                s.contains(x.sin())
+                    || s.contains(x.sin().next_up())
+                    || s.contains(x.sin().next_down()),
+                "sin {x} {s}"
+            );
+            assert!(
+                c.contains(x.cos())
+                    || c.contains(x.cos().next_up())
+                    || c.contains(x.cos().next_down()),
+                "cos {x} {c}"
+            );
+            assert!(s.wid() <= ulp(s.mag()), "sin {x}: {s} width {}", s.wid());
+            assert!(c.wid() <= ulp(c.mag()), "cos {x}: {c} width {}", c.wid());
         }
-        assert_eq!(Interval::point(0.0).sin_cos(), (Interval::point(0.0), Interval::point(1.0)));
+        assert_eq!(
+            Interval::point(0.0).sin_cos(),
+            (Interval::point(0.0), Interval::point(1.0))
+        );
     }
 
     #[test]
@@ -1267,7 +1502,11 @@ mod tests {
             ("6.25E-2", 0.0625),
             ("2_5e0_1", 250.0),
         ] {
-            assert_eq!(Interval::from_decimal(t).unwrap(), Interval::point(v), "{t}");
+            assert_eq!(
+                Interval::from_decimal(t).unwrap(),
+                Interval::point(v),
+                "{t}"
+            );
             assert_eq!(decimal_to_f64(t).unwrap(), v);
         }
         let x = Interval::from_decimal("0.1").unwrap();
@@ -1279,23 +1518,38 @@ mod tests {
         assert_eq!((tiny.inf(), tiny.sup()), (0.0, f64::from_bits(1)));
         let tiny = Interval::from_decimal("-1e-99999999999999999999999").unwrap();
         assert_eq!((tiny.inf(), tiny.sup()), (-f64::from_bits(1), 0.0));
-        assert_eq!(Interval::from_decimal("0e999999999999999999").unwrap(), Interval::zero());
+        assert_eq!(
+            Interval::from_decimal("0e999999999999999999").unwrap(),
+            Interval::zero()
+        );
         let m = Interval::from_decimal("1.7976931348623157e308").unwrap();
         assert!(m.contains(f64::MAX) && m.sup().is_finite());
         for bad in ["1e309", "1.8e308", "1e99999999999999999999"] {
-            assert!(matches!(Interval::from_decimal(bad), Err(DecimalError::OutOfRange(_))), "{bad}");
+            assert!(
+                matches!(
+                    Interval::from_decimal(bad),
+                    Err(DecimalError::OutOfRange(_))
+                ),
+                "{bad}"
+            );
             assert!(decimal_to_f64(bad).is_err());
         }
         for bad in ["inf", "-nan", "+inf"] {
-            assert!(matches!(Interval::from_decimal(bad), Err(DecimalError::NotFinite(_))));
+            assert!(matches!(
+                Interval::from_decimal(bad),
+                Err(DecimalError::NotFinite(_))
+            ));
         }
         assert_eq!(Interval::from_decimal("  "), Err(DecimalError::Empty));
         for bad in [
-            "1__0", "_1", "1_", "1._5", "1.", ".5", "01", "1e", "1e+", "0x10", "1.5.2", "1,5", "--1",
-            "1e_5", "1 2", "abc",
+            "1__0", "_1", "1_", "1._5", "1.", ".5", "01", "1e", "1e+", "0x10", "1.5.2", "1,5",
+            "--1", "1e_5", "1 2", "abc",
         ] {
             assert!(
-                matches!(Interval::from_decimal(bad), Err(DecimalError::Malformed { .. })),
+                matches!(
+                    Interval::from_decimal(bad),
+                    Err(DecimalError::Malformed { .. })
+                ),
                 "{bad}"
             );
         }
@@ -1316,9 +1570,15 @@ mod tests {
         assert_eq!(x / Interval::new(-1.0, 1.0).unwrap(), Interval::ENTIRE);
         assert_eq!(x / Interval::zero(), Interval::ENTIRE);
         assert_eq!(Interval::new(-2.0, -1.0).unwrap().sqrt(), Interval::ENTIRE);
-        assert_eq!(Interval::new(-1.0, 4.0).unwrap().sqrt(), Interval::new(0.0, 2.0).unwrap());
+        assert_eq!(
+            Interval::new(-1.0, 4.0).unwrap().sqrt(),
+            Interval::new(0.0, 2.0).unwrap()
+        );
         assert!(Interval::new(-1.0, 4.0).unwrap().sqrt_checked().is_none());
-        assert_eq!(Interval::new(-3.0, 2.0).unwrap().sqr(), Interval::new(0.0, 9.0).unwrap());
+        assert_eq!(
+            Interval::new(-3.0, 2.0).unwrap().sqr(),
+            Interval::new(0.0, 9.0).unwrap()
+        );
         let w = x.inflate(0.5, 0.25);
         assert!(w.inf() <= 0.0 && w.sup() >= 3.0 && x.interior(w));
         let (l, r) = x.split_mid().unwrap();
@@ -1341,5 +1601,148 @@ mod tests {
         let mut m = a;
         m *= Matrix2::identity();
         assert_eq!(m, a);
+    }
+}
+
+/// Cross-check of [`Interval::sin_cos`] against inari's MPFR-backed `sin`/`cos`
+/// (`cargo test --features mpfr-check`; builds GMP/MPFR, needs `m4`).
+#[cfg(all(test, feature = "mpfr-check"))]
+mod mpfr_check {
+    use super::*;
+
+    /// A small deterministic generator (xorshift64*), to keep the check reproducible.
+    struct Rng(u64);
+    impl Rng {
+        fn next_f64(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.next_f64()
+        }
+    }
+
+    fn ulp1(x: f64) -> f64 {
+        let a = x.abs();
+        a.next_up() - a
+    }
+
+    /// MPFR's tightest enclosures of `sin x`, `cos x` for a double `x`.
+    fn mpfr_point(x: f64) -> (Iv, Iv) {
+        let p = ipt(x);
+        (p.sin(), p.cos())
+    }
+
+    /// Checks one point; returns how many of sin, cos equal MPFR's tightest enclosure.
+    fn check_point(x: f64) -> usize {
+        let (s, c) = Interval::point(x).sin_cos();
+        let (ms, mc) = mpfr_point(x);
+        let mut tightest = 0;
+        for (ours, theirs, name) in [(s, ms, "sin"), (c, mc, "cos")] {
+            tightest += usize::from(ours.0 == theirs);
+            assert!(
+                theirs.subset(ours.0),
+                "{name}({x:e}): ours {ours} ⊉ MPFR {}",
+                Interval(theirs)
+            );
+            let slack = 2.0 * ulp1(theirs.mag());
+            assert!(
+                ours.wid() <= theirs.wid() + slack,
+                "{name}({x:e}): ours {ours} too wide vs MPFR {}",
+                Interval(theirs)
+            );
+        }
+        tightest
+    }
+
+    #[test]
+    fn points_match_mpfr() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut tight, mut total) = (0, 0);
+        for _ in 0..20_000 {
+            tight += check_point(rng.range(-10.0, 10.0));
+            tight += check_point(rng.range(-1e3, 1e3));
+            tight += check_point(rng.range(-SIN_COS_MAX_ARG, SIN_COS_MAX_ARG));
+            tight += check_point(rng.range(-1e-6, 1e-6));
+            tight +=
+                check_point(rng.range(-1.0, 1.0) * 10f64.powi(-(rng.range(0.0, 300.0) as i32)));
+            total += 10;
+        }
+        eprintln!("sin/cos equal to MPFR's tightest enclosure: {tight} of {total}");
+        // Almost always the tightest interval of doubles (one ulp).
+        assert!(tight * 1000 >= total * 999, "{tight} of {total}");
+        // Doubles next to multiples of π/2 (the hardest cases for range reduction).
+        for k in (-2000i64..2000).chain([1_000_000, -1_234_567, 1_909_858]) {
+            let x = (k as f64) * std::f64::consts::FRAC_PI_2;
+            let mut y = x;
+            for _ in 0..4 {
+                check_point(y);
+                y = y.next_up();
+            }
+            let mut y = x;
+            for _ in 0..4 {
+                y = y.next_down();
+                check_point(y);
+            }
+        }
+        for x in [
+            0.0,
+            5e-324,
+            -5e-324,
+            1e-300,
+            f64::MIN_POSITIVE,
+            SIN_COS_MAX_ARG,
+        ] {
+            check_point(x);
+        }
+    }
+
+    #[test]
+    fn tiny_intervals_around_critical_points() {
+        // [pred(x), succ(x)] with x = fl(k·π/2) contains k·π/2, so the extreme value must appear.
+        for k in (-3000i64..3000).chain([1_000_000, -1_234_567]) {
+            let x = (k as f64) * std::f64::consts::FRAC_PI_2;
+            let iv = Interval::new(x.next_down(), x.next_up()).unwrap();
+            let (s, c) = iv.sin_cos();
+            let (ms, mc) = (iv.0.sin(), iv.0.cos());
+            assert!(ms.subset(s.0) && mc.subset(c.0), "k = {k}: {s} {c}");
+            let extreme = match k.rem_euclid(4) {
+                0 => c.sup() == 1.0,
+                1 => s.sup() == 1.0,
+                2 => c.inf() == -1.0,
+                _ => s.inf() == -1.0,
+            };
+            assert!(extreme, "k = {k}: {s} {c}");
+        }
+    }
+
+    #[test]
+    fn intervals_match_mpfr() {
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        for i in 0..20_000 {
+            let scale = [1e-12, 1e-6, 1e-3, 0.1, 1.0, 4.0][i % 6];
+            let c = rng.range(-100.0, 100.0);
+            let w = scale * rng.next_f64();
+            let x = Interval::new(c, c + w).unwrap();
+            let (s, co) = x.sin_cos();
+            let (ms, mc) = (x.0.sin(), x.0.cos());
+            for (ours, theirs, name) in [(s, ms, "sin"), (co, mc, "cos")] {
+                // Contains MPFR's enclosures at the endpoints and at interior samples.
+                for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                    let p = (c + t * w).min(x.sup());
+                    let (ps, pc) = mpfr_point(p);
+                    let pt = if name == "sin" { ps } else { pc };
+                    assert!(pt.subset(ours.0), "{name}({x}) at {p:e}: {ours}");
+                }
+                // Not wider than MPFR's interval result beyond a few ulps.
+                assert!(
+                    ours.wid() <= theirs.wid() + 4.0 * f64::EPSILON,
+                    "{name}({x}): ours {ours} vs MPFR {}",
+                    Interval(theirs)
+                );
+            }
+        }
     }
 }

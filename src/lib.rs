@@ -1,8 +1,11 @@
 //! walker-prove: a computer-assisted proof of the Gomes–Ruina collisionless walking gait.
+pub mod certificate;
+pub mod certify;
 pub mod convergence;
 pub mod dual;
 pub mod enclose;
 pub mod interval;
+pub mod krawczyk;
 pub mod model;
 pub mod params;
 pub mod plot;

@@ -128,6 +128,9 @@ pub fn negative_stretches(t: &[f64], y: &[f64]) -> Vec<[f64; 2]> {
     out
 }
 
+/// Picks one point of a [`Pose`].
+type PosePoint = fn(&Pose) -> (f64, f64);
+
 /// The points of the walker's drawing at state `x`, stance foot at `(x_foot, 0)`.
 struct Pose {
     stance_foot: (f64, f64),
@@ -158,10 +161,11 @@ fn pose(p: &Params<f64>, x: &State<f64>, x_foot: f64) -> Pose {
     }
 }
 
-type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<
-    plotters::coord::types::RangedCoordf64,
-    plotters::coord::types::RangedCoordf64,
->>;
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
 fn draw_walker(chart: &mut Chart, pose: &Pose, alpha: f64, width: u32) -> DrawResult {
     let seg = |a: (f64, f64), b: (f64, f64), c: RGBColor| {
@@ -204,7 +208,7 @@ fn draw_gait_figure(g: &GaitSamples, snapshots: usize, path: &Path) -> DrawResul
     // Filmstrip layout: hips 1.5 leg lengths apart, equal scale on both axes.
     let width = 1600.0;
     let spacing = 1.5 * l;
-    let (fx_lo, fx_hi) = (-1.0 * l, spacing * (snapshots - 1) as f64 + 1.0 * l);
+    let (fx_lo, fx_hi) = (-l, spacing * (snapshots - 1) as f64 + l);
     let (fy_lo, fy_hi) = (-0.3 * l, 1.25 * reach);
     let film_scale = (width - 30.0) / (fx_hi - fx_lo);
     let film_h = ((fy_hi - fy_lo) * film_scale).ceil() + 20.0;
@@ -286,7 +290,7 @@ fn draw_gait_figure(g: &GaitSamples, snapshots: usize, path: &Path) -> DrawResul
         draw_walker(&mut chart, &ps, alpha, w)?;
     }
     let poses: Vec<Pose> = g.x.iter().map(|x| pose(p, x, 0.0)).collect();
-    let traces: [(&str, RGBColor, fn(&Pose) -> (f64, f64)); 3] = [
+    let traces: [(&str, RGBColor, PosePoint); 3] = [
         ("hip", BLACK, |q| q.hip),
         (
             "swing foot (below y = 0: scuffing, ignored as in the paper)",
@@ -299,10 +303,15 @@ fn draw_gait_figure(g: &GaitSamples, snapshots: usize, path: &Path) -> DrawResul
         chart
             .draw_series(LineSeries::new(poses.iter().map(f), color.stroke_width(2)))?
             .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
     }
     chart
-        .draw_series([PathElement::new(vec![(0.0, 0.0), (0.0, 0.0)], STANCE.stroke_width(3))])?
+        .draw_series([PathElement::new(
+            vec![(0.0, 0.0), (0.0, 0.0)],
+            STANCE.stroke_width(3),
+        )])?
         .label("bold: t = 0, t* (midstance), 2t*")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], STANCE.stroke_width(3)));
     chart
@@ -338,20 +347,29 @@ fn legend(
     for (i, (name, mark)) in entries.iter().enumerate() {
         let yc = y + 10 + 20 * i as i32;
         match mark {
-            Mark::Line(c) => {
-                area.draw(&PathElement::new(vec![(x, yc), (x + 24, yc)], c.stroke_width(2)))?
-            }
+            Mark::Line(c) => area.draw(&PathElement::new(
+                vec![(x, yc), (x + 24, yc)],
+                c.stroke_width(2),
+            ))?,
             Mark::Dashed(c) => {
                 for k in 0..3 {
                     let x0 = x + 9 * k;
-                    area.draw(&PathElement::new(vec![(x0, yc), (x0 + 5, yc)], c.stroke_width(1)))?;
+                    area.draw(&PathElement::new(
+                        vec![(x0, yc), (x0 + 5, yc)],
+                        c.stroke_width(1),
+                    ))?;
                 }
             }
-            Mark::Patch(c) => {
-                area.draw(&Rectangle::new([(x, yc - 6), (x + 24, yc + 6)], c.mix(0.3).filled()))?
-            }
+            Mark::Patch(c) => area.draw(&Rectangle::new(
+                [(x, yc - 6), (x + 24, yc + 6)],
+                c.mix(0.3).filled(),
+            ))?,
         }
-        area.draw(&Text::new(name.clone(), (x + 32, yc - 7), (FONT, 14).into_font()))?;
+        area.draw(&Text::new(
+            name.clone(),
+            (x + 32, yc - 7),
+            (FONT, 14).into_font(),
+        ))?;
     }
     Ok(())
 }
@@ -391,7 +409,11 @@ fn draw_gait_series(g: &GaitSamples, path: &Path) -> DrawResult {
             "ground reaction (units of m_l g)",
             vec![
                 ("F_y (normal)", PULL, g.force.iter().map(|f| f[1]).collect()),
-                ("F_x (tangential)", GREY, g.force.iter().map(|f| f[0]).collect()),
+                (
+                    "F_x (tangential)",
+                    GREY,
+                    g.force.iter().map(|f| f[0]).collect(),
+                ),
             ],
         ),
         (
@@ -443,7 +465,11 @@ fn draw_gait_series(g: &GaitSamples, path: &Path) -> DrawResult {
             ))?;
             let label = ["* 0", "* t*", "* 2t*"][s];
             let x = (t - 0.02 * period).clamp(0.005 * period, 0.955 * period);
-            chart.draw_series([Text::new(label, (x, hi - 0.3 * pad), (FONT, 14).into_font())])?;
+            chart.draw_series([Text::new(
+                label,
+                (x, hi - 0.3 * pad),
+                (FONT, 14).into_font(),
+            )])?;
         }
         let mut entries: Vec<(String, Mark)> = Vec::new();
         if k == 2 {
@@ -484,22 +510,36 @@ fn draw_convergence(s: &ConvergenceStudy, path: &Path) -> DrawResult {
     let pts: Vec<(f64, [f64; 2], [f64; 2])> = s
         .points
         .iter()
-        .map(|q| (q.log10_h, q.rel_err.map(f64::log10), q.richardson.map(f64::log10)))
+        .map(|q| {
+            (
+                q.log10_h,
+                q.rel_err.map(f64::log10),
+                q.richardson.map(f64::log10),
+            )
+        })
         .collect();
     let finite = |v: f64| v.is_finite();
     let all_y = pts
         .iter()
         .flat_map(|p| p.1.into_iter().chain(p.2))
         .filter(|v| finite(*v));
-    let (ylo, yhi) = all_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (ylo, yhi) = all_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
     let (ylo, yhi) = if ylo.is_finite() {
         ((ylo - 0.7).floor(), (yhi + 0.7).ceil())
     } else {
         (-16.0, 0.0)
     };
     let xs = pts.iter().map(|p| p.0);
-    let (xlo, xhi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-    let (xlo, xhi) = if xlo.is_finite() { (xlo - 0.2, xhi + 0.2) } else { (-6.0, 0.0) };
+    let (xlo, xhi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let (xlo, xhi) = if xlo.is_finite() {
+        (xlo - 0.2, xhi + 0.2)
+    } else {
+        (-6.0, 0.0)
+    };
     let mut chart = ChartBuilder::on(&root)
         .caption(
             "RK4 + Hénon: relative error of the root vs step size (cf. Gomes & Ruina 2005, Fig. 3)",
@@ -533,12 +573,18 @@ fn draw_convergence(s: &ConvergenceStudy, path: &Path) -> DrawResult {
                     .join(", ")
             ))
             .legend(|(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 20, y + 5)], RGBColor(200, 200, 230).filled())
+                Rectangle::new(
+                    [(x, y - 5), (x + 20, y + 5)],
+                    RGBColor(200, 200, 230).filled(),
+                )
             });
         // Slope-4 reference line through the fitted region, offset below the data.
         let mid = 0.5 * (a + b);
         let y_mid = fit.slope * mid + fit.intercept - 1.0;
-        let line = [(a - 0.3, y_mid + 4.0 * (a - 0.3 - mid)), (b + 0.6, y_mid + 4.0 * (b + 0.6 - mid))];
+        let line = [
+            (a - 0.3, y_mid + 4.0 * (a - 0.3 - mid)),
+            (b + 0.6, y_mid + 4.0 * (b + 0.6 - mid)),
+        ];
         chart
             .draw_series(DashedLineSeries::new(line, 10, 6, BLACK.stroke_width(2)))?
             .label("slope 4 (reference)")
@@ -553,8 +599,11 @@ fn draw_convergence(s: &ConvergenceStudy, path: &Path) -> DrawResult {
     let colors = [STANCE, PULL];
     for c in 0..2 {
         let color = colors[c];
-        let line: Vec<(f64, f64)> =
-            pts.iter().map(|p| (p.0, p.1[c])).filter(|p| finite(p.1)).collect();
+        let line: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|p| (p.0, p.1[c]))
+            .filter(|p| finite(p.1))
+            .collect();
         chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(1)))?;
         if c == 0 {
             chart
@@ -563,14 +612,23 @@ fn draw_convergence(s: &ConvergenceStudy, path: &Path) -> DrawResult {
                 .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
         } else {
             chart
-                .draw_series(line.iter().map(|&p| TriangleMarker::new(p, 6, color.filled())))?
+                .draw_series(
+                    line.iter()
+                        .map(|&p| TriangleMarker::new(p, 6, color.filled())),
+                )?
                 .label(format!("{} vs reference", names[c]))
                 .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, color.filled()));
         }
-        let rich: Vec<(f64, f64)> =
-            pts.iter().map(|p| (p.0, p.2[c])).filter(|p| finite(p.1)).collect();
+        let rich: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|p| (p.0, p.2[c]))
+            .filter(|p| finite(p.1))
+            .collect();
         chart
-            .draw_series(rich.iter().map(|&p| Circle::new(p, 4, color.stroke_width(1))))?
+            .draw_series(
+                rich.iter()
+                    .map(|&p| Circle::new(p, 4, color.stroke_width(1))),
+            )?
             .label(format!("{}: paper's two-step estimate", names[c]))
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.stroke_width(1)));
         if s.floor[c].is_finite() {
@@ -589,7 +647,10 @@ fn draw_convergence(s: &ConvergenceStudy, path: &Path) -> DrawResult {
                     4,
                     color.mix(0.7).stroke_width(1),
                 ))?
-                .label(format!("round-off floor of {} ≈ {:.1e}", names[c], s.floor[c]))
+                .label(format!(
+                    "round-off floor of {} ≈ {:.1e}",
+                    names[c], s.floor[c]
+                ))
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.mix(0.7).stroke_width(1))
                 });

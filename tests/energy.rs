@@ -42,7 +42,12 @@ fn drift(p: &Params<f64>, a: f64, w: f64, duration: f64) -> (f64, f64) {
 #[test]
 fn energy_is_conserved_over_the_published_step() {
     let p = paper();
-    let (e0, d) = drift(&p, 0.716_749_728_386_294, -7.431_206_019_534_281, 2.621_074_710_144_590_6);
+    let (e0, d) = drift(
+        &p,
+        0.716_749_728_386_294,
+        -7.431_206_019_534_281,
+        2.621_074_710_144_591,
+    );
     assert!((e0 - 4.543_004_232_654_946).abs() < 1e-13, "energy {e0}");
     assert!(d < 1e-12, "energy drift {d:.3e}");
 }
@@ -55,5 +60,8 @@ fn energy_is_conserved_for_other_parameters_and_longer_runs() {
     p.leg_com = 0.35;
     p.torso_inertia = 0.05;
     let (e0, d) = drift(&p, 0.4, -3.0, 6.0);
-    assert!(d < 1e-12 * e0.abs().max(1.0), "energy drift {d:.3e} (E = {e0})");
+    assert!(
+        d < 1e-12 * e0.abs().max(1.0),
+        "energy drift {d:.3e} (E = {e0})"
+    );
 }

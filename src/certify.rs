@@ -1,0 +1,347 @@
+//! The certifier: from a parameter file to a theorem.
+//!
+//! 1. **Steer** (f64): Newton on H from the guess gives a point `m` near the root and
+//!    `C ≈ DH(m)⁻¹`.
+//! 2. **Point enclosure**: `H(m)` from the thin initial state, as tight as possible.
+//! 3. **Tight box**: `X = hull(m, m − C·H(m))`, inflated a little and shaped by `C·H(m)`
+//!    (its width is limited by the width of `H(m)`); `DH(X)` from the C¹ run over `X`; Krawczyk.
+//! 4. **Isolating box**: a larger box, sized from the measured contraction, in which uniqueness
+//!    is also proved by Krawczyk.
+//! 5. **Conditions** over the tight box: the paper's (lift-off acceleration > 0, a transversal
+//!    first crossing, the half-period enclosure) and, separately, unilateral contact.
+//!
+//! # The theorem a certificate asserts
+//! For the parameters enclosed as written (decimal inputs enclosed exactly): the shooting map
+//! `H` has exactly one zero in `X`; for every point of `X` the first crossing of θ1 = 0 is
+//! transversal and happens at a time in the stated interval; and the lift-off acceleration is
+//! positive on all of `X`. Separately, the stance normal force over the half step either has a
+//! positive lower bound (unilateral contact holds), or is certainly negative somewhere (it fails:
+//! the ground must pull), or neither is proved.
+
+use crate::enclose::{EncloseError, EncloseSettings, FlowEncloser, MapEnclosure};
+use crate::interval::Interval as I;
+use crate::krawczyk::{self, KrawczykOutcome};
+use crate::model::{self, Params};
+use crate::params::ParamFile;
+use crate::search::{self, SearchError, TaylorControl};
+use crate::taylor::WalkerSeries;
+use num_bigint::BigInt;
+use std::time::Instant;
+use thiserror::Error;
+
+/// Why certification could not even be attempted to the end.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum CertifyError {
+    #[error("the f64 search found no root to certify: {0}")]
+    Search(#[from] SearchError),
+    #[error("the point enclosure of H(m) failed: {0}")]
+    PointEnclosure(EncloseError),
+    #[error("the C¹ enclosure over the box failed: {0}")]
+    BoxEnclosure(EncloseError),
+    #[error("DH(m) is singular: no preconditioner")]
+    SingularJacobian,
+}
+
+/// The verdict on unilateral contact (a push-only floor).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Unilateral {
+    /// A positive lower bound of the normal force over every step enclosure.
+    Holds,
+    /// The normal force is certainly negative somewhere: the ground must pull.
+    Violated,
+    /// Neither proved.
+    Undecided,
+}
+
+/// Where the normal force was proved negative.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PullWitness {
+    /// The time interval (a step) over which it is certainly negative.
+    pub time: I,
+    /// The force's enclosure there.
+    pub force: I,
+}
+
+/// The certified gait conditions.
+#[derive(Clone, Debug)]
+pub struct Conditions {
+    pub lift_off_acceleration: I,
+    pub lift_off_positive: bool,
+    pub half_period: I,
+    pub transversal_rate: I,
+    pub transversal: bool,
+    /// Smallest lower bound of θ1 over the steps before the crossing step.
+    pub theta1_min_before: f64,
+    pub first_crossing: bool,
+    pub unilateral: Unilateral,
+    pub stance_normal_force_min: [f64; 2],
+    pub pull: Option<PullWitness>,
+    /// `max |F_x/F_y|` upper bound, when unilateral contact holds.
+    pub friction_ratio_max: Option<f64>,
+    pub energy_initial: I,
+    pub energy_at_section: I,
+    pub energy_conserved: bool,
+}
+
+impl Conditions {
+    /// The paper's own conditions.
+    pub fn admissible(&self) -> bool {
+        self.lift_off_positive && self.transversal && self.first_crossing
+    }
+}
+
+/// Everything the certifier computed.
+#[derive(Clone, Debug)]
+pub struct Certification {
+    /// The f64 point `m` and preconditioner `C`.
+    pub m: [f64; 2],
+    pub c: [[f64; 2]; 2],
+    /// `H(m)`.
+    pub h_m: [I; 2],
+    pub point_steps: usize,
+    /// The tight box and its Krawczyk outcome.
+    pub tight: KrawczykOutcome,
+    pub tight_contraction: f64,
+    pub box_steps: usize,
+    /// The isolating box, if proved.
+    pub isolating: Option<KrawczykOutcome>,
+    pub isolating_contraction: Option<f64>,
+    pub conditions: Conditions,
+    /// Whether the box lies inside the rounding intervals of the guess's decimal digits.
+    pub digits: DigitsCheck,
+    pub settings: EncloseSettings,
+    pub seconds: f64,
+    /// The C¹ enclosure over the tight box (for plots and diagnostics).
+    pub box_enclosure: MapEnclosure,
+}
+
+impl Certification {
+    /// A unique root in the tight box.
+    pub fn certified(&self) -> bool {
+        self.tight.is_unique()
+    }
+}
+
+/// The rounding intervals of the guess's digits, and whether the box lies inside them.
+#[derive(Clone, Debug)]
+pub struct DigitsCheck {
+    pub texts: [String; 2],
+    /// `[x − ½ ulp_10, x + ½ ulp_10]` of each decimal, enclosed.
+    pub intervals: [I; 2],
+    pub inside: [bool; 2],
+}
+
+/// The rounding interval `[x − 5·10^{−d−1}, x + 5·10^{−d−1}]` of a decimal with `d` fraction
+/// digits, as an outward enclosure of each endpoint hulled.
+pub fn rounding_interval(text: &str) -> Option<I> {
+    let t: String = text.trim().chars().filter(|c| *c != '_').collect();
+    let lower = t.to_ascii_lowercase();
+    if lower.contains('e') {
+        return None;
+    }
+    let (sign, body) = match t.strip_prefix('-') {
+        Some(b) => (-1, b),
+        None => (1, t.strip_prefix('+').unwrap_or(&t)),
+    };
+    let (int_part, frac) = body.split_once('.').unwrap_or((body, ""));
+    let digits = format!("{int_part}{frac}");
+    let n: BigInt = digits.parse().ok()?;
+    let n = n * 10 * sign;
+    let d = frac.len() + 1;
+    let lo = I::from_decimal(&format!("{}e-{d}", &n - 5)).ok()?;
+    let hi = I::from_decimal(&format!("{}e-{d}", &n + 5)).ok()?;
+    Some(I::new(lo.inf(), hi.sup())?)
+}
+
+/// Progress callback: a stage name and a fraction in [0, 1].
+pub type Progress<'a> = &'a mut dyn FnMut(&str, f64);
+
+/// Certify the gait of a parameter file.
+///
+/// # Errors
+/// [`CertifyError`] when a stage cannot be completed (no f64 root, a failed enclosure). A
+/// completed run whose Krawczyk test fails is not an error: it is reported in the outcome.
+pub fn certify(
+    pf: &ParamFile,
+    settings: &EncloseSettings,
+    progress: Progress,
+) -> Result<Certification, CertifyError> {
+    let start = Instant::now();
+    let params = pf.params_interval();
+    let pmid = pf.params_f64();
+    let ws = WalkerSeries::new();
+    progress("search", 0.0);
+    let root = search::newton(
+        pf.guess_f64(),
+        pf.search.max_iterations,
+        pf.search.tolerance,
+        &|aw| search::shooting_map_taylor(&ws, &pmid, aw, &TaylorControl::default()),
+    )?;
+    let m = root.aw;
+    let c = krawczyk::inverse2(root.map.dh.expect("Taylor map has DH"))
+        .ok_or(CertifyError::SingularJacobian)?;
+    let enc = FlowEncloser::new(&params, settings.clone());
+    let t_est = root.map.half_period;
+
+    // Point enclosure of H(m).
+    let point = enc
+        .enclose_map(I::point(m[0]), I::point(m[1]), false, |t| {
+            progress("point enclosure", (t / t_est).min(1.0))
+        })
+        .map_err(CertifyError::PointEnclosure)?;
+    let h_m = point.h;
+
+    // The tight box, shaped by C·H(m).
+    let ch: [I; 2] =
+        std::array::from_fn(|i| I::point(c[i][0]) * h_m[0] + I::point(c[i][1]) * h_m[1]);
+    let mut inflate = 0.25;
+    let mut last: Option<(KrawczykOutcome, f64, MapEnclosure)> = None;
+    for _attempt in 0..3 {
+        let x: [I; 2] = std::array::from_fn(|i| {
+            let target = I::point(m[i]) - ch[i];
+            let h = target.hull(I::point(m[i]));
+            h.inflate(inflate * h.wid() + 4.0 * f64::EPSILON * m[i].abs(), 0.0)
+        });
+        let over_box = enc
+            .enclose_map(x[0], x[1], true, |t| progress("C¹ box enclosure", (t / t_est).min(1.0)))
+            .map_err(CertifyError::BoxEnclosure)?;
+        let dh = over_box.dh.expect("C¹ run has DH");
+        let out = krawczyk::krawczyk(m, h_m, c, dh, x);
+        let norm = krawczyk::contraction(&c, &dh);
+        let done = out.is_unique() || matches!(out, KrawczykOutcome::NoZero { .. });
+        last = Some((out, norm, over_box));
+        if done {
+            break;
+        }
+        inflate *= 4.0;
+    }
+    let (tight, tight_contraction, over_box) = last.expect("at least one attempt");
+
+    // The isolating box: predict from the contraction, which grows linearly with the radius.
+    let mut isolating = None;
+    let mut isolating_contraction = None;
+    if let KrawczykOutcome::Unique { x, .. } = &tight {
+        let r0 = x[0].rad().max(x[1].rad());
+        let mut r = r0 * (0.25 / tight_contraction.max(1e-300)).min(1e6);
+        for _ in 0..3 {
+            if r <= 4.0 * r0 {
+                break;
+            }
+            let xi = [
+                I::point(m[0]) + I::new(-r, r).expect("r > 0"),
+                I::point(m[1]) + I::new(-r, r).expect("r > 0"),
+            ];
+            match enc.enclose_map(xi[0], xi[1], true, |t| {
+                progress("isolating box", (t / t_est).min(1.0))
+            }) {
+                Ok(e) => {
+                    let dh = e.dh.expect("C¹");
+                    let out = krawczyk::krawczyk(m, h_m, c, dh, xi);
+                    if out.is_unique() {
+                        isolating_contraction = Some(krawczyk::contraction(&c, &dh));
+                        isolating = Some(out);
+                        break;
+                    }
+                }
+                Err(_) => {}
+            }
+            r *= 0.25;
+        }
+    }
+
+    let x = match &tight {
+        KrawczykOutcome::Unique { x, .. }
+        | KrawczykOutcome::NoZero { x, .. }
+        | KrawczykOutcome::Inconclusive { x, .. } => *x,
+    };
+    let conditions = conditions(&params, x, &over_box);
+    let digits = digits_check(pf, x);
+    progress("done", 1.0);
+    Ok(Certification {
+        m,
+        c,
+        h_m,
+        point_steps: point.steps.len(),
+        tight,
+        tight_contraction,
+        box_steps: over_box.steps.len(),
+        isolating,
+        isolating_contraction,
+        conditions,
+        digits,
+        settings: settings.clone(),
+        seconds: start.elapsed().as_secs_f64(),
+        box_enclosure: over_box,
+    })
+}
+
+/// Whether the box lies inside the rounding intervals of the guess's decimals.
+pub fn digits_check(pf: &ParamFile, x: [I; 2]) -> DigitsCheck {
+    let texts = [pf.guess[0].text.clone(), pf.guess[1].text.clone()];
+    let intervals: [I; 2] =
+        std::array::from_fn(|i| rounding_interval(&texts[i]).unwrap_or_else(I::entire));
+    let inside = std::array::from_fn(|i| {
+        intervals[i].inf().is_finite() && x[i].subset(intervals[i]) && x[i].interior(intervals[i])
+    });
+    DigitsCheck {
+        texts,
+        intervals,
+        inside,
+    }
+}
+
+/// The gait conditions over the box `x`, from the C¹ enclosure over it.
+pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions {
+    let lift = model::lift_off_acceleration(params, x[0], x[1]);
+    let [lo, hi] = e.normal_force_min(params);
+    let mut pull: Option<PullWitness> = None;
+    let mut all_positive = true;
+    let mut ratio: f64 = 0.0;
+    let mut consider = |time: I, force: I, tangential: I| {
+        if force.is_certainly_negative() && pull.as_ref().map(|p| force.sup() < p.force.sup()).unwrap_or(true) {
+            pull = Some(PullWitness { time, force });
+        }
+        if force.is_certainly_positive() {
+            ratio = ratio.max((tangential.abs() / force).sup());
+        } else {
+            all_positive = false;
+        }
+    };
+    for s in &e.steps {
+        consider(s.t + I::new(0.0, s.h).expect("h ≥ 0"), s.normal_force, s.tangential_force);
+    }
+    let [fx, fy] = model::ground_reaction(params, &e.state_at_section);
+    consider(e.crossing_time, fy, fx);
+    let unilateral = if pull.is_some() {
+        Unilateral::Violated
+    } else if all_positive {
+        Unilateral::Holds
+    } else {
+        Unilateral::Undecided
+    };
+    Conditions {
+        lift_off_acceleration: lift,
+        lift_off_positive: lift.is_certainly_positive(),
+        half_period: e.crossing_time,
+        transversal_rate: e.transversal_rate,
+        transversal: e.transversal_rate.is_certainly_negative(),
+        theta1_min_before: e.theta1_min_before,
+        first_crossing: e.theta1_min_before > 0.0,
+        unilateral,
+        stance_normal_force_min: [lo, hi],
+        pull,
+        friction_ratio_max: if unilateral == Unilateral::Holds { Some(ratio) } else { None },
+        energy_initial: e.energy_initial,
+        energy_at_section: e.energy_at_section,
+        energy_conserved: e.energy_initial.intersect(e.energy_at_section).is_some(),
+    }
+}
+
+/// Default settings from the parameter file's `[certify]` section.
+pub fn settings_from(pf: &ParamFile) -> EncloseSettings {
+    EncloseSettings {
+        order: pf.certify.order,
+        ..EncloseSettings::default()
+    }
+}
