@@ -55,6 +55,9 @@ pub struct Claims {
     /// `K(box)`, claimed to lie in the interior of `box`.
     pub krawczyk_image: [IText; 2],
     pub h_at_m: [IText; 2],
+    /// The box over which `DH` was enclosed for the tight box's Krawczyk test (it contains the
+    /// tight box; the conditions are enclosed over it too).
+    pub dh_box: [IText; 2],
     pub isolating_box: Option<[IText; 2]>,
     pub isolating_krawczyk_image: Option<[IText; 2]>,
     pub half_period: IText,
@@ -158,6 +161,7 @@ impl Certificate {
                 box_: x.map(i2t),
                 krawczyk_image: k.map(i2t),
                 h_at_m: run.h_m.map(i2t),
+                dh_box: run.dh_box.map(i2t),
                 isolating_box: ix,
                 isolating_krawczyk_image: ik,
                 half_period: i2t(cond.half_period),
@@ -281,6 +285,7 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
     ];
     let cl = &cert.claims;
     let x = parse_box(&cl.box_, "box")?;
+    let dh_box = parse_box(&cl.dh_box, "dh_box")?;
     let k_claim = parse_box(&cl.krawczyk_image, "krawczyk_image")?;
     let h_claim = parse_box(&cl.h_at_m, "h_at_m")?;
     let half_claim = parse_i(&cl.half_period, "half_period")?;
@@ -325,10 +330,13 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
         format!("recomputed [{}, {}]", point.h[0], point.h[1]),
     );
     progress("C¹ box enclosure", 0.3);
-    let over_box = match enc.enclose_map(x[0], x[1], true, |_| {}) {
+    if !(x[0].subset(dh_box[0]) && x[1].subset(dh_box[1])) {
+        return Err("the tight box is not inside dh_box".into());
+    }
+    let over_box = match enc.enclose_map(dh_box[0], dh_box[1], true, |_| {}) {
         Ok(b) => b,
         Err(e) => {
-            check("DH(X) enclosure", false, e.to_string());
+            check("DH enclosure over dh_box", false, e.to_string());
             return Ok(Verification {
                 checks,
                 tool_version_matches: cert.tool_version == env!("CARGO_PKG_VERSION"),
@@ -350,7 +358,8 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
             format!("recomputed [{}, {}]", k[0], k[1]),
         );
     }
-    let cond = certify::conditions(&params, x, &over_box);
+    let mut cond = certify::conditions(&params, x, &over_box);
+    cond.half_period = certify::tight_half_period(&point, &over_box, m, x);
     check(
         "half period ⊆ claimed",
         cond.half_period.subset(half_claim),
@@ -409,9 +418,14 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
     }
     if let Some((xi, ki)) = iso {
         progress("isolating box", 0.6);
-        match enc.enclose_map(xi[0], xi[1], true, |_| {}) {
-            Ok(e) => {
-                let out = krawczyk::krawczyk(m, point.h, c, e.dh.expect("C¹"), xi);
+        let dh_iso = if xi == dh_box {
+            Ok(dh)
+        } else {
+            enc.enclose_map(xi[0], xi[1], true, |_| {}).map(|e| e.dh.expect("C¹"))
+        };
+        match dh_iso {
+            Ok(dh_iso) => {
+                let out = krawczyk::krawczyk(m, point.h, c, dh_iso, xi);
                 let k = out.k();
                 check(
                     "isolating box: K ⊂ int X",

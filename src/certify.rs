@@ -111,8 +111,11 @@ pub struct Certification {
     /// Whether the box lies inside the rounding intervals of the guess's decimal digits.
     pub digits: DigitsCheck,
     pub settings: EncloseSettings,
+    pub policy: BoxPolicy,
+    /// The box over which `DH` was enclosed (the first isolating box).
+    pub dh_box: [I; 2],
     pub seconds: f64,
-    /// The C¹ enclosure over the tight box (for plots and diagnostics).
+    /// The C¹ enclosure over the isolating box (for plots and diagnostics).
     pub box_enclosure: MapEnclosure,
 }
 
@@ -155,9 +158,31 @@ pub fn rounding_interval(text: &str) -> Option<I> {
 }
 
 /// Progress callback: a stage name and a fraction in [0, 1].
-pub type Progress<'a> = &'a mut dyn FnMut(&str, f64);
+pub type Progress<'a> = &'a mut (dyn FnMut(&str, f64) + Send);
+
+/// How the certifier sizes its boxes.
+#[derive(Clone, Copy, Debug)]
+pub struct BoxPolicy {
+    /// Radius of the first isolating box, whose `DH` also serves the tight box.
+    pub isolating_radius: f64,
+    /// Grow the isolating box (×4 per try) to the largest radius Krawczyk still proves.
+    pub maximise_isolating: bool,
+}
+
+impl Default for BoxPolicy {
+    fn default() -> Self {
+        BoxPolicy {
+            isolating_radius: 1e-8,
+            maximise_isolating: false,
+        }
+    }
+}
 
 /// Certify the gait of a parameter file.
+///
+/// The point enclosure of `H(m)` and the C¹ enclosure over the isolating box run in parallel.
+/// `DH` over the isolating box also encloses `DH` over the tight box inside it, so one C¹ run
+/// serves both Krawczyk tests.
 ///
 /// # Errors
 /// [`CertifyError`] when a stage cannot be completed (no f64 root, a failed enclosure). A
@@ -165,6 +190,7 @@ pub type Progress<'a> = &'a mut dyn FnMut(&str, f64);
 pub fn certify(
     pf: &ParamFile,
     settings: &EncloseSettings,
+    policy: &BoxPolicy,
     progress: Progress,
 ) -> Result<Certification, CertifyError> {
     let start = Instant::now();
@@ -181,72 +207,95 @@ pub fn certify(
     let m = root.aw;
     let c = krawczyk::inverse2(root.map.dh.expect("Taylor map has DH"))
         .ok_or(CertifyError::SingularJacobian)?;
-    let enc = FlowEncloser::new(&params, settings.clone());
     let t_est = root.map.half_period;
+    let r_iso = policy.isolating_radius;
+    let iso_box = |r: f64| -> [I; 2] {
+        let d = I::new(-r, r).expect("r > 0");
+        [I::point(m[0]) + d, I::point(m[1]) + d]
+    };
+    let x_iso = iso_box(r_iso);
 
-    // Point enclosure of H(m).
-    let point = enc
-        .enclose_map(I::point(m[0]), I::point(m[1]), false, |t| {
-            progress("point enclosure", (t / t_est).min(1.0))
-        })
-        .map_err(CertifyError::PointEnclosure)?;
+    // Point enclosure ‖ C¹ enclosure over the isolating box.
+    let progress = std::sync::Mutex::new(progress);
+    let report = |stage: &str, f: f64| {
+        if let Ok(mut p) = progress.lock() {
+            p(stage, f)
+        }
+    };
+    let (point, over_iso) = std::thread::scope(|scope| {
+        let c1 = scope.spawn(|| {
+            FlowEncloser::new(&params, settings.clone()).enclose_map(x_iso[0], x_iso[1], true, |_| {})
+        });
+        let point = FlowEncloser::new(&params, settings.clone()).enclose_map(
+            I::point(m[0]),
+            I::point(m[1]),
+            false,
+            |t| report("point and C¹ enclosures", (t / t_est).min(1.0)),
+        );
+        (point, c1.join().expect("the C¹ thread does not panic"))
+    });
+    let point = point.map_err(CertifyError::PointEnclosure)?;
+    let over_iso = over_iso.map_err(CertifyError::BoxEnclosure)?;
     let h_m = point.h;
+    let dh_iso = over_iso.dh.expect("C¹ run has DH");
 
-    // The tight box, shaped by C·H(m).
+    // The tight box, shaped by C·H(m), inside the isolating box.
     let ch: [I; 2] =
         std::array::from_fn(|i| I::point(c[i][0]) * h_m[0] + I::point(c[i][1]) * h_m[1]);
-    let mut inflate = 0.25;
-    let mut last: Option<(KrawczykOutcome, f64, MapEnclosure)> = None;
-    for _attempt in 0..3 {
+    let mut inflate = 0.05;
+    let mut tight = None;
+    for _attempt in 0..4 {
         let x: [I; 2] = std::array::from_fn(|i| {
-            let target = I::point(m[i]) - ch[i];
-            let h = target.hull(I::point(m[i]));
+            let h = (I::point(m[i]) - ch[i]).hull(I::point(m[i]));
             h.inflate(inflate * h.wid() + 4.0 * f64::EPSILON * m[i].abs(), 0.0)
         });
-        let over_box = enc
-            .enclose_map(x[0], x[1], true, |t| progress("C¹ box enclosure", (t / t_est).min(1.0)))
-            .map_err(CertifyError::BoxEnclosure)?;
-        let dh = over_box.dh.expect("C¹ run has DH");
-        let out = krawczyk::krawczyk(m, h_m, c, dh, x);
-        let norm = krawczyk::contraction(&c, &dh);
+        if !(x[0].subset(x_iso[0]) && x[1].subset(x_iso[1])) {
+            tight = Some(KrawczykOutcome::Inconclusive {
+                x,
+                k: [I::entire(), I::entire()],
+                reason: format!(
+                    "the tight box is wider than the isolating radius {r_iso:e}: H(m) is too wide"
+                ),
+            });
+            break;
+        }
+        let out = krawczyk::krawczyk(m, h_m, c, dh_iso, x);
         let done = out.is_unique() || matches!(out, KrawczykOutcome::NoZero { .. });
-        last = Some((out, norm, over_box));
+        tight = Some(out);
         if done {
             break;
         }
         inflate *= 4.0;
     }
-    let (tight, tight_contraction, over_box) = last.expect("at least one attempt");
+    let tight = tight.expect("at least one attempt");
+    let tight_contraction = krawczyk::contraction(&c, &dh_iso);
 
-    // The isolating box: predict from the contraction, which grows linearly with the radius.
+    // The isolating box itself, optionally grown.
     let mut isolating = None;
     let mut isolating_contraction = None;
-    if let KrawczykOutcome::Unique { x, .. } = &tight {
-        let r0 = x[0].rad().max(x[1].rad());
-        let mut r = r0 * (0.25 / tight_contraction.max(1e-300)).min(1e6);
-        for _ in 0..3 {
-            if r <= 4.0 * r0 {
-                break;
-            }
-            let xi = [
-                I::point(m[0]) + I::new(-r, r).expect("r > 0"),
-                I::point(m[1]) + I::new(-r, r).expect("r > 0"),
-            ];
-            match enc.enclose_map(xi[0], xi[1], true, |t| {
-                progress("isolating box", (t / t_est).min(1.0))
-            }) {
-                Ok(e) => {
-                    let dh = e.dh.expect("C¹");
-                    let out = krawczyk::krawczyk(m, h_m, c, dh, xi);
-                    if out.is_unique() {
-                        isolating_contraction = Some(krawczyk::contraction(&c, &dh));
-                        isolating = Some(out);
-                        break;
-                    }
+    let out = krawczyk::krawczyk(m, h_m, c, dh_iso, x_iso);
+    if out.is_unique() {
+        isolating = Some(out);
+        isolating_contraction = Some(tight_contraction);
+        if policy.maximise_isolating {
+            let mut r = r_iso * 4.0;
+            for _ in 0..8 {
+                let xi = iso_box(r);
+                report("growing the isolating box", 0.5);
+                let Ok(e) = FlowEncloser::new(&params, settings.clone())
+                    .enclose_map(xi[0], xi[1], true, |_| {})
+                else {
+                    break;
+                };
+                let dh = e.dh.expect("C¹");
+                let out = krawczyk::krawczyk(m, h_m, c, dh, xi);
+                if !out.is_unique() {
+                    break;
                 }
-                Err(_) => {}
+                isolating_contraction = Some(krawczyk::contraction(&c, &dh));
+                isolating = Some(out);
+                r *= 4.0;
             }
-            r *= 0.25;
         }
     }
 
@@ -255,9 +304,12 @@ pub fn certify(
         | KrawczykOutcome::NoZero { x, .. }
         | KrawczykOutcome::Inconclusive { x, .. } => *x,
     };
-    let conditions = conditions(&params, x, &over_box);
+    // The conditions over the tight box follow from the enclosure over the isolating box that
+    // contains it (a superset gives valid, slightly wider bounds).
+    let mut conditions = conditions(&params, x, &over_iso);
+    conditions.half_period = tight_half_period(&point, &over_iso, m, x);
     let digits = digits_check(pf, x);
-    progress("done", 1.0);
+    report("done", 1.0);
     Ok(Certification {
         m,
         c,
@@ -265,15 +317,29 @@ pub fn certify(
         point_steps: point.steps.len(),
         tight,
         tight_contraction,
-        box_steps: over_box.steps.len(),
+        box_steps: over_iso.steps.len(),
         isolating,
         isolating_contraction,
         conditions,
         digits,
         settings: settings.clone(),
+        policy: *policy,
+        dh_box: x_iso,
         seconds: start.elapsed().as_secs_f64(),
-        box_enclosure: over_box,
+        box_enclosure: over_iso,
     })
+}
+
+/// The crossing time over the tight box `x ⊂ X_iso` by the mean value theorem,
+/// `τ(X) ⊆ τ(m) + ∇τ(X_iso)·(X − m)`, intersected with the enclosure over `X_iso`.
+pub fn tight_half_period(point: &MapEnclosure, over_iso: &MapEnclosure, m: [f64; 2], x: [I; 2]) -> I {
+    let Some(g) = over_iso.grad_tau else {
+        return over_iso.crossing_time;
+    };
+    let t = point.crossing_time
+        + g[0] * (x[0] - I::point(m[0]))
+        + g[1] * (x[1] - I::point(m[1]));
+    t.intersect(over_iso.crossing_time).unwrap_or(over_iso.crossing_time)
 }
 
 /// Whether the box lies inside the rounding intervals of the guess's decimals.

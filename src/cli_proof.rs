@@ -23,6 +23,14 @@ pub enum Requirement {
     Unilateral,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum WrappingArg {
+    /// B' = mid(J B), falling back to QR when ill-conditioned.
+    Parallelepiped,
+    /// B' = Q of a pivoted QR of mid(J B) (Lohner's QR method).
+    Qr,
+}
+
 #[derive(Subcommand)]
 pub enum ProofCommand {
     /// Prove that a box holds exactly one gait, and prove or refute its conditions.
@@ -40,6 +48,9 @@ pub enum ProofCommand {
         /// Taylor order (default: [certify] order).
         #[arg(long)]
         order: Option<usize>,
+        /// Grow the isolating box to the largest radius Krawczyk still proves (more C¹ runs).
+        #[arg(long)]
+        maximise_isolating: bool,
         /// Conditions that must also hold for exit code 0.
         #[arg(long, value_enum)]
         require: Vec<Requirement>,
@@ -66,6 +77,9 @@ pub enum ProofCommand {
         /// Jorba–Zou tolerance steering the step size (default 1e-18).
         #[arg(long)]
         step_tolerance: Option<f64>,
+        /// Wrapping control of the Lohner set.
+        #[arg(long, value_enum, default_value = "parallelepiped")]
+        wrapping: WrappingArg,
         /// Print the enclosure widths at every step.
         #[arg(long)]
         trace: bool,
@@ -82,7 +96,14 @@ pub fn run(c: ProofCommand) -> ExitCode {
             precision,
             order,
             require,
-        } => cmd_certify(&file, json, out.as_deref(), precision, order, &require),
+            maximise_isolating,
+        } => {
+            let policy = walker_prove::certify::BoxPolicy {
+                maximise_isolating,
+                ..Default::default()
+            };
+            cmd_certify(&file, json, out.as_deref(), precision, order, &require, &policy)
+        }
         ProofCommand::Verify { cert, json } => cmd_verify(&cert, json),
         ProofCommand::Enclose {
             file,
@@ -91,7 +112,8 @@ pub fn run(c: ProofCommand) -> ExitCode {
             json,
             trace,
             step_tolerance,
-        } => cmd_enclose(&file, radius, order, json, trace, step_tolerance),
+            wrapping,
+        } => cmd_enclose(&file, radius, order, json, trace, step_tolerance, wrapping),
     }
 }
 
@@ -106,6 +128,7 @@ fn cmd_enclose(
     json: bool,
     trace: bool,
     step_tolerance: Option<f64>,
+    wrapping: WrappingArg,
 ) -> ExitCode {
     let pf = match read_params(file) {
         Ok(p) => p,
@@ -127,6 +150,10 @@ fn cmd_enclose(
         }
         settings.order = o;
     }
+    settings.wrapping = match wrapping {
+        WrappingArg::Parallelepiped => walker_prove::enclose::Wrapping::Parallelepiped,
+        WrappingArg::Qr => walker_prove::enclose::Wrapping::Qr,
+    };
     if let Some(t) = step_tolerance {
         if !(t > 0.0 && t < 1.0) {
             eprintln!("error: --step-tolerance must be in (0, 1)");
@@ -271,6 +298,7 @@ fn cmd_certify(
     precision: Option<u32>,
     order: Option<usize>,
     require: &[Requirement],
+    policy: &walker_prove::certify::BoxPolicy,
 ) -> ExitCode {
     let start = Instant::now();
     let pf = match read_params(file) {
@@ -301,7 +329,7 @@ fn cmd_certify(
             pb.set_position((f * 1000.0) as u64);
         }
     };
-    let run = walker_prove::certify::certify(&pf, &settings, &mut progress);
+    let run = walker_prove::certify::certify(&pf, &settings, &policy, &mut progress);
     if let Some(pb) = &pb {
         pb.finish_and_clear();
     }

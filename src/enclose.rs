@@ -174,6 +174,8 @@ pub struct MapEnclosure {
     pub h: [I; 2],
     /// `DH` over the box (`dh[i][j] = ∂H_i/∂(a, w)_j`), when requested.
     pub dh: Option<[[I; 2]; 2]>,
+    /// `∇τ`, the gradient of the crossing time with respect to `(a, w)` over the box, with `dh`.
+    pub grad_tau: Option<[I; 2]>,
     /// The crossing time over the box.
     pub crossing_time: I,
     /// The state at the crossing over the box (θ1 = 0 exactly).
@@ -619,11 +621,13 @@ impl<'a> FlowEncloser<'a> {
         s: f64,
     ) -> (LohnerSet, IMat, IMat) {
         let (y, a, js) = self.affine_at(set, over_set, ap, s);
-        let c_new = Vector6::from_fn(|i, _| y[i].mid());
+        let c_new = Vector6::from_fn(|i, _| set.c[i] + y[i].mid());
         let a_mid = imat_mid(&a);
         let (b_new, qinv) = self.new_basis(&a_mid, &set.r);
         let qa = imat_mul(&qinv, &a);
-        let shift: IVec = std::array::from_fn(|i| y[i] - I::point(c_new[i]));
+        // (c − c') is exact for nearby doubles (Sterbenz), so only y's width enters.
+        let shift: IVec =
+            std::array::from_fn(|i| (I::point(set.c[i]) - I::point(c_new[i])) + y[i]);
         let r_new = ivec_add(&imat_ivec(&qa, &set.r), &imat_ivec(&qinv, &shift));
         (
             LohnerSet {
@@ -636,8 +640,8 @@ impl<'a> FlowEncloser<'a> {
         )
     }
 
-    /// The affine enclosure at time `s`: `x(s) ∈ y + A r` with `y = T_s(c) + s^{p+1} x_[p+1](Y)`
-    /// and `A = J_s B`. Also returns `J_s`.
+    /// The affine enclosure at time `s`: `x(s) ∈ c + y + A r` with
+    /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)` and `A = J_s B`. Also returns `J_s`.
     fn affine_at(
         &self,
         set: &LohnerSet,
@@ -648,12 +652,20 @@ impl<'a> FlowEncloser<'a> {
         let p = self.settings.order;
         let si = I::point(s);
         let centre: IVec = std::array::from_fn(|i| I::point(set.c[i]));
-        let point_series = self.ws.series(self.params, &centre, p);
-        let tc = point_series.eval(&si, p);
+        let mut increment = self.ws.series(self.params, &centre, p);
+        // T_s(c) − c = Σ_{k≥1} x_[k] s^k: evaluated without the constant term, its rounding
+        // errors are relative to the (small) increment, not to the state.
+        increment.coef[0] = std::array::from_fn(|_| I::zero());
+        let tc = increment.eval(&si, p);
         let y = ivec_add(&tc, &scale(&ap.z, pow_interval(si, p + 1)));
         let js = jacobian_poly(over_set, si, p);
         let a = imat_fmat(&js, &set.b);
         (y, a, js)
+    }
+
+    /// `c + y` for the affine enclosure's centre `c` and increment `y`.
+    fn absolute(set: &LohnerSet, y: &IVec) -> IVec {
+        std::array::from_fn(|i| I::point(set.c[i]) + y[i])
     }
 
     /// Try to prove the crossing within a step of the centre's predicted crossing offset
@@ -698,6 +710,7 @@ impl<'a> FlowEncloser<'a> {
         }
         // θ1 < 0 at the end of [0, h_y] over the whole set: a crossing exists.
         let (y_end, a_end, _) = self.affine_at(set, &over_set, &ap, h_y);
+        let y_end = Self::absolute(set, &y_end);
         let theta1_end = affine_row(&y_end, &a_end, &set.r, 0);
         if !theta1_end.is_certainly_negative() {
             return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
@@ -708,6 +721,7 @@ impl<'a> FlowEncloser<'a> {
         steps.push(self.record(t, h_y, &hull, &ap.y));
         // The affine enclosure at the predicted crossing.
         let (ys, a_s, _) = self.affine_at(set, &over_set, &ap, s_cross);
+        let ys = Self::absolute(set, &ys);
         let theta1_s = affine_row(&ys, &a_s, &set.r, 0);
         let rho2 = ap.y[4] / u1;
         let rho3 = ap.y[5] / u1;
@@ -736,6 +750,7 @@ impl<'a> FlowEncloser<'a> {
         x_tau[0] = I::zero();
         x_tau[1] = x_tau[1].intersect(h1).unwrap_or(h1);
         x_tau[2] = x_tau[2].intersect(h2).unwrap_or(h2);
+        let mut grad = None;
         let dh = if c1 {
             // DΦ at τ: J_S V_k with J_S = Σ V_[i](hull) S^i + S^{p+1} V_[p+1](Y, W).
             let js = jacobian_poly(&over_set, offset, p);
@@ -744,6 +759,7 @@ impl<'a> FlowEncloser<'a> {
             let dphi_e = imat_ijac(&imat_fmat(&j_step, &set.b), ve);
             let f = model::vector_field(self.params, &x_tau);
             let grad_tau: [I; 2] = std::array::from_fn(|j| -(dphi_e[0][j] / f[0]));
+            grad = Some(grad_tau);
             Some(std::array::from_fn(|i| {
                 std::array::from_fn(|j| dphi_e[1 + i][j] + f[1 + i] * grad_tau[j])
             }))
@@ -753,6 +769,7 @@ impl<'a> FlowEncloser<'a> {
         Ok(MapEnclosure {
             h: [h1, h2],
             dh,
+            grad_tau: grad,
             crossing_time,
             state_at_section: x_tau,
             transversal_rate: u1,

@@ -261,6 +261,21 @@ impl Interval {
     /// The tight square `{x² : x ∈ self}` (never negative).
     #[inline]
     pub fn sqr(self) -> Self {
+        let (a, b) = (self.0.inf(), self.0.sup());
+        if a.is_finite() && b.is_finite() {
+            let r = if a >= 0.0 {
+                product_down_up(a, a).zip(product_down_up(b, b)).map(|(l, u)| (l.0, u.1))
+            } else if b <= 0.0 {
+                product_down_up(b, b).zip(product_down_up(a, a)).map(|(l, u)| (l.0, u.1))
+            } else {
+                product_down_up(a, a).zip(product_down_up(b, b)).map(|(x, y)| (0.0, x.1.max(y.1)))
+            };
+            if let Some((lo, hi)) = r {
+                if let Ok(iv) = Iv::try_from((lo + 0.0, hi + 0.0)) {
+                    return Interval(iv);
+                }
+            }
+        }
         Interval(self.0.sqr())
     }
 
@@ -299,10 +314,84 @@ impl fmt::Display for Interval {
 // Arithmetic
 // ---------------------------------------------------------------------------------------------
 
+// The hot operations (+, −, ×) are computed in round-to-nearest with error-free
+// transformations, then moved one ulp outward exactly when the rounded result is not exact:
+// TwoSum (Knuth, TAOCP vol. 2, §4.2.2) for sums and the FMA residual `fma(a, b, −ab)` for
+// products (Muller et al., *Handbook of Floating-Point Arithmetic*, 2nd ed., §4.4). The results
+// are the correctly rounded (tightest) bounds, the same as inari's, without inari's switches of
+// the rounding mode (about 10–16 ns per operation on this target). Anything non-finite, and
+// products in the underflow range where the FMA residual may be inexact, falls back to inari.
+
+/// Products with a magnitude below this may underflow; their residual is not trusted.
+const PRODUCT_UNDERFLOW_GUARD: f64 = 1e-290;
+
+#[inline(always)]
+fn sum_down_up(a: f64, b: f64) -> Option<(f64, f64)> {
+    let s = a + b;
+    if !s.is_finite() {
+        return None;
+    }
+    let bb = s - a;
+    let err = (a - (s - bb)) + (b - bb);
+    Some((s, err))
+}
+
+#[inline(always)]
+fn sum_down(a: f64, b: f64) -> Option<f64> {
+    let (s, err) = sum_down_up(a, b)?;
+    Some(if err < 0.0 { s.next_down() } else { s })
+}
+
+#[inline(always)]
+fn sum_up(a: f64, b: f64) -> Option<f64> {
+    let (s, err) = sum_down_up(a, b)?;
+    Some(if err > 0.0 { s.next_up() } else { s })
+}
+
+/// `(round_down(ab), round_up(ab))`, or `None` when the residual cannot be trusted.
+#[inline(always)]
+fn product_down_up(a: f64, b: f64) -> Option<(f64, f64)> {
+    let p = a * b;
+    if !p.is_finite() || (p.abs() < PRODUCT_UNDERFLOW_GUARD && p != 0.0) {
+        return None;
+    }
+    if p == 0.0 && a != 0.0 && b != 0.0 {
+        return None;
+    }
+    let e = a.mul_add(b, -p);
+    let down = if e < 0.0 { p.next_down() } else { p };
+    let up = if e > 0.0 { p.next_up() } else { p };
+    Some((down, up))
+}
+
+#[inline(always)]
+fn fast_mul(x: Interval, y: Interval) -> Option<Interval> {
+    let (a, b, c, d) = (x.0.inf(), x.0.sup(), y.0.inf(), y.0.sup());
+    if !(a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()) {
+        return None;
+    }
+    let (p1l, p1u) = product_down_up(a, c)?;
+    let (p2l, p2u) = product_down_up(a, d)?;
+    let (p3l, p3u) = product_down_up(b, c)?;
+    let (p4l, p4u) = product_down_up(b, d)?;
+    let lo = p1l.min(p2l).min(p3l.min(p4l));
+    let hi = p1u.max(p2u).max(p3u.max(p4u));
+    // −0 lower bounds are harmless; normalise for equality with inari's results.
+    Some(Interval(Iv::try_from((lo + 0.0, hi + 0.0)).ok()?))
+}
+
 impl Add for Interval {
     type Output = Self;
     #[inline]
     fn add(self, rhs: Self) -> Self {
+        let (a, b, c, d) = (self.0.inf(), self.0.sup(), rhs.0.inf(), rhs.0.sup());
+        if a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite() {
+            if let (Some(lo), Some(hi)) = (sum_down(a, c), sum_up(b, d)) {
+                if let Ok(r) = Iv::try_from((lo + 0.0, hi + 0.0)) {
+                    return Interval(r);
+                }
+            }
+        }
         Interval(self.0 + rhs.0)
     }
 }
@@ -311,7 +400,7 @@ impl Sub for Interval {
     type Output = Self;
     #[inline]
     fn sub(self, rhs: Self) -> Self {
-        Interval(self.0 - rhs.0)
+        self + (-rhs)
     }
 }
 
@@ -319,7 +408,7 @@ impl Mul for Interval {
     type Output = Self;
     #[inline]
     fn mul(self, rhs: Self) -> Self {
-        Interval(self.0 * rhs.0)
+        fast_mul(self, rhs).unwrap_or_else(|| Interval(self.0 * rhs.0))
     }
 }
 

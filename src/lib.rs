@@ -7,6 +7,7 @@ pub mod enclose;
 pub mod interval;
 pub mod krawczyk;
 pub mod model;
+pub mod mp_interval;
 pub mod params;
 pub mod plot;
 pub mod scalar;
