@@ -40,9 +40,10 @@
 
 use crate::dual::Dual;
 use crate::interval::Interval as I;
+use crate::dynamics::{Dynamics, Walker};
 use crate::model::{self, Params};
 use crate::search::jorba_zou_step;
-use crate::taylor::{StateSeries, WalkerSeries};
+use crate::taylor::StateSeries;
 use nalgebra::{Matrix6, Vector6};
 use num_traits::{One, Zero};
 use thiserror::Error;
@@ -380,22 +381,54 @@ struct APriori {
 }
 
 /// The validated integrator for one parameter enclosure.
-pub struct FlowEncloser<'a> {
+pub struct FlowEncloser<'a, D: Dynamics = Walker> {
     params: &'a Params<I>,
     params_dual: Params<Dual<I, 6>>,
     params_mid: Params<f64>,
-    ws: WalkerSeries,
+    ws: D,
     settings: EncloseSettings,
 }
 
-impl<'a> FlowEncloser<'a> {
-    /// Prepare for the parameter enclosure `params`.
+impl<'a> FlowEncloser<'a, Walker> {
+    /// Prepare for the walker with the parameter enclosure `params`.
     pub fn new(params: &'a Params<I>, settings: EncloseSettings) -> Self {
+        Self::with_dynamics(Walker::new(), params, settings)
+    }
+
+    /// Enclose the walker's shooting map over the box `a × w` (with `dh` if `c1`).
+    ///
+    /// # Soundness
+    /// On success, for every `(a, w)` in the box and every parameter value in the parameter
+    /// enclosures: the solution from the symmetric state reaches θ1 = 0 for the first time at a
+    /// time in `crossing_time`, θ̇1 < 0 there, `H(a, w) ∈ h`, and (with C¹) `DH(a, w) ∈ dh`.
+    ///
+    /// # Errors
+    /// Any step whose a-priori enclosure, first-crossing, transversality or existence proof fails.
+    pub fn enclose_map(
+        &self,
+        a: I,
+        w: I,
+        c1: bool,
+        progress: impl FnMut(f64),
+    ) -> Result<MapEnclosure, EncloseError> {
+        let x0: IVec = model::symmetric_initial_state(a, w);
+        // E = [e1 − e2, e6]: the initial state's Jacobian with respect to (a, w).
+        let mut e = [[0.0; 2]; 6];
+        e[0][0] = 1.0;
+        e[1][0] = -1.0;
+        e[5][1] = 1.0;
+        self.enclose_section(&x0, &e, c1, progress)
+    }
+}
+
+impl<'a, D: Dynamics> FlowEncloser<'a, D> {
+    /// Prepare for any [`Dynamics`] with the parameter enclosure `params`.
+    pub fn with_dynamics(dynamics: D, params: &'a Params<I>, settings: EncloseSettings) -> Self {
         FlowEncloser {
             params,
             params_dual: params.map(Dual::constant),
             params_mid: params.map(|v| v.mid()),
-            ws: WalkerSeries::new(),
+            ws: dynamics,
             settings,
         }
     }
@@ -468,34 +501,31 @@ impl<'a> FlowEncloser<'a> {
         None
     }
 
-    /// Enclose the shooting map over the box `a × w` (with `dh` if `c1`).
+    /// Enclose the flow from the box `x0` to the section `x0 = 0` (decreasing), with
+    /// `H = (x_1, x_2)` there; with `c1`, also `DH = P (DΦ E + f ∇τ)` for the embedding `E` of
+    /// the unknowns (the initial state's Jacobian with respect to them).
     ///
     /// # Soundness
-    /// On success, for every `(a, w)` in the box and every parameter value in the parameter
-    /// enclosures: the solution from the symmetric state reaches θ1 = 0 for the first time at a
-    /// time in `crossing_time`, θ̇1 < 0 there, `H(a, w) ∈ h`, and (with C¹) `DH(a, w) ∈ dh`.
+    /// On success, for every initial state in `x0` and every parameter value in the parameter
+    /// enclosures: the solution reaches the section for the first time at a time in
+    /// `crossing_time`, with `ẋ_0 < 0` there; `H ∈ h`; with C¹, `DH ∈ dh` over `x0`.
     ///
     /// # Errors
     /// Any step whose a-priori enclosure, first-crossing, transversality or existence proof fails.
-    pub fn enclose_map(
+    pub fn enclose_section(
         &self,
-        a: I,
-        w: I,
+        x0: &IVec,
+        embedding: &[[f64; 2]; 6],
         c1: bool,
         mut progress: impl FnMut(f64),
     ) -> Result<MapEnclosure, EncloseError> {
         let p = self.settings.order;
-        let x0: IVec = model::symmetric_initial_state(a, w);
-        let energy_initial = model::energy(self.params, &x0);
+        let x0 = *x0;
+        let energy_initial = self.ws.energy(self.params, &x0).unwrap_or_else(I::entire);
         let mut set = LohnerSet::from_box(&x0);
-        // R_V with DΦ E = B R_V, E = [e1 − e2, e6]: the state's Jacobian with respect to (a, w),
-        // in the coordinates of the set's basis B (the identity at the start).
-        let mut ve: IJac = std::array::from_fn(|i| match i {
-            0 => [I::one(), I::zero()],
-            1 => [-I::one(), I::zero()],
-            5 => [I::zero(), I::one()],
-            _ => [I::zero(), I::zero()],
-        });
+        // R_V with DΦ E = B R_V: the state's Jacobian with respect to the unknowns, in the
+        // coordinates of the set's basis B (the identity at the start).
+        let mut ve: IJac = std::array::from_fn(|i| embedding[i].map(I::point));
         let identity: IMat =
             std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }));
         let mut t = I::zero();
@@ -575,8 +605,9 @@ impl<'a> FlowEncloser<'a> {
     }
 
     fn record(&self, t: I, h: f64, hull: &IVec, y: &IVec) -> StepRecord {
-        let [fx, fy] = model::ground_reaction(self.params, y);
-        let [_, fy0] = model::ground_reaction(self.params, hull);
+        let e = I::entire();
+        let [fx, fy] = self.ws.ground_reaction(self.params, y).unwrap_or([e, e]);
+        let [_, fy0] = self.ws.ground_reaction(self.params, hull).unwrap_or([e, e]);
         StepRecord {
             t,
             h,
@@ -693,11 +724,13 @@ impl<'a> FlowEncloser<'a> {
         let identity = identity_imat();
         let over_set = self.dual_series(&hull, &identity);
         // Margin past the predicted crossing: enough for θ1 to be certainly negative at the end.
-        let rate = hull[3].mid().abs().max(1e-300);
+        let rate = self.ws.vector_field(self.params, &hull)[0].mid().abs().max(1e-300);
         let margin = (1e-6 * (1.0 + s_cross)).max(8.0 * hull[0].wid() / rate);
         let h_y = s_cross + margin;
         let ap = self.apriori(&over_set, h_y, c1).ok_or(CrossingFallback::Shorten)?;
-        let u1 = ap.y[3];
+        // ẋ_0 over the whole a-priori box (θ̇1 for the walker).
+        let f_y = self.ws.vector_field(self.params, &ap.y);
+        let u1 = f_y[0];
         if !u1.is_certainly_negative() {
             // θ̇1 may vanish in this step: if the step is long, shorten it; else it is grazing.
             if s_cross > 1e-3 {
@@ -723,8 +756,8 @@ impl<'a> FlowEncloser<'a> {
         let (ys, a_s, _) = self.affine_at(set, &over_set, &ap, s_cross);
         let ys = Self::absolute(set, &ys);
         let theta1_s = affine_row(&ys, &a_s, &set.r, 0);
-        let rho2 = ap.y[4] / u1;
-        let rho3 = ap.y[5] / u1;
+        let rho2 = f_y[1] / u1;
+        let rho3 = f_y[2] / u1;
         let h_of = |j: usize, rho: I| -> I {
             let mut acc = ys[j] - rho * ys[0];
             for k in 0..6 {
@@ -744,7 +777,7 @@ impl<'a> FlowEncloser<'a> {
         let crossing_time = t + offset;
         // The state over the crossing times: x(τ) ∈ x(s̃) + (τ − s̃) f(Y).
         let xs_hull: IVec = std::array::from_fn(|i| affine_row(&ys, &a_s, &set.r, i));
-        let fy = model::vector_field(self.params, &ap.y);
+        let fy = f_y;
         let dt = offset - I::point(s_cross);
         let mut x_tau: IVec = std::array::from_fn(|i| xs_hull[i] + dt * fy[i]);
         x_tau[0] = I::zero();
@@ -757,7 +790,7 @@ impl<'a> FlowEncloser<'a> {
             let zd = ap.zd.as_ref().expect("C¹ a-priori has the variational remainder");
             let j_step = imat_add(&js, &imat_scale(zd, pow_interval(offset, p + 1)));
             let dphi_e = imat_ijac(&imat_fmat(&j_step, &set.b), ve);
-            let f = model::vector_field(self.params, &x_tau);
+            let f = self.ws.vector_field(self.params, &x_tau);
             let grad_tau: [I; 2] = std::array::from_fn(|j| -(dphi_e[0][j] / f[0]));
             grad = Some(grad_tau);
             Some(std::array::from_fn(|i| {
@@ -774,7 +807,7 @@ impl<'a> FlowEncloser<'a> {
             state_at_section: x_tau,
             transversal_rate: u1,
             theta1_min_before: theta1_min_before.min(hull[0].inf()),
-            energy_at_section: model::energy(self.params, &x_tau),
+            energy_at_section: self.ws.energy(self.params, &x_tau).unwrap_or_else(I::entire),
             energy_initial,
             steps: std::mem::take(steps),
             order: p,

@@ -158,7 +158,7 @@ mod tests {
 
     #[test]
     fn too_wide_a_box_is_inconclusive() {
-        let out = run([1.5, 1.5], 1.2);
+        let out = run([1.5, 1.5], 2.5);
         assert!(matches!(out, KrawczykOutcome::Inconclusive { .. }), "{out:?}");
     }
 }

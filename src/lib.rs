@@ -3,6 +3,7 @@ pub mod certificate;
 pub mod certify;
 pub mod convergence;
 pub mod dual;
+pub mod dynamics;
 pub mod enclose;
 pub mod interval;
 pub mod krawczyk;
