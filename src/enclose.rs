@@ -210,7 +210,7 @@ impl MapEnclosure {
 }
 
 /// Interval enclosure of `[0, h]^n` for `h ≥ 0`.
-fn pow_interval(h: I, n: usize) -> I {
+pub(crate) fn pow_interval(h: I, n: usize) -> I {
     let mut s = I::one();
     for _ in 0..n {
         s = s * h;
@@ -218,25 +218,25 @@ fn pow_interval(h: I, n: usize) -> I {
     s
 }
 
-fn ivec_add(a: &IVec, b: &IVec) -> IVec {
+pub(crate) fn ivec_add(a: &IVec, b: &IVec) -> IVec {
     std::array::from_fn(|i| a[i] + b[i])
 }
 
-fn scale(a: &IVec, s: I) -> IVec {
+pub(crate) fn scale(a: &IVec, s: I) -> IVec {
     std::array::from_fn(|i| a[i] * s)
 }
 
-fn finite(v: &IVec) -> bool {
+pub(crate) fn finite(v: &IVec) -> bool {
     v.iter().all(|x| x.inf().is_finite() && x.sup().is_finite())
 }
 
 /// `a ⊂ int b` componentwise.
-fn interior(a: &IVec, b: &IVec) -> bool {
+pub(crate) fn interior(a: &IVec, b: &IVec) -> bool {
     a.iter().zip(b).all(|(x, y)| x.interior(*y))
 }
 
 /// Hull then inflate (relative 1e-2 of the width, plus a tiny absolute amount).
-fn widen(a: &IVec, b: &IVec) -> IVec {
+pub(crate) fn widen(a: &IVec, b: &IVec) -> IVec {
     std::array::from_fn(|i| {
         let h = a[i].hull(b[i]);
         h.inflate(1e-2 * h.wid() + 1e-15 * h.mag() + 1e-300, 0.0)
@@ -244,14 +244,14 @@ fn widen(a: &IVec, b: &IVec) -> IVec {
 }
 
 /// The value part of a dual series.
-fn values(s: &StateSeries<Dual<I, 6>>) -> StateSeries<I> {
+pub(crate) fn values(s: &StateSeries<Dual<I, 6>>) -> StateSeries<I> {
     StateSeries {
         coef: s.coef.iter().map(|c| std::array::from_fn(|i| c[i].v)).collect(),
     }
 }
 
 /// `Σ_{k≤p} ∂x_[k]/∂x0 · t^k`: the Jacobian of the Taylor polynomial, by Horner.
-fn jacobian_poly(s: &StateSeries<Dual<I, 6>>, t: I, p: usize) -> IMat {
+pub(crate) fn jacobian_poly(s: &StateSeries<Dual<I, 6>>, t: I, p: usize) -> IMat {
     let mut m: IMat = std::array::from_fn(|i| s.coef[p][i].d);
     for k in (0..p).rev() {
         for (i, row) in m.iter_mut().enumerate() {
@@ -263,16 +263,16 @@ fn jacobian_poly(s: &StateSeries<Dual<I, 6>>, t: I, p: usize) -> IMat {
     m
 }
 
-fn imat_add(a: &IMat, b: &IMat) -> IMat {
+pub(crate) fn imat_add(a: &IMat, b: &IMat) -> IMat {
     std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + b[i][j]))
 }
 
-fn imat_scale(a: &IMat, s: I) -> IMat {
+pub(crate) fn imat_scale(a: &IMat, s: I) -> IMat {
     std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] * s))
 }
 
 /// Interval matrix times a point matrix.
-fn imat_fmat(a: &IMat, b: &Matrix6<f64>) -> IMat {
+pub(crate) fn imat_fmat(a: &IMat, b: &Matrix6<f64>) -> IMat {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {
             let mut s = I::zero();
@@ -284,7 +284,7 @@ fn imat_fmat(a: &IMat, b: &Matrix6<f64>) -> IMat {
     })
 }
 
-fn imat_mul(a: &IMat, b: &IMat) -> IMat {
+pub(crate) fn imat_mul(a: &IMat, b: &IMat) -> IMat {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {
             let mut s = I::zero();
@@ -296,7 +296,7 @@ fn imat_mul(a: &IMat, b: &IMat) -> IMat {
     })
 }
 
-fn imat_ivec(a: &IMat, v: &IVec) -> IVec {
+pub(crate) fn imat_ivec(a: &IMat, v: &IVec) -> IVec {
     std::array::from_fn(|i| {
         let mut s = I::zero();
         for k in 0..6 {
@@ -306,7 +306,7 @@ fn imat_ivec(a: &IMat, v: &IVec) -> IVec {
     })
 }
 
-fn imat_ijac(a: &IMat, v: &IJac) -> IJac {
+pub(crate) fn imat_ijac(a: &IMat, v: &IJac) -> IJac {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {
             let mut s = I::zero();
@@ -318,7 +318,7 @@ fn imat_ijac(a: &IMat, v: &IJac) -> IJac {
     })
 }
 
-fn imat_mid(a: &IMat) -> Matrix6<f64> {
+pub(crate) fn imat_mid(a: &IMat) -> Matrix6<f64> {
     Matrix6::from_fn(|i, j| a[i][j].mid())
 }
 
@@ -326,13 +326,13 @@ fn imat_mid(a: &IMat) -> Matrix6<f64> {
 /// `E = I − X Q` (in interval arithmetic), `‖E‖∞ < 1` gives
 /// `Q⁻¹ = (I − E)⁻¹ X ∈ X ± ‖E‖∞ ‖X‖∞ / (1 − ‖E‖∞)` entrywise.
 /// Returns `None` if `‖E‖∞ < 1` cannot be proved.
-fn verified_inverse_orthogonal(q: &Matrix6<f64>) -> Option<IMat> {
+pub(crate) fn verified_inverse_orthogonal(q: &Matrix6<f64>) -> Option<IMat> {
     verified_inverse_with(q, &q.transpose())
 }
 
 /// A rigorous enclosure of `M⁻¹` from an approximate inverse `X`, as in
 /// [`verified_inverse_orthogonal`].
-fn verified_inverse_with(q: &Matrix6<f64>, x: &Matrix6<f64>) -> Option<IMat> {
+pub(crate) fn verified_inverse_with(q: &Matrix6<f64>, x: &Matrix6<f64>) -> Option<IMat> {
     let mut e_norm = I::zero();
     let mut x_norm = I::zero();
     for i in 0..6 {
@@ -361,7 +361,7 @@ fn verified_inverse_with(q: &Matrix6<f64>, x: &Matrix6<f64>) -> Option<IMat> {
 }
 
 /// QR of `mid(A)` with Lohner's pivoting: columns sorted by `‖a_i‖ · wid(r_i)`, decreasing.
-fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
+pub(crate) fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
     let mut idx: Vec<usize> = (0..6).collect();
     let key = |j: usize| a_mid.column(j).norm() * r[j].wid();
     idx.sort_by(|&i, &j| key(j).partial_cmp(&key(i)).unwrap_or(std::cmp::Ordering::Equal));
@@ -371,22 +371,22 @@ fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
 }
 
 /// The proved a-priori enclosure of one step.
-struct APriori {
+pub(crate) struct APriori {
     /// `Y`: every solution from the set stays in it on `[0, h]`.
-    y: IVec,
+    pub(crate) y: IVec,
     /// `x_[p+1](Y)`, the remainder coefficient.
-    z: IVec,
+    pub(crate) z: IVec,
     /// With C¹: `V_[p+1](Y, W)`, the variational remainder coefficient.
-    zd: Option<IMat>,
+    pub(crate) zd: Option<IMat>,
 }
 
 /// The validated integrator for one parameter enclosure.
 pub struct FlowEncloser<'a, D: Dynamics = Walker> {
-    params: &'a Params<I>,
-    params_dual: Params<Dual<I, 6>>,
-    params_mid: Params<f64>,
-    ws: D,
-    settings: EncloseSettings,
+    pub(crate) params: &'a Params<I>,
+    pub(crate) params_dual: Params<Dual<I, 6>>,
+    pub(crate) params_mid: Params<f64>,
+    pub(crate) ws: D,
+    pub(crate) settings: EncloseSettings,
 }
 
 impl<'a> FlowEncloser<'a, Walker> {
@@ -434,14 +434,14 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     }
 
     /// Taylor coefficients with duals seeded by `w` (rows = state components).
-    fn dual_series(&self, x: &IVec, w: &IMat) -> StateSeries<Dual<I, 6>> {
+    pub(crate) fn dual_series(&self, x: &IVec, w: &IMat) -> StateSeries<Dual<I, 6>> {
         let x0: [Dual<I, 6>; 6] = std::array::from_fn(|i| Dual { v: x[i], d: w[i] });
         self.ws.series(&self.params_dual, &x0, self.settings.order)
     }
 
     /// Find and prove the a-priori enclosure over `[0, h]`, given the coefficients over the
     /// set's hull. With `c1`, the variational box is proved jointly.
-    fn apriori(&self, over_set: &StateSeries<Dual<I, 6>>, h: f64, c1: bool) -> Option<APriori> {
+    pub(crate) fn apriori(&self, over_set: &StateSeries<Dual<I, 6>>, h: f64, c1: bool) -> Option<APriori> {
         let p = self.settings.order;
         let t = I::new(0.0, h)?;
         let tp1 = pow_interval(t, p + 1);
@@ -624,7 +624,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     ///
     /// Any invertible `B'` is sound (the coefficients `r' = (B'⁻¹ A) r + B'⁻¹ (y − c')` are
     /// enclosed rigorously); the choice only decides how much wrapping is left.
-    fn new_basis(&self, a_mid: &Matrix6<f64>, r: &IVec) -> (Matrix6<f64>, IMat) {
+    pub(crate) fn new_basis(&self, a_mid: &Matrix6<f64>, r: &IVec) -> (Matrix6<f64>, IMat) {
         if self.settings.wrapping == Wrapping::Parallelepiped {
             if let Some(x) = a_mid.try_inverse() {
                 let cond = a_mid.norm() * x.norm();
@@ -644,7 +644,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     }
 
     /// The Lohner step to time `s ∈ [0, h]`: the new set and `J_s`.
-    fn advance(
+    pub(crate) fn advance(
         &self,
         set: &LohnerSet,
         over_set: &StateSeries<Dual<I, 6>>,
@@ -673,7 +673,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
 
     /// The affine enclosure at time `s`: `x(s) ∈ c + y + A r` with
     /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)` and `A = J_s B`. Also returns `J_s`.
-    fn affine_at(
+    pub(crate) fn affine_at(
         &self,
         set: &LohnerSet,
         over_set: &StateSeries<Dual<I, 6>>,
@@ -827,12 +827,12 @@ enum CrossingFallback {
     Fail(EncloseError),
 }
 
-fn identity_imat() -> IMat {
+pub(crate) fn identity_imat() -> IMat {
     std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }))
 }
 
 /// Row `i` of the affine enclosure `y + A r`.
-fn affine_row(y: &IVec, a: &IMat, r: &IVec, i: usize) -> I {
+pub(crate) fn affine_row(y: &IVec, a: &IMat, r: &IVec, i: usize) -> I {
     let mut acc = y[i];
     for k in 0..6 {
         acc = acc + a[i][k] * r[k];
@@ -841,7 +841,7 @@ fn affine_row(y: &IVec, a: &IMat, r: &IVec, i: usize) -> I {
 }
 
 /// The first root in `(0, h_max]` of the centre's θ1 polynomial, in f64 (steering only).
-fn first_root_theta1(s: &StateSeries<f64>, p: usize, h_max: f64) -> Option<f64> {
+pub(crate) fn first_root_theta1(s: &StateSeries<f64>, p: usize, h_max: f64) -> Option<f64> {
     let n = 16;
     let mut prev = s.coef[0][0];
     let mut t_prev = 0.0;
