@@ -256,12 +256,18 @@ fn parse_box(b: &[IText; 2], what: &str) -> Result<[I; 2], String> {
 /// # Errors
 /// A message when the certificate is malformed (unparsable numbers, a bad parameter text,
 /// unknown settings): exit code 2. Failed claims are not errors: they are in the checks.
-pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result<Verification, String> {
+pub fn verify(
+    cert: &Certificate,
+    mut progress: impl FnMut(&str, f64),
+) -> Result<Verification, String> {
     let pf = ParamFile::parse("certificate params_text", &cert.params_text)
         .map_err(|e| e.to_string())?;
     let s = &cert.settings;
     if s.precision != 53 {
-        return Err(format!("precision {} is not supported by this verifier", s.precision));
+        return Err(format!(
+            "precision {} is not supported by this verifier",
+            s.precision
+        ));
     }
     if !(4..=60).contains(&s.order) || s.max_steps == 0 {
         return Err("settings out of range".into());
@@ -296,7 +302,10 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
         parse_f(&cl.stance_normal_force_min[1], "stance_normal_force_min")?,
     ];
     let iso = match (&cl.isolating_box, &cl.isolating_krawczyk_image) {
-        (Some(b), Some(k)) => Some((parse_box(b, "isolating_box")?, parse_box(k, "isolating_krawczyk_image")?)),
+        (Some(b), Some(k)) => Some((
+            parse_box(b, "isolating_box")?,
+            parse_box(k, "isolating_krawczyk_image")?,
+        )),
         (None, None) => None,
         _ => return Err("isolating_box and isolating_krawczyk_image must come together".into()),
     };
@@ -378,7 +387,9 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
     if cl.admissible {
         check(
             "the paper's conditions hold (lift-off > 0, transversal first crossing)",
-            cond.admissible() && lift_claim.is_certainly_positive() && rate_claim.is_certainly_negative(),
+            cond.admissible()
+                && lift_claim.is_certainly_positive()
+                && rate_claim.is_certainly_negative(),
             format!(
                 "lift-off {}, θ̇1 {}, min θ1 before the crossing {:.6}",
                 cond.lift_off_acceleration, cond.transversal_rate, cond.theta1_min_before
@@ -388,7 +399,10 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
     check(
         "unilateral verdict",
         cond.unilateral == cl.unilateral,
-        format!("recomputed {:?}, claimed {:?}", cond.unilateral, cl.unilateral),
+        format!(
+            "recomputed {:?}, claimed {:?}",
+            cond.unilateral, cl.unilateral
+        ),
     );
     let [lo, hi] = cond.stance_normal_force_min;
     check(
@@ -404,7 +418,11 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
                 .as_ref()
                 .map(|p| p.force.subset(f) && p.time.subset(t))
                 .unwrap_or(false);
-        check("the ground must pull (force < 0) where claimed", holds, format!("claimed {f} over {t}"));
+        check(
+            "the ground must pull (force < 0) where claimed",
+            holds,
+            format!("claimed {f} over {t}"),
+        );
     }
     let digits = certify::digits_check(&pf, x);
     for i in 0..2 {
@@ -421,7 +439,8 @@ pub fn verify(cert: &Certificate, mut progress: impl FnMut(&str, f64)) -> Result
         let dh_iso = if xi == dh_box {
             Ok(dh)
         } else {
-            enc.enclose_map(xi[0], xi[1], true, |_| {}).map(|e| e.dh.expect("C¹"))
+            enc.enclose_map(xi[0], xi[1], true, |_| {})
+                .map(|e| e.dh.expect("C¹"))
         };
         match dh_iso {
             Ok(dh_iso) => {

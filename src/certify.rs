@@ -224,7 +224,12 @@ pub fn certify(
     };
     let (point, over_iso) = std::thread::scope(|scope| {
         let c1 = scope.spawn(|| {
-            FlowEncloser::new(&params, settings.clone()).enclose_map(x_iso[0], x_iso[1], true, |_| {})
+            FlowEncloser::new(&params, settings.clone()).enclose_map(
+                x_iso[0],
+                x_iso[1],
+                true,
+                |_| {},
+            )
         });
         let point = FlowEncloser::new(&params, settings.clone()).enclose_map(
             I::point(m[0]),
@@ -282,9 +287,12 @@ pub fn certify(
             for _ in 0..8 {
                 let xi = iso_box(r);
                 report("growing the isolating box", 0.5);
-                let Ok(e) = FlowEncloser::new(&params, settings.clone())
-                    .enclose_map(xi[0], xi[1], true, |_| {})
-                else {
+                let Ok(e) = FlowEncloser::new(&params, settings.clone()).enclose_map(
+                    xi[0],
+                    xi[1],
+                    true,
+                    |_| {},
+                ) else {
                     break;
                 };
                 let dh = e.dh.expect("C¹");
@@ -332,14 +340,18 @@ pub fn certify(
 
 /// The crossing time over the tight box `x ⊂ X_iso` by the mean value theorem,
 /// `τ(X) ⊆ τ(m) + ∇τ(X_iso)·(X − m)`, intersected with the enclosure over `X_iso`.
-pub fn tight_half_period(point: &MapEnclosure, over_iso: &MapEnclosure, m: [f64; 2], x: [I; 2]) -> I {
+pub fn tight_half_period(
+    point: &MapEnclosure,
+    over_iso: &MapEnclosure,
+    m: [f64; 2],
+    x: [I; 2],
+) -> I {
     let Some(g) = over_iso.grad_tau else {
         return over_iso.crossing_time;
     };
-    let t = point.crossing_time
-        + g[0] * (x[0] - I::point(m[0]))
-        + g[1] * (x[1] - I::point(m[1]));
-    t.intersect(over_iso.crossing_time).unwrap_or(over_iso.crossing_time)
+    let t = point.crossing_time + g[0] * (x[0] - I::point(m[0])) + g[1] * (x[1] - I::point(m[1]));
+    t.intersect(over_iso.crossing_time)
+        .unwrap_or(over_iso.crossing_time)
 }
 
 /// Whether the box lies inside the rounding intervals of the guess's decimals.
@@ -365,7 +377,12 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
     let mut all_positive = true;
     let mut ratio: f64 = 0.0;
     let mut consider = |time: I, force: I, tangential: I| {
-        if force.is_certainly_negative() && pull.as_ref().map(|p| force.sup() < p.force.sup()).unwrap_or(true) {
+        if force.is_certainly_negative()
+            && pull
+                .as_ref()
+                .map(|p| force.sup() < p.force.sup())
+                .unwrap_or(true)
+        {
             pull = Some(PullWitness { time, force });
         }
         if force.is_certainly_positive() {
@@ -375,7 +392,11 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
         }
     };
     for s in &e.steps {
-        consider(s.t + I::new(0.0, s.h).expect("h ≥ 0"), s.normal_force, s.tangential_force);
+        consider(
+            s.t + I::new(0.0, s.h).expect("h ≥ 0"),
+            s.normal_force,
+            s.tangential_force,
+        );
     }
     let [fx, fy] = model::ground_reaction(params, &e.state_at_section);
     consider(e.crossing_time, fy, fx);
@@ -397,7 +418,11 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
         unilateral,
         stance_normal_force_min: [lo, hi],
         pull,
-        friction_ratio_max: if unilateral == Unilateral::Holds { Some(ratio) } else { None },
+        friction_ratio_max: if unilateral == Unilateral::Holds {
+            Some(ratio)
+        } else {
+            None
+        },
         energy_initial: e.energy_initial,
         energy_at_section: e.energy_at_section,
         energy_conserved: e.energy_initial.intersect(e.energy_at_section).is_some(),

@@ -117,6 +117,8 @@ enum PlotWhat {
     /// gait.svg (snapshots over one step, Fig. 2) and gait-series.svg (angles, rates, ground
     /// reaction, swing-foot height).
     Gait,
+    /// widths.svg: the validated enclosures' widths along the half step (point and C¹ box).
+    Widths,
 }
 
 /// Run the command line; never panics on bad input.
@@ -153,6 +155,7 @@ pub fn run() -> ExitCode {
         } => cmd_convergence(&file, &out, log10_h_max, log10_h_min),
         Command::Plot { what, file, out } => match what {
             PlotWhat::Gait => cmd_plot_gait(&file, &out),
+            PlotWhat::Widths => cmd_plot_widths(&file, &out),
         },
     }
 }
@@ -202,7 +205,8 @@ fn cmd_search(file: &str, method: MethodArg, step: Option<f64>, json: bool) -> E
             return ExitCode::from(NEGATIVE);
         }
     };
-    let report = match search::gait_report(&ws, &p, root.aw, root.map.half_period, &root.map.state) {
+    let report = match search::gait_report(&ws, &p, root.aw, root.map.half_period, &root.map.state)
+    {
         Ok(r) => r,
         Err(e) => {
             eprintln!("search: root found but the full step could not be integrated: {e}");
@@ -236,7 +240,17 @@ fn cmd_search(file: &str, method: MethodArg, step: Option<f64>, json: bool) -> E
         println!("{out}");
         return ExitCode::SUCCESS;
     }
-    println!("Newton on H from the guess ({}):", match method { Method::Taylor => format!("Taylor order {}, tolerance {:.0e}", ctl.order(), ctl.tolerance), Method::Rk4 => format!("RK4 + Hénon, h = {h:.3e}") });
+    println!(
+        "Newton on H from the guess ({}):",
+        match method {
+            Method::Taylor => format!(
+                "Taylor order {}, tolerance {:.0e}",
+                ctl.order(),
+                ctl.tolerance
+            ),
+            Method::Rk4 => format!("RK4 + Hénon, h = {h:.3e}"),
+        }
+    );
     for (i, it) in root.history.iter().enumerate() {
         println!(
             "  {i:2}  half_phi = {:.15}  torso_rate = {:.14}  |H| = {:.3e}",
@@ -245,7 +259,10 @@ fn cmd_search(file: &str, method: MethodArg, step: Option<f64>, json: bool) -> E
     }
     println!("root        half_phi = {:.15}", root.aw[0]);
     println!("            torso_rate = {:.14}", root.aw[1]);
-    println!("residual    H = ({:.3e}, {:.3e})", root.map.h[0], root.map.h[1]);
+    println!(
+        "residual    H = ({:.3e}, {:.3e})",
+        root.map.h[0], root.map.h[1]
+    );
     println!(
         "half period t* = {:.15}   period = {:.12}   ({} steps)",
         report.half_period, report.period, root.map.steps
@@ -258,9 +275,16 @@ fn cmd_search(file: &str, method: MethodArg, step: Option<f64>, json: bool) -> E
     println!(
         "lift-off acceleration ÿ_swing(0) = {:.15} ({})",
         report.lift_off_acceleration,
-        if admissible { "positive: the new swing foot lifts off" } else { "NOT positive: the swing foot would go through the floor; gait not admissible" }
+        if admissible {
+            "positive: the new swing foot lifts off"
+        } else {
+            "NOT positive: the swing foot would go through the floor; gait not admissible"
+        }
     );
-    println!("energy E = {:.15}, drift over the step {:.2e}", report.energy, report.energy_drift);
+    println!(
+        "energy E = {:.15}, drift over the step {:.2e}",
+        report.energy, report.energy_drift
+    );
     println!(
         "stance normal force: minimum {:.6} at t = {:.6} (body weight {:.4})",
         report.normal_force_min, report.normal_force_min_time, report.body_weight
@@ -271,7 +295,13 @@ fn cmd_search(file: &str, method: MethodArg, step: Option<f64>, json: bool) -> E
             let spans: Vec<String> = report
                 .pull_intervals
                 .iter()
-                .map(|[a, b]| format!("t ∈ [{a:.4}, {b:.4}] (t/T ∈ [{:.3}, {:.3}])", a / report.period, b / report.period))
+                .map(|[a, b]| {
+                    format!(
+                        "t ∈ [{a:.4}, {b:.4}] (t/T ∈ [{:.3}, {:.3}])",
+                        a / report.period,
+                        b / report.period
+                    )
+                })
                 .collect();
             println!(
                 "the ground must PULL on the stance foot (normal force < 0) during {}: the gait needs a pinned (bilateral) stance foot",
@@ -473,25 +503,46 @@ fn cmd_simulate(
             return ExitCode::from(NEGATIVE);
         }
     };
-    let rows: Vec<[f64; 12]> = (0..samples)
+    let rows: Vec<[f64; 11]> = (0..samples)
         .map(|i| {
             let t = duration * i as f64 / (samples - 1) as f64;
             let x = traj.state_at(t);
             let e = model::energy(&p, &x);
             let h = model::swing_foot_height(&p, &x);
             let [fx, fy] = model::ground_reaction(&p, &x);
-            [t, x[0], x[1], x[2] + std::f64::consts::PI, x[3], x[4], x[5], e, h, fx, fy, 0.0]
+            [
+                t,
+                x[0],
+                x[1],
+                x[2] + std::f64::consts::PI,
+                x[3],
+                x[4],
+                x[5],
+                e,
+                h,
+                fx,
+                fy,
+            ]
         })
         .collect();
     let names = [
-        "t", "theta1", "theta2", "theta3", "theta1_rate", "theta2_rate", "theta3_rate", "energy",
-        "swing_foot_height", "ground_fx", "ground_fy",
+        "t",
+        "theta1",
+        "theta2",
+        "theta3",
+        "theta1_rate",
+        "theta2_rate",
+        "theta3_rate",
+        "energy",
+        "swing_foot_height",
+        "ground_fx",
+        "ground_fy",
     ];
     match format {
         Format::Csv => {
             println!("{}", names.join(","));
             for r in &rows {
-                let s: Vec<String> = r[..11].iter().map(|v| format!("{v:.17e}")).collect();
+                let s: Vec<String> = r.iter().map(|v| format!("{v:.17e}")).collect();
                 println!("{}", s.join(","));
             }
         }
@@ -499,10 +550,90 @@ fn cmd_simulate(
             let cols: serde_json::Map<String, serde_json::Value> = names
                 .iter()
                 .enumerate()
-                .map(|(j, n)| (n.to_string(), json!(rows.iter().map(|r| r[j]).collect::<Vec<_>>())))
+                .map(|(j, n)| {
+                    (
+                        n.to_string(),
+                        json!(rows.iter().map(|r| r[j]).collect::<Vec<_>>()),
+                    )
+                })
                 .collect();
-            println!("{}", json!({"half_phi": aw[0], "torso_rate": aw[1], "duration": duration, "samples": cols}));
+            println!(
+                "{}",
+                json!({"half_phi": aw[0], "torso_rate": aw[1], "duration": duration, "samples": cols})
+            );
         }
     }
+    ExitCode::SUCCESS
+}
+
+fn cmd_plot_widths(file: &str, out: &str) -> ExitCode {
+    use walker_prove::enclose::{EncloseSettings, FlowEncloser};
+    use walker_prove::interval::Interval as I;
+    use walker_prove::plot::{widths_figure, WidthSeries};
+    let pf = match read_params(file) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let p = pf.params_f64();
+    let ws = WalkerSeries::new();
+    let root = match search::newton(
+        pf.guess_f64(),
+        pf.search.max_iterations,
+        pf.search.tolerance,
+        &|aw| search::shooting_map_taylor(&ws, &p, aw, &TaylorControl::default()),
+    ) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("plot widths: no root: {e}");
+            return ExitCode::from(NEGATIVE);
+        }
+    };
+    let params = pf.params_interval();
+    let settings = EncloseSettings {
+        order: pf.certify.order,
+        ..EncloseSettings::default()
+    };
+    let enc = FlowEncloser::new(&params, settings);
+    let m = root.aw;
+    let r = I::new(-1e-8, 1e-8).expect("radius");
+    let runs = [
+        (
+            "point enclosure of H(m)",
+            I::point(m[0]),
+            I::point(m[1]),
+            false,
+        ),
+        (
+            "C¹ enclosure over the box of radius 1e-8",
+            I::point(m[0]) + r,
+            I::point(m[1]) + r,
+            true,
+        ),
+    ];
+    let mut series = Vec::new();
+    for (label, a, w, c1) in runs {
+        match enc.enclose_map(a, w, c1, |_| {}) {
+            Ok(e) => series.push(WidthSeries {
+                label: label.to_string(),
+                t: e.steps.iter().map(|s| s.t.mid()).collect(),
+                widths: e.steps.iter().map(|s| s.width).collect(),
+            }),
+            Err(e) => {
+                eprintln!("plot widths: {label}: {e}");
+                return ExitCode::from(NEGATIVE);
+            }
+        }
+    }
+    let dir = std::path::Path::new(out);
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        eprintln!("error: cannot create {out}: {e}");
+        return ExitCode::from(BAD_INPUT);
+    }
+    let path = dir.join("widths.svg");
+    if let Err(e) = widths_figure(&series, &path) {
+        eprintln!("error: {e}");
+        return ExitCode::from(BAD_INPUT);
+    }
+    println!("wrote {}", path.display());
     ExitCode::SUCCESS
 }

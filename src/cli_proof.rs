@@ -2,15 +2,15 @@
 
 use crate::cli::read_params;
 use clap::Subcommand;
-use serde_json::json;
 use num_traits::{One, Zero};
+use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 use walker_prove::certificate::Certificate;
 use walker_prove::certify::Unilateral;
 use walker_prove::enclose::{EncloseSettings, FlowEncloser};
-use walker_prove::krawczyk::KrawczykOutcome;
 use walker_prove::interval::Interval as I;
+use walker_prove::krawczyk::KrawczykOutcome;
 use walker_prove::search::{self, TaylorControl};
 use walker_prove::taylor::WalkerSeries;
 
@@ -102,7 +102,15 @@ pub fn run(c: ProofCommand) -> ExitCode {
                 maximise_isolating,
                 ..Default::default()
             };
-            cmd_certify(&file, json, out.as_deref(), precision, order, &require, &policy)
+            cmd_certify(
+                &file,
+                json,
+                out.as_deref(),
+                precision,
+                order,
+                &require,
+                &policy,
+            )
         }
         ProofCommand::Verify { cert, json } => cmd_verify(&cert, json),
         ProofCommand::Enclose {
@@ -196,7 +204,10 @@ fn cmd_enclose(
         .ok()?;
         let d = centre.dh?;
         let det = d[0][0] * d[1][1] - d[0][1] * d[1][0];
-        let c = [[d[1][1] / det, -d[0][1] / det], [-d[1][0] / det, d[0][0] / det]];
+        let c = [
+            [d[1][1] / det, -d[0][1] / det],
+            [-d[1][0] / det, d[0][0] / det],
+        ];
         let mut norm: f64 = 0.0;
         for (i, ci) in c.iter().enumerate() {
             let mut row = 0.0;
@@ -256,7 +267,10 @@ fn cmd_enclose(
         m.crossing_time,
         m.crossing_time.wid()
     );
-    println!("  θ̇1 over the last step ∈ {} (transversal)", m.transversal_rate);
+    println!(
+        "  θ̇1 over the last step ∈ {} (transversal)",
+        m.transversal_rate
+    );
     println!(
         "  energy: initial ∈ {}, at the section ∈ {}",
         m.energy_initial, m.energy_at_section
@@ -337,7 +351,10 @@ fn cmd_certify(
         Ok(r) => r,
         Err(e) => {
             if json_out {
-                println!("{}", json!({"certified": false, "admissible": false, "reason": e.to_string()}));
+                println!(
+                    "{}",
+                    json!({"certified": false, "admissible": false, "reason": e.to_string()})
+                );
             }
             eprintln!("certify: NOT certified: {e}");
             return ExitCode::from(NEGATIVE);
@@ -419,7 +436,10 @@ fn cmd_certify(
         return ExitCode::from(NEGATIVE);
     }
     if !required_ok {
-        eprintln!("certify: certified and admissible, but unilateral contact is {:?} (required)", cond.unilateral);
+        eprintln!(
+            "certify: certified and admissible, but unilateral contact is {:?} (required)",
+            cond.unilateral
+        );
         return ExitCode::from(NEGATIVE);
     }
     ExitCode::SUCCESS
@@ -473,13 +493,25 @@ fn print_theorem(
     println!(
         "    lift-off acceleration ∈ {}: {}",
         cond.lift_off_acceleration,
-        if cond.lift_off_positive { "positive (the new swing foot lifts off)" } else { "NOT proved positive" }
+        if cond.lift_off_positive {
+            "positive (the new swing foot lifts off)"
+        } else {
+            "NOT proved positive"
+        }
     );
     println!(
         "    the crossing of θ1 = 0 is {} (θ̇1 ∈ {}) and {} (θ1 ≥ {:.4} before it)",
-        if cond.transversal { "transversal" } else { "NOT proved transversal" },
+        if cond.transversal {
+            "transversal"
+        } else {
+            "NOT proved transversal"
+        },
         cond.transversal_rate,
-        if cond.first_crossing { "the first" } else { "NOT proved the first" },
+        if cond.first_crossing {
+            "the first"
+        } else {
+            "NOT proved the first"
+        },
         cond.theta1_min_before
     );
     println!(
@@ -488,7 +520,11 @@ fn print_theorem(
     );
     println!(
         "  Paper's conditions: {}",
-        if run.certified() && cond.admissible() { "ADMISSIBLE" } else { "NOT admissible" }
+        if run.certified() && cond.admissible() {
+            "ADMISSIBLE"
+        } else {
+            "NOT admissible"
+        }
     );
     let [lo, hi] = cond.stance_normal_force_min;
     match cond.unilateral {
@@ -514,7 +550,11 @@ the ground must pull on the stance foot (minimum ∈ [{lo:.4}, {hi:.4}], body we
         println!(
             "  published digit check: {} {} the rounding interval {} of {}",
             ["half_phi", "torso_rate"][i],
-            if run.digits.inside[i] { "lies inside" } else { "is NOT inside" },
+            if run.digits.inside[i] {
+                "lies inside"
+            } else {
+                "is NOT inside"
+            },
             run.digits.intervals[i],
             run.digits.texts[i]
         );
@@ -555,15 +595,34 @@ fn cmd_verify(path: &str, json_out: bool) -> ExitCode {
         }
     };
     if json_out {
-        println!("{}", json!({"holds": v.all_hold(), "checks": v.checks, "tool_version_matches": v.tool_version_matches}));
+        println!(
+            "{}",
+            json!({"holds": v.all_hold(), "checks": v.checks, "tool_version_matches": v.tool_version_matches})
+        );
     } else {
         for c in &v.checks {
-            println!("  [{}] {} — {}", if c.holds { "ok" } else { "FAILS" }, c.claim, c.detail);
+            println!(
+                "  [{}] {} — {}",
+                if c.holds { "ok" } else { "FAILS" },
+                c.claim,
+                c.detail
+            );
         }
         if !v.tool_version_matches {
-            println!("  note: written by walker-prove {}, re-checked with {}", cert.tool_version, env!("CARGO_PKG_VERSION"));
+            println!(
+                "  note: written by walker-prove {}, re-checked with {}",
+                cert.tool_version,
+                env!("CARGO_PKG_VERSION")
+            );
         }
-        println!("{}", if v.all_hold() { "all claims hold" } else { "A CLAIM FAILS" });
+        println!(
+            "{}",
+            if v.all_hold() {
+                "all claims hold"
+            } else {
+                "A CLAIM FAILS"
+            }
+        );
     }
     if v.all_hold() {
         ExitCode::SUCCESS

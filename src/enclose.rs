@@ -39,8 +39,8 @@
 //! took. Any failed proof is an [`EncloseError`], never a warning.
 
 use crate::dual::Dual;
-use crate::interval::Interval as I;
 use crate::dynamics::{Dynamics, Walker};
+use crate::interval::Interval as I;
 use crate::model::{self, Params};
 use crate::search::jorba_zou_step;
 use crate::taylor::StateSeries;
@@ -246,7 +246,11 @@ pub(crate) fn widen(a: &IVec, b: &IVec) -> IVec {
 /// The value part of a dual series.
 pub(crate) fn values(s: &StateSeries<Dual<I, 6>>) -> StateSeries<I> {
     StateSeries {
-        coef: s.coef.iter().map(|c| std::array::from_fn(|i| c[i].v)).collect(),
+        coef: s
+            .coef
+            .iter()
+            .map(|c| std::array::from_fn(|i| c[i].v))
+            .collect(),
     }
 }
 
@@ -364,7 +368,11 @@ pub(crate) fn verified_inverse_with(q: &Matrix6<f64>, x: &Matrix6<f64>) -> Optio
 pub(crate) fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
     let mut idx: Vec<usize> = (0..6).collect();
     let key = |j: usize| a_mid.column(j).norm() * r[j].wid();
-    idx.sort_by(|&i, &j| key(j).partial_cmp(&key(i)).unwrap_or(std::cmp::Ordering::Equal));
+    idx.sort_by(|&i, &j| {
+        key(j)
+            .partial_cmp(&key(i))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     let permuted = Matrix6::from_fn(|i, j| a_mid[(i, idx[j])]);
     let qr = permuted.qr();
     qr.q()
@@ -441,15 +449,21 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
 
     /// Find and prove the a-priori enclosure over `[0, h]`, given the coefficients over the
     /// set's hull. With `c1`, the variational box is proved jointly.
-    pub(crate) fn apriori(&self, over_set: &StateSeries<Dual<I, 6>>, h: f64, c1: bool) -> Option<APriori> {
+    pub(crate) fn apriori(
+        &self,
+        over_set: &StateSeries<Dual<I, 6>>,
+        h: f64,
+        c1: bool,
+    ) -> Option<APriori> {
         let p = self.settings.order;
         let t = I::new(0.0, h)?;
         let tp1 = pow_interval(t, p + 1);
         let poly = values(over_set);
         let p_enc = poly.eval(&t, p);
         let vpoly = jacobian_poly(over_set, t, p);
-        let identity: IMat =
-            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }));
+        let identity: IMat = std::array::from_fn(|i| {
+            std::array::from_fn(|j| if i == j { I::one() } else { I::zero() })
+        });
         // First guess: the polynomial part plus the remainder estimated over the set.
         let z0: IVec = std::array::from_fn(|i| over_set.coef[p + 1][i].v);
         // The remainder over Y is larger than over the set; a generous slack (tiny next to the
@@ -457,7 +471,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let slack = |enc: &IVec, z: &IVec| -> IVec {
             std::array::from_fn(|i| {
                 let r = (z[i] * tp1).mag();
-                enc[i].inflate(1e3 * r + 1e-9 * enc[i].wid() + 1e-14 * enc[i].mag() + 1e-300, 0.0)
+                enc[i].inflate(
+                    1e3 * r + 1e-9 * enc[i].wid() + 1e-14 * enc[i].mag() + 1e-300,
+                    0.0,
+                )
             })
         };
         let mut y = slack(&p_enc, &z0);
@@ -526,8 +543,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         // R_V with DΦ E = B R_V: the state's Jacobian with respect to the unknowns, in the
         // coordinates of the set's basis B (the identity at the start).
         let mut ve: IJac = std::array::from_fn(|i| embedding[i].map(I::point));
-        let identity: IMat =
-            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { I::one() } else { I::zero() }));
+        let identity: IMat = std::array::from_fn(|i| {
+            std::array::from_fn(|j| if i == j { I::one() } else { I::zero() })
+        });
         let mut t = I::zero();
         let mut steps: Vec<StepRecord> = Vec::new();
         let mut theta1_min_before = f64::INFINITY;
@@ -552,7 +570,16 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             let mut h = jorba_zou_step(&s64, p, self.settings.step_tolerance);
             // Does the centre cross θ1 = 0 within this step?
             if let Some(s_cross) = first_root_theta1(&s64, p, h * 1.02) {
-                match self.crossing_step(&set, &ve, t, s_cross, c1, &mut steps, energy_initial, theta1_min_before) {
+                match self.crossing_step(
+                    &set,
+                    &ve,
+                    t,
+                    s_cross,
+                    c1,
+                    &mut steps,
+                    energy_initial,
+                    theta1_min_before,
+                ) {
                     Ok(m) => return Ok(m),
                     Err(CrossingFallback::Shorten) if s_cross > 1e-3 => {
                         h = 0.5 * s_cross;
@@ -582,7 +609,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                         .map(|a| a.y[0])
                         .unwrap_or_else(I::entire);
                     if !y.is_certainly_positive() && y.inf().is_finite() {
-                        return Err(EncloseError::EarlierCrossingNotExcluded { t: t.mid(), theta1: y });
+                        return Err(EncloseError::EarlierCrossingNotExcluded {
+                            t: t.mid(),
+                            theta1: y,
+                        });
                     }
                     return Err(EncloseError::APrioriFailed { t: t.mid(), h });
                 }
@@ -593,7 +623,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             if c1 {
                 // DΦ E = B R_V: carried in the state's own basis, so that the interval product
                 // B'⁻¹ J_step B ≈ I wraps little (the same idea as Lohner's method for the state).
-                let zd = ap.zd.as_ref().expect("C¹ a-priori has the variational remainder");
+                let zd = ap
+                    .zd
+                    .as_ref()
+                    .expect("C¹ a-priori has the variational remainder");
                 let hp1 = pow_interval(I::point(h), p + 1);
                 let jstep = imat_add(&jh, &imat_scale(zd, hp1));
                 let m = imat_mul(&binv, &imat_fmat(&jstep, &set.b));
@@ -657,8 +690,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let (b_new, qinv) = self.new_basis(&a_mid, &set.r);
         let qa = imat_mul(&qinv, &a);
         // (c − c') is exact for nearby doubles (Sterbenz), so only y's width enters.
-        let shift: IVec =
-            std::array::from_fn(|i| (I::point(set.c[i]) - I::point(c_new[i])) + y[i]);
+        let shift: IVec = std::array::from_fn(|i| (I::point(set.c[i]) - I::point(c_new[i])) + y[i]);
         let r_new = ivec_add(&imat_ivec(&qa, &set.r), &imat_ivec(&qinv, &shift));
         (
             LohnerSet {
@@ -718,16 +750,24 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         if !hull[0].is_certainly_positive() {
             return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
                 t: t.mid(),
-                reason: format!("θ1 ∈ {} is not certainly positive at the start of the crossing step", hull[0]),
+                reason: format!(
+                    "θ1 ∈ {} is not certainly positive at the start of the crossing step",
+                    hull[0]
+                ),
             }));
         }
         let identity = identity_imat();
         let over_set = self.dual_series(&hull, &identity);
         // Margin past the predicted crossing: enough for θ1 to be certainly negative at the end.
-        let rate = self.ws.vector_field(self.params, &hull)[0].mid().abs().max(1e-300);
+        let rate = self.ws.vector_field(self.params, &hull)[0]
+            .mid()
+            .abs()
+            .max(1e-300);
         let margin = (1e-6 * (1.0 + s_cross)).max(8.0 * hull[0].wid() / rate);
         let h_y = s_cross + margin;
-        let ap = self.apriori(&over_set, h_y, c1).ok_or(CrossingFallback::Shorten)?;
+        let ap = self
+            .apriori(&over_set, h_y, c1)
+            .ok_or(CrossingFallback::Shorten)?;
         // ẋ_0 over the whole a-priori box (θ̇1 for the walker).
         let f_y = self.ws.vector_field(self.params, &ap.y);
         let u1 = f_y[0];
@@ -748,7 +788,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         if !theta1_end.is_certainly_negative() {
             return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
                 t: t.mid() + h_y,
-                reason: format!("θ1 ∈ {theta1_end} at the end of the crossing step is not certainly negative"),
+                reason: format!(
+                    "θ1 ∈ {theta1_end} at the end of the crossing step is not certainly negative"
+                ),
             }));
         }
         steps.push(self.record(t, h_y, &hull, &ap.y));
@@ -787,7 +829,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let dh = if c1 {
             // DΦ at τ: J_S V_k with J_S = Σ V_[i](hull) S^i + S^{p+1} V_[p+1](Y, W).
             let js = jacobian_poly(&over_set, offset, p);
-            let zd = ap.zd.as_ref().expect("C¹ a-priori has the variational remainder");
+            let zd = ap
+                .zd
+                .as_ref()
+                .expect("C¹ a-priori has the variational remainder");
             let j_step = imat_add(&js, &imat_scale(zd, pow_interval(offset, p + 1)));
             let dphi_e = imat_ijac(&imat_fmat(&j_step, &set.b), ve);
             let f = self.ws.vector_field(self.params, &x_tau);
@@ -807,7 +852,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             state_at_section: x_tau,
             transversal_rate: u1,
             theta1_min_before: theta1_min_before.min(hull[0].inf()),
-            energy_at_section: self.ws.energy(self.params, &x_tau).unwrap_or_else(I::entire),
+            energy_at_section: self
+                .ws
+                .energy(self.params, &x_tau)
+                .unwrap_or_else(I::entire),
             energy_initial,
             steps: std::mem::take(steps),
             order: p,

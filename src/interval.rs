@@ -264,11 +264,17 @@ impl Interval {
         let (a, b) = (self.0.inf(), self.0.sup());
         if a.is_finite() && b.is_finite() {
             let r = if a >= 0.0 {
-                product_down_up(a, a).zip(product_down_up(b, b)).map(|(l, u)| (l.0, u.1))
+                product_down_up(a, a)
+                    .zip(product_down_up(b, b))
+                    .map(|(l, u)| (l.0, u.1))
             } else if b <= 0.0 {
-                product_down_up(b, b).zip(product_down_up(a, a)).map(|(l, u)| (l.0, u.1))
+                product_down_up(b, b)
+                    .zip(product_down_up(a, a))
+                    .map(|(l, u)| (l.0, u.1))
             } else {
-                product_down_up(a, a).zip(product_down_up(b, b)).map(|(x, y)| (0.0, x.1.max(y.1)))
+                product_down_up(a, a)
+                    .zip(product_down_up(b, b))
+                    .map(|(x, y)| (0.0, x.1.max(y.1)))
             };
             if let Some((lo, hi)) = r {
                 if let Ok(iv) = Iv::try_from((lo + 0.0, hi + 0.0)) {

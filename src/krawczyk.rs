@@ -69,7 +69,13 @@ fn identity_minus_c_dh(c: &[[f64; 2]; 2], dh: &[[I; 2]; 2]) -> [[I; 2]; 2] {
 /// * `h_m`: an enclosure of `H(m)`;
 /// * `c`: an approximate inverse of `DH(m)`;
 /// * `dh`: an enclosure of `DH` over all of `X`.
-pub fn krawczyk(m: [f64; 2], h_m: [I; 2], c: [[f64; 2]; 2], dh: [[I; 2]; 2], x: [I; 2]) -> KrawczykOutcome {
+pub fn krawczyk(
+    m: [f64; 2],
+    h_m: [I; 2],
+    c: [[f64; 2]; 2],
+    dh: [[I; 2]; 2],
+    x: [I; 2],
+) -> KrawczykOutcome {
     if !(x[0].contains(m[0]) && x[1].contains(m[1])) {
         return KrawczykOutcome::Inconclusive {
             x,
@@ -115,7 +121,10 @@ pub fn inverse2(d: [[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
     if det == 0.0 || !det.is_finite() {
         return None;
     }
-    Some([[d[1][1] / det, -d[0][1] / det], [-d[1][0] / det, d[0][0] / det]])
+    Some([
+        [d[1][1] / det, -d[0][1] / det],
+        [-d[1][0] / det, d[0][0] / det],
+    ])
 }
 
 #[cfg(test)]
@@ -159,6 +168,9 @@ mod tests {
     #[test]
     fn too_wide_a_box_is_inconclusive() {
         let out = run([1.5, 1.5], 2.5);
-        assert!(matches!(out, KrawczykOutcome::Inconclusive { .. }), "{out:?}");
+        assert!(
+            matches!(out, KrawczykOutcome::Inconclusive { .. }),
+            "{out:?}"
+        );
     }
 }

@@ -5,6 +5,7 @@ pub mod convergence;
 pub mod dual;
 pub mod dynamics;
 pub mod enclose;
+pub mod enclose_mp;
 pub mod interval;
 pub mod krawczyk;
 pub mod model;

@@ -185,9 +185,7 @@ fn mass_matrix_and_rhs_with<S: Scalar>(
     let a = ml.clone() * l.clone() * pl.clone();
     let b = mt.clone() * l.clone() * pt.clone();
     let lp = l.clone() - pl.clone();
-    let m11 = ml.clone() * lp.sqr()
-        + p.leg_inertia.clone()
-        + (ml.clone() + mt.clone()) * l.sqr();
+    let m11 = ml.clone() * lp.sqr() + p.leg_inertia.clone() + (ml.clone() + mt.clone()) * l.sqr();
     let m22 = ml.clone() * pl.sqr() + p.leg_inertia.clone();
     let m33 = mt.clone() * pt.sqr() + p.torso_inertia.clone();
     let m12 = -(a.clone() * t.c12.clone());
@@ -200,8 +198,8 @@ fn mass_matrix_and_rhs_with<S: Scalar>(
         + k.clone() * (psi.clone() - th1.clone());
     let v2 = -(a * t.s12.clone() * u1sq.clone()) - g.clone() * ml * pl * t.s2.clone()
         + k.clone() * (psi.clone() - th2.clone());
-    let v3 = b * t.s13.clone() * u1sq + g * mt * pt * t.sp.clone()
-        - k * (psi.clone() + psi - th1 - th2);
+    let v3 =
+        b * t.s13.clone() * u1sq + g * mt * pt * t.sp.clone() - k * (psi.clone() + psi - th1 - th2);
     ([m11, m22, m33, m12, m13, S::zero()], [v1, v2, v3])
 }
 
@@ -270,9 +268,10 @@ pub fn energy<S: Scalar>(p: &Params<S>, x: &[S]) -> S {
     let u = &x[3..6];
     let mu = apply_sym3(&m, &[u[0].clone(), u[1].clone(), u[2].clone()]);
     let two = S::from_exact(2.0);
-    let kinetic =
-        (u[0].clone() * mu[0].clone() + u[1].clone() * mu[1].clone() + u[2].clone() * mu[2].clone())
-            / two.clone();
+    let kinetic = (u[0].clone() * mu[0].clone()
+        + u[1].clone() * mu[1].clone()
+        + u[2].clone() * mu[2].clone())
+        / two.clone();
     let ml = p.leg_mass.clone();
     let l = p.leg_length.clone();
     let mt = p.torso_mass.clone();
@@ -378,8 +377,7 @@ pub fn ground_reaction_with<S: Scalar>(p: &Params<S>, x: &[S], acc: &[S; 3]) -> 
     let mtpt = mt * pt;
     let fx = -(g1.clone() * stance[0].clone()) + mlpl.clone() * swing[0].clone()
         - mtpt.clone() * torso[0].clone();
-    let fy = -(g1 * stance[1].clone()) + mlpl * swing[1].clone() - mtpt * torso[1].clone()
-        + weight;
+    let fy = -(g1 * stance[1].clone()) + mlpl * swing[1].clone() - mtpt * torso[1].clone() + weight;
     [fx, fy]
 }
 

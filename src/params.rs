@@ -194,9 +194,12 @@ impl ParamFile {
         check_keys(model_t, "model", &PARAM_NAMES, source, &err)?;
         let mut values = Vec::with_capacity(10);
         for name in PARAM_NAMES {
-            let item = model_t
-                .get(name)
-                .ok_or_else(|| err(format!("missing key `model.{name}`")))?;
+            let item = model_t.get(name).ok_or_else(|| {
+                err(format!(
+                    "missing key `model.{name}` in [model] (line {})",
+                    table_line(model_t, source)
+                ))
+            })?;
             values.push(param_value(item, &format!("model.{name}"), source, &err)?);
         }
         let model = Params::from_array(values.try_into().expect("ten parameters"));
@@ -206,14 +209,25 @@ impl ParamFile {
         let guess_item = |k: &str| {
             guess_t
                 .get(k)
-                .ok_or_else(|| err(format!("missing key `guess.{k}`")))
+                .ok_or_else(|| {
+                    err(format!(
+                        "missing key `guess.{k}` in [guess] (line {})",
+                        table_line(guess_t, source)
+                    ))
+                })
                 .and_then(|item| number(item, &format!("guess.{k}"), source, &err))
         };
         let guess = [guess_item("half_phi")?, guess_item("torso_rate")?];
 
         let mut search = SearchSettings::default();
         if let Some(t) = section("search")? {
-            check_keys(t, "search", &["max_iterations", "tolerance", "rk4_step"], source, &err)?;
+            check_keys(
+                t,
+                "search",
+                &["max_iterations", "tolerance", "rk4_step"],
+                source,
+                &err,
+            )?;
             if let Some(i) = t.get("max_iterations") {
                 search.max_iterations =
                     positive_integer(i, "search.max_iterations", 1000, source, &err)?;
@@ -227,7 +241,13 @@ impl ParamFile {
         }
         let mut certify = CertifySettings::default();
         if let Some(t) = section("certify")? {
-            check_keys(t, "certify", &["order", "precision", "precision_order"], source, &err)?;
+            check_keys(
+                t,
+                "certify",
+                &["order", "precision", "precision_order"],
+                source,
+                &err,
+            )?;
             if let Some(i) = t.get("order") {
                 certify.order = positive_integer(i, "certify.order", 60, source, &err)?;
                 if certify.order < 4 {
@@ -300,6 +320,11 @@ impl ParamFile {
 
 fn line_of(source: &str, offset: usize) -> usize {
     source[..offset.min(source.len())].matches('\n').count() + 1
+}
+
+/// The line of a table's header.
+fn table_line(t: &toml_edit::Table, source: &str) -> usize {
+    t.span().map(|s| line_of(source, s.start)).unwrap_or(0)
 }
 
 fn item_line(item: &Item, source: &str) -> usize {
@@ -511,13 +536,41 @@ mod tests {
     #[test]
     fn refuses_bad_inputs_naming_key_and_line() {
         let cases = [
-            (PAPER.replace("spring = 1.5", "spring = -1"), "model.spring", "line 11"),
-            (PAPER.replace("gravity = 1", "gravity = 0"), "model.gravity", "line 4"),
-            (PAPER.replace("leg_com = 0.5", "leg_com = 1.5"), "model.leg_com", "line 5"),
-            (PAPER.replace("torso_mass = 0.7", "torso_mass = nan"), "model.torso_mass", "line 7"),
-            (PAPER.replace("torso_mass = 0.7", "torso_mass = \"a\""), "model.torso_mass", "line 7"),
-            (PAPER.replace("spring = 1.5", "spring = 1.5\nspirng = 2"), "model.spirng", "line 12"),
-            (PAPER.replace("leg_inertia = 0.09\n", ""), "model.leg_inertia", ""),
+            (
+                PAPER.replace("spring = 1.5", "spring = -1"),
+                "model.spring",
+                "line 11",
+            ),
+            (
+                PAPER.replace("gravity = 1", "gravity = 0"),
+                "model.gravity",
+                "line 4",
+            ),
+            (
+                PAPER.replace("leg_com = 0.5", "leg_com = 1.5"),
+                "model.leg_com",
+                "line 5",
+            ),
+            (
+                PAPER.replace("torso_mass = 0.7", "torso_mass = nan"),
+                "model.torso_mass",
+                "line 7",
+            ),
+            (
+                PAPER.replace("torso_mass = 0.7", "torso_mass = \"a\""),
+                "model.torso_mass",
+                "line 7",
+            ),
+            (
+                PAPER.replace("spring = 1.5", "spring = 1.5\nspirng = 2"),
+                "model.spirng",
+                "line 12",
+            ),
+            (
+                PAPER.replace("leg_inertia = 0.09\n", ""),
+                "model.leg_inertia",
+                "",
+            ),
         ];
         for (text, key, line) in cases {
             let e = ParamFile::parse("t", &text).unwrap_err().to_string();
@@ -527,10 +580,15 @@ mod tests {
 
     #[test]
     fn ranges() {
-        let f = ParamFile::parse("t", &PAPER.replace("spring = 1.5", "spring = [1.4999, 1.5001]"))
-            .unwrap();
+        let f = ParamFile::parse(
+            "t",
+            &PAPER.replace("spring = 1.5", "spring = [1.4999, 1.5001]"),
+        )
+        .unwrap();
         assert!(!f.model.spring.is_point());
         assert!((f.model.spring.mid() - 1.5).abs() < 1e-15);
-        assert!(ParamFile::parse("t", &PAPER.replace("spring = 1.5", "spring = [1.6, 1.5]")).is_err());
+        assert!(
+            ParamFile::parse("t", &PAPER.replace("spring = 1.5", "spring = [1.6, 1.5]")).is_err()
+        );
     }
 }

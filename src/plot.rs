@@ -675,3 +675,94 @@ pub fn write_gait_figures(g: &GaitSamples, dir: &Path) -> Result<Vec<String>, Pl
     gait_series_figure(g, &b)?;
     Ok(vec![a.display().to_string(), b.display().to_string()])
 }
+
+/// Enclosure widths along a validated trajectory: one labelled run's step start times and the
+/// widths of the state's hull at each of them.
+#[derive(Clone, Debug)]
+pub struct WidthSeries {
+    pub label: String,
+    pub t: Vec<f64>,
+    pub widths: Vec<[f64; 6]>,
+}
+
+/// How rigour is spent: log10 of the enclosure widths of every state component along the half
+/// step, for one or more validated runs (e.g. the point enclosure and the C¹ box).
+pub fn widths_figure(runs: &[WidthSeries], path: &Path) -> Result<(), PlotError> {
+    finish(path, draw_widths(runs, path))
+}
+
+fn draw_widths(runs: &[WidthSeries], path: &Path) -> DrawResult {
+    let root = SVGBackend::new(path, (1000, 360 * runs.len().max(1) as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((runs.len().max(1), 1));
+    let names = ["θ1", "θ2", "θ3", "θ̇1", "θ̇2", "θ̇3"];
+    // Angles in full colour, rates lighter.
+    let colours = [
+        STANCE,
+        SWING,
+        TORSO,
+        RGBColor(130, 170, 230),
+        RGBColor(245, 170, 110),
+        RGBColor(120, 200, 140),
+    ];
+    for (run, area) in runs.iter().zip(panels.iter()) {
+        let logs: Vec<[f64; 6]> = run
+            .widths
+            .iter()
+            .map(|w| w.map(|v| if v > 0.0 { v.log10() } else { f64::NAN }))
+            .collect();
+        let finite = logs.iter().flatten().filter(|v| v.is_finite());
+        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+        let (lo, hi) = if lo.is_finite() {
+            (lo.floor() - 0.5, hi.ceil() + 0.5)
+        } else {
+            (-17.0, 0.0)
+        };
+        let t_end = run.t.last().copied().unwrap_or(1.0).max(1e-9);
+        let mut chart = ChartBuilder::on(area)
+            .caption(
+                format!("enclosure widths along the half step: {}", run.label),
+                (FONT, 18),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_end * 1.02, lo..hi)?;
+        chart
+            .configure_mesh()
+            .x_desc("t (step start times)")
+            .y_desc("log10 width")
+            .label_style((FONT, 14))
+            .light_line_style(GREY.mix(0.1))
+            .draw()?;
+        for i in 0..6 {
+            let style = if i < 3 {
+                colours[i].stroke_width(2)
+            } else {
+                colours[i].stroke_width(1)
+            };
+            let pts: Vec<(f64, f64)> = run
+                .t
+                .iter()
+                .zip(&logs)
+                .filter(|(_, l)| l[i].is_finite())
+                .map(|(t, l)| (*t, l[i]))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts, style))?
+                .label(names[i])
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(GREY)
+            .label_font((FONT, 13))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}

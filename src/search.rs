@@ -80,16 +80,22 @@ impl TaylorControl {
 /// Jorba–Zou step size from the last two coefficients of a series of order `p`:
 /// `h = min_j (ε / ‖x_[j]‖∞)^{1/j}` for `j = p−1, p`, with a safety factor.
 pub fn jorba_zou_step<C: Approx>(s: &StateSeries<C>, p: usize, tol: f64) -> f64 {
-    let scale = s.coef[0].iter().map(|x| x.approx().abs()).fold(1.0, f64::max);
+    let scale = s.coef[0]
+        .iter()
+        .map(|x| x.approx().abs())
+        .fold(1.0, f64::max);
     let eps = tol * scale;
     let mut h = f64::INFINITY;
     for j in [p - 1, p] {
-        let n = s.coef[j].iter().map(|x| x.approx().abs()).fold(0.0, f64::max);
+        let n = s.coef[j]
+            .iter()
+            .map(|x| x.approx().abs())
+            .fold(0.0, f64::max);
         if n > 0.0 {
             h = h.min((eps / n).powf(1.0 / j as f64));
         }
     }
-    // exp(−2) safety as recommended by Jorba & Zou.
+    // Safety factor exp(−2/(p−1)) on the step (Jorba & Zou 2005, §3.2.1).
     h * (-2.0f64 / (p as f64 - 1.0)).exp()
 }
 
@@ -113,10 +119,7 @@ impl Trajectory {
     }
     /// The end time.
     pub fn t_end(&self) -> f64 {
-        self.steps
-            .last()
-            .map(|(t0, h, _)| t0 + h)
-            .unwrap_or(0.0)
+        self.steps.last().map(|(t0, h, _)| t0 + h).unwrap_or(0.0)
     }
 }
 
@@ -202,7 +205,8 @@ pub fn taylor_to_section<C: Approx>(
             // τ = s − θ1(s)/θ̇1(s), exact to first order in any perturbation.
             let dtau = -(state[0].clone() / state[3].clone());
             let f = model::vector_field(p, &state);
-            let state: State<C> = std::array::from_fn(|i| state[i].clone() + f[i].clone() * dtau.clone());
+            let state: State<C> =
+                std::array::from_fn(|i| state[i].clone() + f[i].clone() * dtau.clone());
             return Ok(Crossing {
                 time: t + sv + dtau,
                 state,
@@ -256,8 +260,15 @@ pub fn shooting_map_taylor(
 }
 
 /// One classical RK4 step of `ẋ = f(x)`.
-fn rk4_step(p: &Params<f64>, x: &State<f64>, h: f64, f: &dyn Fn(&Params<f64>, &State<f64>) -> State<f64>) -> State<f64> {
-    let add = |a: &State<f64>, b: &State<f64>, s: f64| -> State<f64> { std::array::from_fn(|i| a[i] + s * b[i]) };
+fn rk4_step(
+    p: &Params<f64>,
+    x: &State<f64>,
+    h: f64,
+    f: &dyn Fn(&Params<f64>, &State<f64>) -> State<f64>,
+) -> State<f64> {
+    let add = |a: &State<f64>, b: &State<f64>, s: f64| -> State<f64> {
+        std::array::from_fn(|i| a[i] + s * b[i])
+    };
     let k1 = f(p, x);
     let k2 = f(p, &add(x, &k1, h / 2.0));
     let k3 = f(p, &add(x, &k2, h / 2.0));
@@ -297,29 +308,44 @@ pub fn rk4_to_section(
             y[..6].copy_from_slice(&x);
             y[6] = t;
             let d = -x[0];
-            let add = |a: &[f64; 7], b: &[f64; 7], s: f64| -> [f64; 7] { std::array::from_fn(|i| a[i] + s * b[i]) };
+            let add = |a: &[f64; 7], b: &[f64; 7], s: f64| -> [f64; 7] {
+                std::array::from_fn(|i| a[i] + s * b[i])
+            };
             let k1 = g(&y);
             let k2 = g(&add(&y, &k1, d / 2.0));
             let k3 = g(&add(&y, &k2, d / 2.0));
             let k4 = g(&add(&y, &k3, d));
-            let y: [f64; 7] = std::array::from_fn(|i| y[i] + d / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            let y: [f64; 7] = std::array::from_fn(|i| {
+                y[i] + d / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
             let mut xs: State<f64> = std::array::from_fn(|i| y[i]);
             xs[0] = 0.0;
             if xs[3] >= -1e-9 {
-                return Err(SearchError::Grazing { t: y[6], rate: xs[3] });
+                return Err(SearchError::Grazing {
+                    t: y[6],
+                    rate: xs[3],
+                });
             }
             return Ok((xs, y[6], n));
         }
         x = next;
         t += h;
         if t > t_max {
-            return Err(SearchError::SectionNotReached { t_max, theta1: x[0] });
+            return Err(SearchError::SectionNotReached {
+                t_max,
+                theta1: x[0],
+            });
         }
     }
 }
 
 /// H with the paper's RK4 method and a central finite-difference Jacobian.
-pub fn shooting_map_rk4(p: &Params<f64>, aw: [f64; 2], h: f64, t_max: f64) -> Result<MapValue, SearchError> {
+pub fn shooting_map_rk4(
+    p: &Params<f64>,
+    aw: [f64; 2],
+    h: f64,
+    t_max: f64,
+) -> Result<MapValue, SearchError> {
     let eval = |a: f64, w: f64| -> Result<(State<f64>, f64, usize), SearchError> {
         rk4_to_section(p, &model::symmetric_initial_state(a, w), h, t_max)
     };

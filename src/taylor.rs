@@ -363,9 +363,8 @@ impl<C: Scalar> StateSeries<C> {
 
     /// The derivative of the polynomial of degree `upto` at `h`.
     pub fn eval_derivative(&self, h: &C, upto: usize) -> [C; 6] {
-        let mut s: [C; 6] = std::array::from_fn(|i| {
-            C::from_exact(upto as f64) * self.coef[upto][i].clone()
-        });
+        let mut s: [C; 6] =
+            std::array::from_fn(|i| C::from_exact(upto as f64) * self.coef[upto][i].clone());
         for k in (1..upto).rev() {
             for i in 0..6 {
                 s[i] = s[i].clone() * h.clone() + C::from_exact(k as f64) * self.coef[k][i].clone();
@@ -406,7 +405,12 @@ impl WalkerSeries {
     /// with initial state in `x0` and parameters in `params` (the interval solve with `M_[0]`
     /// included), provided the determinant enclosure excludes zero; if it does not, the
     /// coefficients are non-finite or unbounded and every later inclusion test fails.
-    pub fn series<C: Scalar>(&self, params: &Params<C>, x0: &[C; 6], order: usize) -> StateSeries<C> {
+    pub fn series<C: Scalar>(
+        &self,
+        params: &Params<C>,
+        x0: &[C; 6],
+        order: usize,
+    ) -> StateSeries<C> {
         let mut ev = TapeEval::new(&self.tape, params, order + 1);
         let mut x: Vec<[C; 6]> = vec![std::array::from_fn(|_| C::zero()); order + 2];
         x[0] = x0.clone();
@@ -574,7 +578,9 @@ impl<S: Scalar> Scalar for Jet<S> {
         (Jet(s), Jet(c))
     }
     fn sqr(&self) -> Self {
-        Jet((0..self.0.len()).map(|k| square_coefficient(&self.0, k)).collect())
+        Jet((0..self.0.len())
+            .map(|k| square_coefficient(&self.0, k))
+            .collect())
     }
     fn mag(&self) -> f64 {
         self.0[0].mag()
@@ -605,7 +611,14 @@ mod tests {
         let x = Jet::variable(0.3_f64, 6);
         let (s, c) = x.sin_cos();
         let fact = [1.0, 1.0, 2.0, 6.0, 24.0, 120.0];
-        let ds = [0.3f64.sin(), 0.3f64.cos(), -0.3f64.sin(), -0.3f64.cos(), 0.3f64.sin(), 0.3f64.cos()];
+        let ds = [
+            0.3f64.sin(),
+            0.3f64.cos(),
+            -0.3f64.sin(),
+            -0.3f64.cos(),
+            0.3f64.sin(),
+            0.3f64.cos(),
+        ];
         for k in 0..6 {
             assert!((s.0[k] - ds[k] / fact[k]).abs() < 1e-15);
         }
@@ -634,7 +647,11 @@ mod tests {
         let fb = model::vector_field(&p, &bwd);
         for i in 0..6 {
             let d = (ff[i] - fb[i]) / (2.0 * h) / 2.0;
-            assert!((s.coef[2][i] - d).abs() < 1e-7, "{i}: {} vs {d}", s.coef[2][i]);
+            assert!(
+                (s.coef[2][i] - d).abs() < 1e-7,
+                "{i}: {} vs {d}",
+                s.coef[2][i]
+            );
         }
     }
 
@@ -646,13 +663,18 @@ mod tests {
         let x0 = [0.7, -0.6, 0.1, 0.2, -0.3, -7.0];
         let s = WalkerSeries::new().series(&p, &x0, 5);
         let n = 4;
-        let xj: Vec<Jet<f64>> = (0..6).map(|i| Jet((0..n).map(|k| s.coef[k][i]).collect())).collect();
+        let xj: Vec<Jet<f64>> = (0..6)
+            .map(|i| Jet((0..n).map(|k| s.coef[k][i]).collect()))
+            .collect();
         let pj = p.map(|v| Jet::constant(v, n));
         let f = model::vector_field(&pj, &xj);
         for i in 0..6 {
             for k in 0..n - 1 {
                 let expect = (k as f64 + 1.0) * s.coef[k + 1][i];
-                assert!((f[i].0[k] - expect).abs() < 1e-11 * (1.0 + expect.abs()), "{i} {k}");
+                assert!(
+                    (f[i].0[k] - expect).abs() < 1e-11 * (1.0 + expect.abs()),
+                    "{i} {k}"
+                );
             }
         }
     }
