@@ -371,18 +371,39 @@ fn product_down_up(a: f64, b: f64) -> Option<(f64, f64)> {
 }
 
 #[inline(always)]
+fn product_down(a: f64, b: f64) -> Option<f64> {
+    product_down_up(a, b).map(|(d, _)| d)
+}
+
+#[inline(always)]
+fn product_up(a: f64, b: f64) -> Option<f64> {
+    product_down_up(a, b).map(|(_, u)| u)
+}
+
+/// `[a, b] × [c, d]` by the sign cases of Moore's table: two products when neither factor
+/// straddles zero, four otherwise.
+#[inline(always)]
 fn fast_mul(x: Interval, y: Interval) -> Option<Interval> {
     let (a, b, c, d) = (x.0.inf(), x.0.sup(), y.0.inf(), y.0.sup());
     if !(a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()) {
         return None;
     }
-    let (p1l, p1u) = product_down_up(a, c)?;
-    let (p2l, p2u) = product_down_up(a, d)?;
-    let (p3l, p3u) = product_down_up(b, c)?;
-    let (p4l, p4u) = product_down_up(b, d)?;
-    let lo = p1l.min(p2l).min(p3l.min(p4l));
-    let hi = p1u.max(p2u).max(p3u.max(p4u));
-    // −0 lower bounds are harmless; normalise for equality with inari's results.
+    let (lo, hi) = if a >= 0.0 && c >= 0.0 {
+        (product_down(a, c)?, product_up(b, d)?)
+    } else if b <= 0.0 && d <= 0.0 {
+        (product_down(b, d)?, product_up(a, c)?)
+    } else if a >= 0.0 && d <= 0.0 {
+        (product_down(b, c)?, product_up(a, d)?)
+    } else if b <= 0.0 && c >= 0.0 {
+        (product_down(a, d)?, product_up(b, c)?)
+    } else {
+        let (p1l, p1u) = product_down_up(a, c)?;
+        let (p2l, p2u) = product_down_up(a, d)?;
+        let (p3l, p3u) = product_down_up(b, c)?;
+        let (p4l, p4u) = product_down_up(b, d)?;
+        (p1l.min(p2l).min(p3l.min(p4l)), p1u.max(p2u).max(p3u.max(p4u)))
+    };
+    // −0 bounds are harmless; normalise them for equality with inari's results.
     Some(Interval(Iv::try_from((lo + 0.0, hi + 0.0)).ok()?))
 }
 

@@ -352,3 +352,34 @@ fn nalgebra_matrix_of_intervals() {
         .is_some());
     assert_eq!(p[(1, 1)], Interval::from_exact(4.0));
 }
+
+/// Endpoints over many magnitudes and both signs, including exact zeros.
+fn endpoint() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(0.0),
+        (-1e3..1e3f64),
+        (-1.0..1.0f64).prop_map(|x| x * 1e-150),
+        (-1.0..1.0f64).prop_map(|x| x * 1e150),
+        (-20i32..20).prop_map(|k| k as f64 * 0.125),
+    ]
+}
+
+fn interval_from(a: f64, b: f64) -> Interval {
+    Interval::new(a.min(b), a.max(b)).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4000))]
+
+    /// The fast +, −, × and sqr (error-free transformations, no rounding-mode switches) give
+    /// exactly inari's correctly rounded results.
+    #[test]
+    fn fast_kernel_equals_inari(a in endpoint(), b in endpoint(), c in endpoint(), d in endpoint()) {
+        let x = interval_from(a, b);
+        let y = interval_from(c, d);
+        prop_assert_eq!((x + y).0, x.0 + y.0);
+        prop_assert_eq!((x - y).0, x.0 - y.0);
+        prop_assert_eq!((x * y).0, x.0 * y.0);
+        prop_assert_eq!(x.sqr().0, x.0.sqr());
+    }
+}
