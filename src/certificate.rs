@@ -40,7 +40,14 @@ pub struct SettingsRecord {
     pub max_condition: String,
     pub max_steps: usize,
     pub t_max: String,
+    /// Working precision (bits) of the point enclosure of `H(m)`: 53 is double.
     pub precision: u32,
+    /// With `precision > 53`: the Taylor order of the extended-precision point enclosure.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub precision_order: Option<usize>,
+    /// With `precision > 53`: its Jorba–Zou step tolerance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub precision_step_tolerance: Option<String>,
 }
 
 /// The claims of a certificate.
@@ -151,7 +158,9 @@ impl Certificate {
                 max_condition: f2s(s.max_condition),
                 max_steps: s.max_steps,
                 t_max: f2s(s.t_max),
-                precision: 53,
+                precision: run.precision,
+                precision_order: run.mp_settings.as_ref().map(|m| m.order),
+                precision_step_tolerance: run.mp_settings.as_ref().map(|m| f2s(m.step_tolerance)),
             },
             m: run.m.map(f2s),
             c: run.c.map(|row| row.map(f2s)),
@@ -263,12 +272,33 @@ pub fn verify(
     let pf = ParamFile::parse("certificate params_text", &cert.params_text)
         .map_err(|e| e.to_string())?;
     let s = &cert.settings;
-    if s.precision != 53 {
+    if !(53..=crate::mp_interval::MAX_PRECISION).contains(&s.precision) {
         return Err(format!(
-            "precision {} is not supported by this verifier",
-            s.precision
+            "precision {} is not supported by this verifier (53..={})",
+            s.precision,
+            crate::mp_interval::MAX_PRECISION
         ));
     }
+    // The extended-precision point enclosure, with the recorded order and step tolerance.
+    let mp_settings = match certify::mp_settings_for(&pf, s.precision) {
+        None => None,
+        Some(mut mps) => {
+            if let Some(o) = s.precision_order {
+                if !(4..=200).contains(&o) {
+                    return Err("precision_order out of range".into());
+                }
+                mps.order = o;
+            }
+            if let Some(t) = &s.precision_step_tolerance {
+                let t = parse_f(t, "precision_step_tolerance")?;
+                if !(t > 0.0 && t < 1.0) {
+                    return Err("precision_step_tolerance out of range".into());
+                }
+                mps.step_tolerance = t;
+            }
+            Some(mps)
+        }
+    };
     if !(4..=60).contains(&s.order) || s.max_steps == 0 {
         return Err("settings out of range".into());
     }
@@ -323,7 +353,16 @@ pub fn verify(
     let inside2 = |a: &[I; 2], b: &[I; 2]| a[0].subset(b[0]) && a[1].subset(b[1]);
 
     progress("point enclosure", 0.0);
-    let point = match enc.enclose_map(I::point(m[0]), I::point(m[1]), false, |_| {}) {
+    let params_mp = mp_settings
+        .as_ref()
+        .map(|mps| crate::enclose_mp::params_mp(&pf, mps.bits));
+    let point = match certify::point_enclosure(
+        &params,
+        params_mp.as_ref().zip(mp_settings.as_ref()),
+        &settings,
+        m,
+        |_| {},
+    ) {
         Ok(p) => p,
         Err(e) => {
             check("H(m) enclosure", false, e.to_string());
@@ -368,7 +407,7 @@ pub fn verify(
         );
     }
     let mut cond = certify::conditions(&params, x, &over_box);
-    cond.half_period = certify::tight_half_period(&point, &over_box, m, x);
+    cond.half_period = certify::tight_half_period_at(point.crossing_time, &over_box, m, x);
     check(
         "half period ⊆ claimed",
         cond.half_period.subset(half_claim),

@@ -2,7 +2,10 @@
 //!
 //! 1. **Steer** (f64): Newton on H from the guess gives a point `m` near the root and
 //!    `C ≈ DH(m)⁻¹`.
-//! 2. **Point enclosure**: `H(m)` from the thin initial state, as tight as possible.
+//! 2. **Point enclosure**: `H(m)` from the thin initial state, as tight as possible: in double
+//!    ([`crate::enclose`]), or with `--precision BITS` in multiprecision
+//!    ([`crate::enclose_mp`], after one steering Newton step on `m` in multiprecision), which
+//!    makes the tight box small enough to prove the paper's twelve digits.
 //! 3. **Tight box**: `X = hull(m, m − C·H(m))`, inflated a little and shaped by `C·H(m)`
 //!    (its width is limited by the width of `H(m)`); `DH(X)` from the C¹ run over `X`; Krawczyk.
 //! 4. **Isolating box**: a larger box, sized from the measured contraction, in which uniqueness
@@ -19,9 +22,11 @@
 //! the ground must pull), or neither is proved.
 
 use crate::enclose::{EncloseError, EncloseSettings, FlowEncloser, MapEnclosure};
+use crate::enclose_mp::{self, MpEncloser, MpSettings};
 use crate::interval::Interval as I;
 use crate::krawczyk::{self, KrawczykOutcome};
 use crate::model::{self, Params};
+use crate::mp_interval::MpInterval;
 use crate::params::ParamFile;
 use crate::search::{self, SearchError, TaylorControl};
 use crate::taylor::WalkerSeries;
@@ -97,9 +102,17 @@ pub struct Certification {
     /// The f64 point `m` and preconditioner `C`.
     pub m: [f64; 2],
     pub c: [[f64; 2]; 2],
-    /// `H(m)`.
+    /// `H(m)` (rounded outward to doubles in extended precision).
     pub h_m: [I; 2],
+    /// `H(m)` in multiprecision, with `precision > 53`.
+    pub h_m_mp: Option<[MpInterval; 2]>,
     pub point_steps: usize,
+    /// Working precision (bits) of the point enclosure: 53 is double.
+    pub precision: u32,
+    /// Taylor order of the point enclosure.
+    pub point_order: usize,
+    /// The extended-precision settings of the point enclosure, with `precision > 53`.
+    pub mp_settings: Option<MpSettings>,
     /// The tight box and its Krawczyk outcome.
     pub tight: KrawczykOutcome,
     pub tight_contraction: f64,
@@ -193,6 +206,26 @@ pub fn certify(
     policy: &BoxPolicy,
     progress: Progress,
 ) -> Result<Certification, CertifyError> {
+    certify_with(pf, settings, policy, None, progress)
+}
+
+/// [`certify`] with the point enclosure of `H(m)` in extended precision when `point_mp` is given
+/// (see [`crate::enclose_mp`]); the C¹ enclosure over the box stays in double.
+///
+/// In extended precision, `m` is first refined by one Newton step `m − C·H̃(m)` with a
+/// non-rigorous multiprecision value `H̃(m)` (it only steers: the box and the theorem are proved
+/// for whatever `m` results), so that the tight box is limited by double rounding of `m`, not by
+/// the f64 search's accuracy.
+///
+/// # Errors
+/// As [`certify`].
+pub fn certify_with(
+    pf: &ParamFile,
+    settings: &EncloseSettings,
+    policy: &BoxPolicy,
+    point_mp: Option<&MpSettings>,
+    progress: Progress,
+) -> Result<Certification, CertifyError> {
     let start = Instant::now();
     let params = pf.params_interval();
     let pmid = pf.params_f64();
@@ -204,9 +237,21 @@ pub fn certify(
         pf.search.tolerance,
         &|aw| search::shooting_map_taylor(&ws, &pmid, aw, &TaylorControl::default()),
     )?;
-    let m = root.aw;
+    let mut m = root.aw;
     let c = krawczyk::inverse2(root.map.dh.expect("Taylor map has DH"))
         .ok_or(CertifyError::SingularJacobian)?;
+    let params_mp = point_mp.map(|s| enclose_mp::params_mp(pf, s.bits));
+    if let (Some(s), Some(pm)) = (point_mp, &params_mp) {
+        progress("steering in extended precision", 0.0);
+        if let Some(h) = MpEncloser::new(&params, pm, s.clone()).approximate_point(m) {
+            let step: [f64; 2] = std::array::from_fn(|i| c[i][0] * h[0] + c[i][1] * h[1]);
+            let next: [f64; 2] = std::array::from_fn(|i| m[i] - step[i]);
+            // Only a small correction is taken (the f64 root is already close).
+            if (0..2).all(|i| next[i].is_finite() && step[i].abs() <= 1e-9 * (1.0 + m[i].abs())) {
+                m = next;
+            }
+        }
+    }
     let t_est = root.map.half_period;
     let r_iso = policy.isolating_radius;
     let iso_box = |r: f64| -> [I; 2] {
@@ -231,10 +276,11 @@ pub fn certify(
                 |_| {},
             )
         });
-        let point = FlowEncloser::new(&params, settings.clone()).enclose_map(
-            I::point(m[0]),
-            I::point(m[1]),
-            false,
+        let point = point_enclosure(
+            &params,
+            params_mp.as_ref().zip(point_mp),
+            settings,
+            m,
             |t| report("point and C¹ enclosures", (t / t_est).min(1.0)),
         );
         (point, c1.join().expect("the C¹ thread does not panic"))
@@ -315,14 +361,18 @@ pub fn certify(
     // The conditions over the tight box follow from the enclosure over the isolating box that
     // contains it (a superset gives valid, slightly wider bounds).
     let mut conditions = conditions(&params, x, &over_iso);
-    conditions.half_period = tight_half_period(&point, &over_iso, m, x);
+    conditions.half_period = tight_half_period_at(point.crossing_time, &over_iso, m, x);
     let digits = digits_check(pf, x);
     report("done", 1.0);
     Ok(Certification {
         m,
         c,
         h_m,
-        point_steps: point.steps.len(),
+        h_m_mp: point.h_mp,
+        point_steps: point.steps,
+        precision: point.precision,
+        point_order: point.order,
+        mp_settings: point_mp.cloned(),
         tight,
         tight_contraction,
         box_steps: over_iso.steps.len(),
@@ -338,6 +388,64 @@ pub fn certify(
     })
 }
 
+/// The point enclosure of `H(m)` that the certifier and `verify` use.
+#[derive(Clone, Debug)]
+pub struct PointEnclosure {
+    /// `H(m)`, rounded outward to doubles.
+    pub h: [I; 2],
+    /// `H(m)` in multiprecision (extended precision only).
+    pub h_mp: Option<[MpInterval; 2]>,
+    /// The crossing time from `m`.
+    pub crossing_time: I,
+    pub steps: usize,
+    pub order: usize,
+    /// Working precision in bits (53: double).
+    pub precision: u32,
+}
+
+/// Enclose `H(m)`: in double with `settings`, or in extended precision with
+/// `mp = Some((params_mp, mp_settings))` (`params_mp` from [`enclose_mp::params_mp`]).
+///
+/// # Errors
+/// A failed enclosure proof.
+pub fn point_enclosure(
+    params: &Params<I>,
+    mp: Option<(&Params<MpInterval>, &MpSettings)>,
+    settings: &EncloseSettings,
+    m: [f64; 2],
+    progress: impl FnMut(f64),
+) -> Result<PointEnclosure, EncloseError> {
+    match mp {
+        None => {
+            let e = FlowEncloser::new(params, settings.clone()).enclose_map(
+                I::point(m[0]),
+                I::point(m[1]),
+                false,
+                progress,
+            )?;
+            Ok(PointEnclosure {
+                h: e.h,
+                h_mp: None,
+                crossing_time: e.crossing_time,
+                steps: e.steps.len(),
+                order: e.order,
+                precision: 53,
+            })
+        }
+        Some((pm, s)) => {
+            let e = MpEncloser::new(params, pm, s.clone()).enclose_point(m, progress)?;
+            Ok(PointEnclosure {
+                h: e.h_f64(),
+                crossing_time: e.crossing_time_f64(),
+                steps: e.steps.len(),
+                order: e.order,
+                precision: e.bits,
+                h_mp: Some(e.h),
+            })
+        }
+    }
+}
+
 /// The crossing time over the tight box `x ⊂ X_iso` by the mean value theorem,
 /// `τ(X) ⊆ τ(m) + ∇τ(X_iso)·(X − m)`, intersected with the enclosure over `X_iso`.
 pub fn tight_half_period(
@@ -346,10 +454,15 @@ pub fn tight_half_period(
     m: [f64; 2],
     x: [I; 2],
 ) -> I {
+    tight_half_period_at(point.crossing_time, over_iso, m, x)
+}
+
+/// [`tight_half_period`] from the crossing time `tau_m` at `m`.
+pub fn tight_half_period_at(tau_m: I, over_iso: &MapEnclosure, m: [f64; 2], x: [I; 2]) -> I {
     let Some(g) = over_iso.grad_tau else {
         return over_iso.crossing_time;
     };
-    let t = point.crossing_time + g[0] * (x[0] - I::point(m[0])) + g[1] * (x[1] - I::point(m[1]));
+    let t = tau_m + g[0] * (x[0] - I::point(m[0])) + g[1] * (x[1] - I::point(m[1]));
     t.intersect(over_iso.crossing_time)
         .unwrap_or(over_iso.crossing_time)
 }
@@ -435,4 +548,10 @@ pub fn settings_from(pf: &ParamFile) -> EncloseSettings {
         order: pf.certify.order,
         ..EncloseSettings::default()
     }
+}
+
+/// The extended-precision settings for `bits` of working precision, with the parameter file's
+/// `[certify] precision_order` (0: automatic); `None` for 53 bits (double).
+pub fn mp_settings_for(pf: &ParamFile, bits: u32) -> Option<MpSettings> {
+    (bits > 53).then(|| MpSettings::for_precision(bits).with_order(pf.certify.precision_order))
 }

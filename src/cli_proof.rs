@@ -83,6 +83,9 @@ pub enum ProofCommand {
         /// Print the enclosure widths at every step.
         #[arg(long)]
         trace: bool,
+        /// Working precision in bits of the point enclosure (53 = double; more needs --radius 0).
+        #[arg(long)]
+        precision: Option<u32>,
     },
 }
 
@@ -121,7 +124,17 @@ pub fn run(c: ProofCommand) -> ExitCode {
             trace,
             step_tolerance,
             wrapping,
-        } => cmd_enclose(&file, radius, order, json, trace, step_tolerance, wrapping),
+            precision,
+        } => cmd_enclose(
+            &file,
+            radius,
+            order,
+            json,
+            trace,
+            step_tolerance,
+            wrapping,
+            precision,
+        ),
     }
 }
 
@@ -129,6 +142,7 @@ fn interval_json(x: I) -> serde_json::Value {
     json!([x.inf(), x.sup()])
 }
 
+#[allow(clippy::too_many_arguments)]
 fn cmd_enclose(
     file: &str,
     radius: f64,
@@ -137,6 +151,7 @@ fn cmd_enclose(
     trace: bool,
     step_tolerance: Option<f64>,
     wrapping: WrappingArg,
+    precision: Option<u32>,
 ) -> ExitCode {
     let pf = match read_params(file) {
         Ok(p) => p,
@@ -145,6 +160,21 @@ fn cmd_enclose(
     if !(radius.is_finite() && radius >= 0.0) {
         eprintln!("error: --radius must be a non-negative number");
         return ExitCode::from(BAD_INPUT);
+    }
+    let precision = precision.unwrap_or(53);
+    if !(53..=walker_prove::mp_interval::MAX_PRECISION).contains(&precision) {
+        eprintln!(
+            "error: --precision must be in 53..={} (53 = double)",
+            walker_prove::mp_interval::MAX_PRECISION
+        );
+        return ExitCode::from(BAD_INPUT);
+    }
+    if precision > 53 {
+        if radius > 0.0 {
+            eprintln!("error: --precision above 53 is for the point enclosure (--radius 0); the C¹ box enclosure is in double");
+            return ExitCode::from(BAD_INPUT);
+        }
+        return cmd_enclose_mp(&pf, precision, order, json, trace, step_tolerance);
     }
     let params = pf.params_interval();
     let mut settings = EncloseSettings {
@@ -286,6 +316,117 @@ fn cmd_enclose(
     ExitCode::SUCCESS
 }
 
+/// `enclose --precision BITS`: H at the guess's decimals (enclosed exactly) in extended precision.
+fn cmd_enclose_mp(
+    pf: &walker_prove::params::ParamFile,
+    bits: u32,
+    order: Option<usize>,
+    json: bool,
+    trace: bool,
+    step_tolerance: Option<f64>,
+) -> ExitCode {
+    use walker_prove::enclose_mp::{self, MpEncloser};
+    use walker_prove::mp_interval::{self, MpInterval};
+    let Some(mut settings) = walker_prove::certify::mp_settings_for(pf, bits) else {
+        return ExitCode::from(BAD_INPUT);
+    };
+    if let Some(o) = order {
+        if !(4..=120).contains(&o) {
+            eprintln!("error: --order must be in 4..=120 with --precision");
+            return ExitCode::from(BAD_INPUT);
+        }
+        settings.order = o;
+    }
+    if let Some(t) = step_tolerance {
+        if !(t > 0.0 && t < 1.0) {
+            eprintln!("error: --step-tolerance must be in (0, 1)");
+            return ExitCode::from(BAD_INPUT);
+        }
+        settings.step_tolerance = t;
+    }
+    let params = pf.params_interval();
+    let params_mp = enclose_mp::params_mp(pf, bits);
+    let [a, w] = mp_interval::with_precision(bits, || {
+        pf.guess
+            .clone()
+            .map(|n| MpInterval::from_decimal(&n.text).expect("validated at parse time"))
+    });
+    let start = Instant::now();
+    let enc = MpEncloser::new(&params, &params_mp, settings);
+    let e = match enc.enclose_box(&a, &w, |_| {}) {
+        Ok(e) => e,
+        Err(e) => {
+            if json {
+                println!("{}", json!({"enclosed": false, "reason": e.to_string()}));
+            }
+            eprintln!("enclose: no enclosure: {e}");
+            return ExitCode::from(NEGATIVE);
+        }
+    };
+    let elapsed = start.elapsed().as_secs_f64();
+    let h = e.h_f64();
+    let t = e.crossing_time_f64();
+    let energy = |x: &Option<MpInterval>| {
+        x.as_ref()
+            .map_or(I::entire(), walker_prove::enclose_mp::mp_to_interval)
+    };
+    if trace && !json {
+        for (k, s) in e.steps.iter().enumerate() {
+            println!(
+                "step {k:3} t = {:.6} h = {:.4e} spread {:.3e} remainder {:.3e} (at the centre {:.3e})",
+                s.t, s.h, s.width, s.remainder, s.remainder_at_centre
+            );
+        }
+    }
+    let digits = (bits as f64 * std::f64::consts::LOG10_2).ceil() as usize + 2;
+    if json {
+        println!(
+            "{}",
+            json!({
+                "enclosed": true,
+                "h": [interval_json(h[0]), interval_json(h[1])],
+                "h_width": e.h_width(),
+                "h_decimal": [format!("{:.*}", digits, e.h[0]), format!("{:.*}", digits, e.h[1])],
+                "half_period": interval_json(t),
+                "half_period_decimal": format!("{:.*}", digits, e.crossing_time),
+                "half_period_width": e.crossing_time.width_f64(),
+                "steps": e.steps.len(),
+                "order": e.order,
+                "precision": bits,
+                "seconds": elapsed,
+                "energy_initial": interval_json(energy(&e.energy_initial)),
+                "energy_at_section": interval_json(energy(&e.energy_at_section)),
+                "transversal_rate": interval_json(e.transversal_rate),
+            })
+        );
+        return ExitCode::SUCCESS;
+    }
+    println!(
+        "Enclosure of H at a = {}, w = {} (exact decimals; {bits} bits, order {}, {} steps, {elapsed:.3} s):",
+        pf.guess[0].text,
+        pf.guess[1].text,
+        e.order,
+        e.steps.len()
+    );
+    let [w0, w1] = e.h_width();
+    println!("  θ2(t*)     ∈ {:.*}   width {w0:.3e}", digits, e.h[0]);
+    println!("  θ3(t*) − π ∈ {:.*}   width {w1:.3e}", digits, e.h[1]);
+    println!(
+        "  t*         ∈ {:.*}   width {:.3e}",
+        digits,
+        e.crossing_time,
+        e.crossing_time.width_f64()
+    );
+    println!(
+        "  θ̇1 over the last step ∈ {} (transversal)",
+        e.transversal_rate
+    );
+    if let (Some(e0), Some(e1)) = (&e.energy_initial, &e.energy_at_section) {
+        println!("  energy: initial ∈ {e0:.30}, at the section ∈ {e1:.30}");
+    }
+    ExitCode::SUCCESS
+}
+
 /// A progress bar on a terminal; nothing otherwise.
 fn progress_bar() -> Option<indicatif::ProgressBar> {
     use std::io::IsTerminal;
@@ -324,10 +465,14 @@ fn cmd_certify(
         eprintln!("error: --precision must be at least 53 (53 = double)");
         return ExitCode::from(BAD_INPUT);
     }
-    if precision != 53 {
-        eprintln!("error: --precision {precision}: the extended-precision point enclosure is not available in this build");
+    if precision > walker_prove::mp_interval::MAX_PRECISION {
+        eprintln!(
+            "error: --precision must be at most {} bits",
+            walker_prove::mp_interval::MAX_PRECISION
+        );
         return ExitCode::from(BAD_INPUT);
     }
+    let mp_settings = walker_prove::certify::mp_settings_for(&pf, precision);
     let mut settings = walker_prove::certify::settings_from(&pf);
     if let Some(o) = order {
         if !(4..=60).contains(&o) {
@@ -343,7 +488,13 @@ fn cmd_certify(
             pb.set_position((f * 1000.0) as u64);
         }
     };
-    let run = walker_prove::certify::certify(&pf, &settings, &policy, &mut progress);
+    let run = walker_prove::certify::certify_with(
+        &pf,
+        &settings,
+        policy,
+        mp_settings.as_ref(),
+        &mut progress,
+    );
     if let Some(pb) = &pb {
         pb.finish_and_clear();
     }
@@ -388,6 +539,10 @@ fn cmd_certify(
             "box_radius": [x[0].rad(), x[1].rad()],
             "contraction": run.tight_contraction,
             "h_at_m": [ijson(run.h_m[0]), ijson(run.h_m[1])],
+            "h_at_m_width": [
+                run.h_m_mp.as_ref().map_or(run.h_m[0].wid(), |h| h[0].width_f64()),
+                run.h_m_mp.as_ref().map_or(run.h_m[1].wid(), |h| h[1].width_f64()),
+            ],
             "m": run.m,
             "half_period": ijson(cond.half_period),
             "period": ijson(cond.half_period + cond.half_period),
@@ -402,6 +557,7 @@ fn cmd_certify(
             "digits_proved": run.digits.inside,
             "order": run.settings.order,
             "point_steps": run.point_steps,
+            "point_order": run.point_order,
             "box_steps": run.box_steps,
             "precision": precision,
             "seconds": elapsed,
@@ -476,6 +632,14 @@ fn print_theorem(
         "            ‖I − C·DH(X)‖∞ = {:.3e};  H(m) ∈ {} × {}",
         run.tight_contraction, run.h_m[0], run.h_m[1]
     );
+    if let Some(h) = &run.h_m_mp {
+        println!(
+            "            H(m) in {} bits: widths {:.2e}, {:.2e}",
+            run.precision,
+            h[0].width_f64(),
+            h[1].width_f64()
+        );
+    }
     match &run.isolating {
         Some(KrawczykOutcome::Unique { x, .. }) => println!(
             "  uniqueness also holds in the isolating box of radius {:.2e} (‖I − C·DH‖∞ = {:.3e})",
@@ -559,10 +723,17 @@ the ground must pull on the stance foot (minimum ∈ [{lo:.4}, {hi:.4}], body we
             run.digits.texts[i]
         );
     }
-    println!(
-        "  Taylor order {}, {} steps (point) and {} steps (box), precision {precision} bits, {elapsed:.3} s",
-        run.settings.order, run.point_steps, run.box_steps
-    );
+    if run.precision > 53 {
+        println!(
+            "  Taylor order {} and {} steps (point, {} bits); order {} and {} steps (box, double); {elapsed:.3} s",
+            run.point_order, run.point_steps, run.precision, run.settings.order, run.box_steps
+        );
+    } else {
+        println!(
+            "  Taylor order {}, {} steps (point) and {} steps (box), precision {precision} bits, {elapsed:.3} s",
+            run.settings.order, run.point_steps, run.box_steps
+        );
+    }
 }
 
 fn model_weight(pf: &walker_prove::params::ParamFile) -> f64 {
@@ -570,6 +741,9 @@ fn model_weight(pf: &walker_prove::params::ParamFile) -> f64 {
 }
 
 fn cmd_verify(path: &str, json_out: bool) -> ExitCode {
+    if let Some(code) = walker_prove::theorem::cli::verify_if_theorem(path, json_out) {
+        return code;
+    }
     let cert = match Certificate::read(path) {
         Ok(c) => c,
         Err(e) => {

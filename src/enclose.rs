@@ -567,7 +567,8 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             }
             let centre: [f64; 6] = std::array::from_fn(|i| set.c[i]);
             let s64 = self.ws.series(&self.params_mid, &centre, p);
-            let mut h = jorba_zou_step(&s64, p, self.settings.step_tolerance);
+            // A polynomial solution has an infinite Jorba–Zou step: never step past t_max.
+            let mut h = jorba_zou_step(&s64, p, self.settings.step_tolerance).min(self.settings.t_max);
             // Does the centre cross θ1 = 0 within this step?
             if let Some(s_cross) = first_root_theta1(&s64, p, h * 1.02) {
                 match self.crossing_step(
@@ -685,6 +686,16 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         s: f64,
     ) -> (LohnerSet, IMat, IMat) {
         let (y, a, js) = self.affine_at(set, over_set, ap, s);
+        let a_finite = a.iter().flatten().all(|v| v.inf().is_finite() && v.sup().is_finite());
+        if !finite(&y) || !a_finite {
+            // An unbounded set: the next step reports the blow-up.
+            let blown = LohnerSet {
+                c: set.c,
+                b: Matrix6::identity(),
+                r: [I::entire(); 6],
+            };
+            return (blown, js, identity_imat());
+        }
         let c_new = Vector6::from_fn(|i, _| set.c[i] + y[i].mid());
         let a_mid = imat_mid(&a);
         let (b_new, qinv) = self.new_basis(&a_mid, &set.r);

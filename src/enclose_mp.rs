@@ -24,8 +24,10 @@
 //!
 //! 1. *`h`* from the f64 series at the centre (Jorba & Zou 2005) with the higher order `p`;
 //! 2. the a-priori box `Y` over `[0, h]` and the remainder coefficient `x_[p+1](Y)`, in f64
-//!    intervals, by [`FlowEncloser::apriori`] on the f64 hull of the set; the remainder
-//!    `h^{p+1} x_[p+1](Y)` is tiny because `p` is high;
+//!    intervals, by the a-priori test of [`crate::enclose`] on the f64 hull of the set; the
+//!    remainder `h^{p+1} x_[p+1](Y)` is tiny because `p` is high (interval evaluation over the
+//!    wide `Y` overestimates the coefficient by a factor of 1e6–1e9 against its value at the
+//!    centre at order 45, measured; the step tolerance `2^−bits` leaves it near 1e-31 anyway);
 //! 3. `J_h`, the Jacobian of the Taylor polynomial over the set's hull, in f64 intervals (it only
 //!    multiplies `r`);
 //! 4. the increment `T_h(c) − c = Σ_{k≥1} x_[k](c) h^k` from the multiprecision series at the thin
@@ -38,11 +40,24 @@
 //! **The section.** As in [`crate::enclose`]: θ1 > 0 is proved over every step's `Y` before the
 //! crossing; on the last step θ̇1 < 0 over the whole `Y` (so at most one zero) and θ1 > 0 at its
 //! start, θ1 < 0 at its end (so exactly one). The crossing time is `τ = s̃ − θ1(s̃)/θ̇1(ξ)` and `H`
-//! is evaluated in the affine form `H_j ∈ (x_j(s̃) − ρ_j x_1(s̃)) + (A_j − ρ_j A_1) r`,
+//! is evaluated in the affine form `H_j ∈ (x_j(s̃) − ρ_j x_0(s̃)) + (A_j − ρ_j A_0) r`,
 //! `ρ_j ∈ ẋ_j(Y)/θ̇1(Y)` (CAPD's affine section; Kapela, Wilczak & Zgliczyński 2022). `ρ` is only an
 //! f64 enclosure over the wide `Y`, so the point *`s̃`* is found by Newton's method in
 //! multiprecision on the centre's θ1 polynomial: `θ1(s̃)` is then of the order of the working
 //! precision's unit roundoff and the width of `ρ` hardly enters `H`.
+//!
+//! # Measured (the paper's case at the f64 root, one core of the 2-core test machine)
+//!
+//! | bits | order | steps | width of `H(m)` | time |
+//! | --- | --- | --- | --- | --- |
+//! | 53 (double, [`crate::enclose`]) | 20 | 78 | 3.9e-13, 4.4e-12 | 0.45 s |
+//! | 128 | 45 | 66 | 1.5e-29, 1.7e-28 | 2.0 s |
+//! | 192 | 67 | 66 | 5.6e-44, 6.3e-43 | 4.4 s |
+//! | 256 | 89 | 67 | 2.6e-58, 2.9e-57 | 7.4 s |
+//!
+//! Most of the time (over 80%, profiled) goes to the f64 interval series at the high order: the
+//! dual-interval series over the hull for `J_h` and the a-priori iterations. The multiprecision
+//! series at the centre takes about an eighth.
 //!
 //! # Soundness
 //! Every number that enters the returned enclosures is computed in outward-rounded interval
@@ -225,7 +240,7 @@ impl MpSet {
         std::array::from_fn(|i| {
             let mut s = I::zero();
             for j in 0..6 {
-                s = s + I::point(self.b[(i, j)]) * self.r[j];
+                s += I::point(self.b[(i, j)]) * self.r[j];
             }
             s
         })
@@ -246,7 +261,7 @@ impl MpSet {
 fn row_times(a: &IMat, r: &IVec, i: usize) -> I {
     let mut acc = I::zero();
     for k in 0..6 {
-        acc = acc + a[i][k] * r[k];
+        acc += a[i][k] * r[k];
     }
     acc
 }
@@ -305,6 +320,37 @@ impl<'a> MpEncloser<'a, Walker> {
                 MpInterval::from_exact(m[1]),
             );
             self.run(&x0, progress)
+        })
+    }
+
+    /// Enclose the walker's shooting map over the narrow multiprecision box `a × w` (for example
+    /// the exact enclosures of decimal texts), with the same guarantees as
+    /// [`MpEncloser::enclose_point`] for every `(a, w)` in it.
+    ///
+    /// # Errors
+    /// As [`MpEncloser::enclose_point`].
+    pub fn enclose_box(
+        &self,
+        a: &MpInterval,
+        w: &MpInterval,
+        progress: impl FnMut(f64),
+    ) -> Result<PointEnclosureMp, EncloseError> {
+        mp_interval::with_precision(self.settings.bits, || {
+            let x0 = model::symmetric_initial_state(a.clone(), w.clone());
+            self.run(&x0, progress)
+        })
+    }
+
+    /// A non-rigorous multiprecision value of `H(m)`, for steering only (a Newton step on the
+    /// point `m` before the rigorous run): the centre's series without enclosures of the
+    /// remainder or of the set. `None` if the section is not reached.
+    pub fn approximate_point(&self, m: [f64; 2]) -> Option<[f64; 2]> {
+        mp_interval::with_precision(self.settings.bits, || {
+            let x0 = model::symmetric_initial_state(
+                MpInterval::from_exact(m[0]),
+                MpInterval::from_exact(m[1]),
+            );
+            self.approximate(&x0)
         })
     }
 }
@@ -444,6 +490,39 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             set = self.advance(&set, &aff)?;
             t = t + h_mp;
         }
+    }
+
+    /// The centre's trajectory to the section in multiprecision, without any enclosure
+    /// (steering only): `H ≈ (x_1, x_2)` at the refined crossing point.
+    fn approximate(&self, x0: &MpVec) -> Option<[f64; 2]> {
+        let p = self.settings.order;
+        let mut c: MpVec = std::array::from_fn(|i| x0[i].mid());
+        let mut t = 0.0;
+        for _ in 0..self.settings.max_steps {
+            if t > self.settings.t_max {
+                return None;
+            }
+            let centre: [f64; 6] = std::array::from_fn(|i| c[i].mid_f64());
+            let s64 = self.fe.ws.series(&self.fe.params_mid, &centre, p);
+            let h = jorba_zou_step(&s64, p, self.settings.step_tolerance);
+            if !(h.is_finite() && h > 0.0) {
+                return None;
+            }
+            let inc = self.increment_series(&c);
+            if let Some(s_cross) = first_root_theta1(&s64, p, h * 1.02) {
+                let s = self.refine_crossing(&c[0], &inc, s_cross, 2.0 * h);
+                let x = inc.eval(&s, p);
+                let hv = [
+                    (c[1].clone() + x[1].clone()).mid_f64(),
+                    (c[2].clone() + x[2].clone()).mid_f64(),
+                ];
+                return hv.iter().all(|v| v.is_finite()).then_some(hv);
+            }
+            let x = inc.eval(&MpInterval::from_exact(h), p);
+            c = std::array::from_fn(|i| (c[i].clone() + x[i].mid()).mid());
+            t += h;
+        }
+        None
     }
 
     /// `x_[k](c)` for `k = 1..=p+1` in multiprecision, with the constant term zeroed.
@@ -630,7 +709,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             let rho = f_y[j] / u1;
             let mut lin = I::zero();
             for k in 0..6 {
-                lin = lin + (at.a[j][k] - rho * at.a[0][k]) * set.r[k];
+                lin += (at.a[j][k] - rho * at.a[0][k]) * set.r[k];
             }
             xs[j].clone() - interval_to_mp(rho) * xs[0].clone() + interval_to_mp(lin)
         };
