@@ -54,6 +54,14 @@ enum Command {
     /// The rigorous commands: enclose, certify, verify.
     #[command(flatten)]
     Proof(crate::cli_proof::ProofCommand),
+    /// Beyond the paper: perturb, stability.
+    #[command(flatten)]
+    Beyond(crate::cli_beyond::BeyondCommand),
+    /// Theorems about the whole model family, proved by interval branch-and-bound.
+    Theorem {
+        #[command(subcommand)]
+        which: walker_prove::theorem::cli::TheoremCommand,
+    },
     /// Newton on the shooting map H from the guess (f64, approximate).
     Search {
         /// Parameter file (TOML).
@@ -133,6 +141,8 @@ pub fn run() -> ExitCode {
     };
     match cli.command {
         Command::Proof(c) => crate::cli_proof::run(c),
+        Command::Beyond(c) => crate::cli_beyond::run(c),
+        Command::Theorem { which } => walker_prove::theorem::cli::run(which),
         Command::Search {
             file,
             method,

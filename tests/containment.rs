@@ -94,13 +94,13 @@ fn samples(b: &[I; 6], extra: usize, seed: u64) -> Vec<[f64; 6]> {
 }
 
 /// Sample times in `[t_k, t_k + h]` for a step starting at an (enclosed) time `t` with size `h`:
-/// both ends (taken inside, so that they are in the step whatever `t_k ∈ t` is) and interior
-/// points.
-fn step_times(t: I, h: f64) -> Vec<f64> {
+/// both ends (taken inside, so that they are in the step whatever `t_k ∈ t` is; flagged `true`)
+/// and interior points.
+fn step_times(t: I, h: f64) -> Vec<(f64, bool)> {
     assert!(t.wid() < 1e-3 * h, "the step's start time is known well enough to sample it");
-    let mut v = vec![t.sup(), (pt(t.inf()) + pt(h)).inf()];
+    let mut v = vec![(t.sup(), true), ((pt(t.inf()) + pt(h)).inf(), true)];
     for k in 1..8 {
-        v.push(t.mid() + h * k as f64 / 8.0);
+        v.push((t.mid() + h * k as f64 / 8.0, false));
     }
     v
 }
@@ -109,6 +109,16 @@ fn assert_in(what: &str, exact: I, enclosure: I) {
     assert!(
         exact.subset(enclosure),
         "{what}: the exact value {exact} is not in the enclosure {enclosure}"
+    );
+}
+
+/// For thin inputs, where the enclosure is a few ulps wide and the reference (enclosed in
+/// intervals itself) is about as wide: both contain the truth, so they must meet. (Each such
+/// case also bounds the enclosure's width.)
+fn assert_meets(what: &str, exact: I, enclosure: I) {
+    assert!(
+        exact.intersect(enclosure).is_some(),
+        "{what}: the exact value {exact} misses the enclosure {enclosure}"
     );
 }
 
@@ -139,13 +149,20 @@ fn first_oscillator(x0: &[f64; 6], t: f64) -> I {
 }
 
 /// Every step's a-priori box contains the exact solution from `x0` at sampled times of the step.
+/// At a step's ends an a-priori box may be as tight as the set it starts from, so there the
+/// exact value (itself enclosed in a few ulps) need only meet it; inside it must be contained.
 fn check_apriori(m: &MapEnclosure, x0: &[f64; 6], exact: impl Fn(&[f64; 6], f64) -> [I; 6]) {
     for (k, s) in m.steps.iter().enumerate() {
-        for t in step_times(s.t, s.h) {
+        for (t, at_end) in step_times(s.t, s.h) {
             let x = exact(x0, t);
             for i in 0..6 {
+                let ok = if at_end {
+                    x[i].intersect(s.apriori[i]).is_some()
+                } else {
+                    x[i].subset(s.apriori[i])
+                };
                 assert!(
-                    x[i].subset(s.apriori[i]),
+                    ok,
                     "step {k} (t ∈ {}, h = {}): x{i}({t}) = {} ∉ a-priori {}",
                     s.t,
                     s.h,
@@ -230,24 +247,38 @@ fn harmonic_oscillator_crossing_state_apriori_and_dh() {
     }
 }
 
+/// Low order with a loose step tolerance: the Lagrange remainders are far above the rounding
+/// errors, so an enclosure that dropped or under-estimated them would miss the exact values.
+fn low_order() -> EncloseSettings {
+    EncloseSettings {
+        order: 5,
+        step_tolerance: 1e-9,
+        ..settings(10.0)
+    }
+}
+
 #[test]
 fn harmonic_oscillator_from_a_point() {
     // A thin initial state: the enclosures are tight and still contain the exact values.
     let params = any_params();
     let x0 = [0.75, 0.5, 0.25, 0.0, -0.5, 1.0];
     let x0_box = make_box(x0, [0.0; 6]);
-    let enc = FlowEncloser::with_dynamics(oscillators(), &params, settings(10.0));
-    let m = enc.enclose_section(&x0_box, &[[0.0; 2]; 6], false, |_| {}).expect("crosses");
-    assert_in("τ = π/2", I::frac_pi_2(), m.crossing_time);
-    assert!(m.crossing_time.wid() < 1e-12, "crossing time {}", m.crossing_time);
-    // x1(π/2) = x4(0), x2(π/2) = x5(0).
-    assert_in("H[0]", pt(-0.5), m.h[0]);
-    assert_in("H[1]", pt(1.0), m.h[1]);
-    assert_in("x3", pt(-0.75), m.state_at_section[3]);
-    for i in 0..2 {
-        assert!(m.h[i].wid() < 1e-12, "H[{i}] = {}", m.h[i]);
+    for (s, width) in [(settings(10.0), 1e-12), (low_order(), 1e-5)] {
+        let order = s.order;
+        let enc = FlowEncloser::with_dynamics(oscillators(), &params, s);
+        let m = enc.enclose_section(&x0_box, &[[0.0; 2]; 6], false, |_| {}).expect("crosses");
+        assert_eq!(m.order, order);
+        assert_in("τ = π/2", I::frac_pi_2(), m.crossing_time);
+        assert!(m.crossing_time.wid() < width, "order {order}: crossing time {}", m.crossing_time);
+        // x1(π/2) = x4(0), x2(π/2) = x5(0).
+        assert_in("H[0]", pt(-0.5), m.h[0]);
+        assert_in("H[1]", pt(1.0), m.h[1]);
+        assert_in("x3", pt(-0.75), m.state_at_section[3]);
+        for i in 0..2 {
+            assert!(m.h[i].wid() < width, "order {order}: H[{i}] = {}", m.h[i]);
+        }
+        check_apriori(&m, &x0, oscillators_at);
     }
-    check_apriori(&m, &x0, oscillators_at);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -347,25 +378,35 @@ fn pendulum() -> Explicit {
     })
 }
 
-fn pendulum_case(a_box: I, expect_width: f64) {
+fn pendulum_case(a_box: I, expect_width: f64, settings: EncloseSettings) {
     let params = any_params();
     let mut x0_box = [I::zero(); 6];
     x0_box[0] = a_box;
     let mut e = [[0.0; 2]; 6];
     e[0][0] = 1.0;
     e[2][1] = 1.0;
-    let enc = FlowEncloser::with_dynamics(pendulum(), &params, settings(20.0));
+    let enc = FlowEncloser::with_dynamics(pendulum(), &params, settings);
     let m = enc.enclose_section(&x0_box, &e, true, |_| {}).expect("the pendulum crosses");
     assert!(m.crossing_time.wid() < expect_width, "crossing time {}", m.crossing_time);
     let dh = m.dh.expect("C¹");
+    // At the double-precision limit the reference is as wide as the enclosure.
+    let thin = m.crossing_time.wid() < 1e-13;
     for x0 in samples(&x0_box, 20, 3) {
         let a = pt(x0[0]);
         let kk = elliptic_k((a * pt(0.5)).sin());
-        assert_in(&format!("quarter period K(sin(a/2)), a = {}", x0[0]), kk, m.crossing_time);
-        // H = (x1(τ), x2(τ)) = (−a, τ); θ̇ at the bottom is −2 sin(a/2) (energy).
+        let rate = -(pt(2.0) * (a * pt(0.5)).sin());
+        if thin {
+            // The crossing time is enclosed to a few ulps, as tight as the reference.
+            assert_meets(&format!("quarter period K(sin(a/2)), a = {}", x0[0]), kk, m.crossing_time);
+            assert_meets("H[1] = τ", kk, m.h[1]);
+            assert_meets("θ̇ at the section", rate, m.state_at_section[3]);
+        } else {
+            assert_in(&format!("quarter period K(sin(a/2)), a = {}", x0[0]), kk, m.crossing_time);
+            assert_in("H[1] = τ", kk, m.h[1]);
+            assert_in("θ̇ at the section", rate, m.state_at_section[3]);
+        }
+        // H[0] = x1(τ) = −a; θ̇ at the bottom is −2 sin(a/2) (energy).
         assert_in("H[0] = −a", -a, m.h[0]);
-        assert_in("H[1] = τ", kk, m.h[1]);
-        assert_in("θ̇ at the section", -(pt(2.0) * (a * pt(0.5)).sin()), m.state_at_section[3]);
         // ∂H0/∂a = −1; ∂H/∂x2(0) = (0, 1).
         assert_in("∂H0/∂a", pt(-1.0), dh[0][0]);
         assert_in("∂H0/∂x2", I::zero(), dh[0][1]);
@@ -387,9 +428,12 @@ fn pendulum_case(a_box: I, expect_width: f64) {
 #[test]
 fn pendulum_quarter_period_is_the_elliptic_integral() {
     // A thin amplitude, a box of amplitudes, and a large amplitude (K ≈ 2.8).
-    pendulum_case(pt(1.0), 1e-10);
-    pendulum_case(I::new(0.999, 1.001).unwrap(), 1e-2);
-    pendulum_case(pt(2.5), 1e-9);
+    pendulum_case(pt(1.0), 1e-10, settings(20.0));
+    pendulum_case(I::new(0.999, 1.001).unwrap(), 1e-2, settings(20.0));
+    pendulum_case(pt(2.5), 1e-9, settings(20.0));
+    // Low order: the remainders dominate the widths.
+    pendulum_case(pt(1.0), 1e-4, low_order());
+    pendulum_case(I::new(0.999, 1.001).unwrap(), 1e-2, low_order());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -528,7 +572,7 @@ fn walker_f64_trajectories_lie_in_every_step_enclosure() {
         let x0 = model::symmetric_initial_state(aw[0], aw[1]);
         let traj = search::integrate_for(&ws, &pmid, &x0, t_end, &ctl).expect("f64 integrates");
         for (k, s) in m.steps.iter().enumerate() {
-            for t in step_times(s.t, s.h) {
+            for (t, _) in step_times(s.t, s.h) {
                 let x = traj.state_at(t);
                 for i in 0..6 {
                     assert!(
