@@ -35,6 +35,12 @@ fn i2t(x: I) -> IText {
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct SettingsRecord {
     pub order: usize,
+    /// Taylor order of the flow's Jacobian.
+    #[serde(default)]
+    pub jacobian_order: Option<usize>,
+    /// Taylor order of the flow's Jacobian in the point enclosure.
+    #[serde(default)]
+    pub point_jacobian_order: Option<usize>,
     pub step_tolerance: String,
     pub wrapping: String,
     pub max_condition: String,
@@ -153,6 +159,8 @@ impl Certificate {
             params_text: pf.source.clone(),
             settings: SettingsRecord {
                 order: s.order,
+                jacobian_order: Some(s.jacobian_order),
+                point_jacobian_order: Some(s.point_jacobian_order),
                 step_tolerance: f2s(s.step_tolerance),
                 wrapping: wrapping_name(s.wrapping).into(),
                 max_condition: f2s(s.max_condition),
@@ -304,6 +312,12 @@ pub fn verify(
     }
     let settings = EncloseSettings {
         order: s.order,
+        jacobian_order: s
+            .jacobian_order
+            .unwrap_or(EncloseSettings::default().jacobian_order),
+        point_jacobian_order: s
+            .point_jacobian_order
+            .unwrap_or(EncloseSettings::default().point_jacobian_order),
         step_tolerance: parse_f(&s.step_tolerance, "step_tolerance")?,
         wrapping: match s.wrapping.as_str() {
             "parallelepiped" => Wrapping::Parallelepiped,

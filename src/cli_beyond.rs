@@ -156,7 +156,14 @@ fn cmd_perturb(
     let hs = HybridSettings::default();
     let runs: Vec<Run> = match single {
         Some((delta, d)) => vec![st::perturb(&ws, &gait, d, delta, steps, &hs)],
-        None => st::sweep(&ws, &gait, &Direction::ALL, &st::default_sizes(), steps, &hs),
+        None => st::sweep(
+            &ws,
+            &gait,
+            &Direction::ALL,
+            &st::default_sizes(),
+            steps,
+            &hs,
+        ),
     };
     let mut svg = None;
     if let Some(dir) = out {
@@ -239,10 +246,12 @@ fn print_run(r: &Run, gait: &st::Gait) {
         r.walk.initial_deviation,
         r.walk.initial_energy
     );
-    println!("  step  T − 2t*      foot ahead  impact speed  energy lost   energy after   deviation    min F_y");
+    println!(
+        "  step  T − 2t*      foot ahead  impact speed  energy lost   energy after   deviation    min F_y   trailing foot v_y"
+    );
     for s in &r.walk.steps {
         println!(
-            "  {:>4}  {:+.5e}  {:.6}    {:.5e}   {:.5e}   {:.10}   {:.5e}  {:+.3}{}{}",
+            "  {:>4}  {:+.5e}  {:.6}    {:.5e}   {:.5e}   {:.10}   {:.5e}  {:+8.3}  {:+.3e}",
             s.step,
             s.duration - gait.period(),
             s.foot_ahead,
@@ -251,17 +260,14 @@ fn print_run(r: &Run, gait: &st::Gait) {
             s.energy_after,
             s.deviation,
             s.normal_force_min,
-            if s.stance_unloads {
-                " (stance foot unloads: pinned)"
-            } else {
-                ""
-            },
-            if s.trailing_foot_vy < 0.0 {
-                " (trailing foot driven down)"
-            } else {
-                ""
-            }
+            s.trailing_foot_vy,
         );
+    }
+    if r.walk.steps.iter().any(|s| s.stance_unloads) {
+        println!("  min F_y < 0: the stance foot would unload (reported only: it is pinned, as in the paper)");
+    }
+    if r.walk.steps.iter().any(|s| s.trailing_foot_vy < 0.0) {
+        println!("  trailing foot v_y < 0 just after a collision: the old stance foot would be driven into the ground (reported only)");
     }
     println!("  end: {}", r.walk.end.describe());
 }
@@ -283,7 +289,10 @@ fn cmd_stability(file: &str, json: bool, steps: usize, certify: bool) -> ExitCod
         Ok(s) => s,
         Err(e) => {
             if json {
-                println!("{}", json!({"verdict": "undecided", "reason": e.to_string()}));
+                println!(
+                    "{}",
+                    json!({"verdict": "undecided", "reason": e.to_string()})
+                );
             }
             eprintln!("stability: no gait from the guess: {e}");
             return ExitCode::from(NEGATIVE);
@@ -301,8 +310,14 @@ fn cmd_stability(file: &str, json: bool, steps: usize, certify: bool) -> ExitCod
     }
     let statements = study.statements();
     for (label, title) in [
-        ("certified", "CERTIFIED (validated enclosures, outward-rounded interval arithmetic):"),
-        ("numerical", "NUMERICAL (f64 simulation of the hybrid walk; approximate):"),
+        (
+            "certified",
+            "CERTIFIED (validated enclosures, outward-rounded interval arithmetic):",
+        ),
+        (
+            "numerical",
+            "NUMERICAL (f64 simulation of the hybrid walk; approximate):",
+        ),
     ] {
         let list: Vec<_> = statements.iter().filter(|s| s.label == label).collect();
         if list.is_empty() {
@@ -327,10 +342,7 @@ fn cmd_stability(file: &str, json: bool, steps: usize, certify: bool) -> ExitCod
             .collect::<Vec<_>>()
             .join(", ")
     );
-    println!(
-        "touchdown tangential: {}",
-        study.touchdown_tangential()
-    );
+    println!("touchdown tangential: {}", study.touchdown_tangential());
     println!("VERDICT: {} ({basis})", verdict.name().to_uppercase());
     code
 }

@@ -77,6 +77,9 @@ pub enum ProofCommand {
         /// Jorba–Zou tolerance steering the step size (default 1e-18).
         #[arg(long)]
         step_tolerance: Option<f64>,
+        /// Taylor order of the flow's Jacobian (default 10, at most the Taylor order).
+        #[arg(long)]
+        jacobian_order: Option<usize>,
         /// Wrapping control of the Lohner set.
         #[arg(long, value_enum, default_value = "parallelepiped")]
         wrapping: WrappingArg,
@@ -123,6 +126,7 @@ pub fn run(c: ProofCommand) -> ExitCode {
             json,
             trace,
             step_tolerance,
+            jacobian_order,
             wrapping,
             precision,
         } => cmd_enclose(
@@ -132,6 +136,7 @@ pub fn run(c: ProofCommand) -> ExitCode {
             json,
             trace,
             step_tolerance,
+            jacobian_order,
             wrapping,
             precision,
         ),
@@ -150,6 +155,7 @@ fn cmd_enclose(
     json: bool,
     trace: bool,
     step_tolerance: Option<f64>,
+    jacobian_order: Option<usize>,
     wrapping: WrappingArg,
     precision: Option<u32>,
 ) -> ExitCode {
@@ -187,6 +193,14 @@ fn cmd_enclose(
             return ExitCode::from(BAD_INPUT);
         }
         settings.order = o;
+    }
+    if let Some(q) = jacobian_order {
+        if !(1..=60).contains(&q) {
+            eprintln!("error: --jacobian-order must be in 1..=60");
+            return ExitCode::from(BAD_INPUT);
+        }
+        settings.jacobian_order = q;
+        settings.point_jacobian_order = q;
     }
     settings.wrapping = match wrapping {
         WrappingArg::Parallelepiped => walker_prove::enclose::Wrapping::Parallelepiped,

@@ -77,8 +77,14 @@ pub enum EncloseError {
 /// Settings of the validated integrator (they steer only).
 #[derive(Clone, Debug)]
 pub struct EncloseSettings {
-    /// Taylor order `p`.
+    /// Taylor order `p` of the state.
     pub order: usize,
+    /// Taylor order `q ≤ p` of the flow's Jacobian (the mean-value form and C¹). The Jacobian
+    /// multiplies the set's small radius, so a lower order costs little accuracy and saves the
+    /// expensive dual-number series.
+    pub jacobian_order: usize,
+    /// Taylor order of the flow's Jacobian without C¹ (a thin set, e.g. the point `m`).
+    pub point_jacobian_order: usize,
     /// Jorba–Zou tolerance for the step size.
     pub step_tolerance: f64,
     /// Give up after this many steps.
@@ -106,6 +112,8 @@ impl Default for EncloseSettings {
     fn default() -> Self {
         EncloseSettings {
             order: 20,
+            jacobian_order: 10,
+            point_jacobian_order: 6,
             step_tolerance: 1e-18,
             max_steps: 2000,
             t_max: 20.0,
@@ -243,16 +251,6 @@ pub(crate) fn widen(a: &IVec, b: &IVec) -> IVec {
     })
 }
 
-/// The value part of a dual series.
-pub(crate) fn values(s: &StateSeries<Dual<I, 6>>) -> StateSeries<I> {
-    StateSeries {
-        coef: s
-            .coef
-            .iter()
-            .map(|c| std::array::from_fn(|i| c[i].v))
-            .collect(),
-    }
-}
 
 /// `Σ_{k≤p} ∂x_[k]/∂x0 · t^k`: the Jacobian of the Taylor polynomial, by Horner.
 pub(crate) fn jacobian_poly(s: &StateSeries<Dual<I, 6>>, t: I, p: usize) -> IMat {
@@ -379,13 +377,26 @@ pub(crate) fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
 }
 
 /// The proved a-priori enclosure of one step.
+/// Coefficients over the set's hull (see [`FlowEncloser::hull_series`]).
+pub(crate) struct HullSeries {
+    pub(crate) values: StateSeries<I>,
+    pub(crate) jac: StateSeries<Dual<I, 6>>,
+    /// The Jacobian order of `jac`.
+    pub(crate) q: usize,
+}
+
+/// Duals with values `x` and derivative rows `w`.
+pub(crate) fn dual_seed(x: &IVec, w: &IMat) -> [Dual<I, 6>; 6] {
+    std::array::from_fn(|i| Dual { v: x[i], d: w[i] })
+}
+
 pub(crate) struct APriori {
     /// `Y`: every solution from the set stays in it on `[0, h]`.
     pub(crate) y: IVec,
     /// `x_[p+1](Y)`, the remainder coefficient.
     pub(crate) z: IVec,
-    /// With C¹: `V_[p+1](Y, W)`, the variational remainder coefficient.
-    pub(crate) zd: Option<IMat>,
+    /// `V_[q+1](Y, W)`, the variational remainder coefficient at the Jacobian order `q`.
+    pub(crate) zd: IMat,
 }
 
 /// The validated integrator for one parameter enclosure.
@@ -441,81 +452,90 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         }
     }
 
-    /// Taylor coefficients with duals seeded by `w` (rows = state components).
-    pub(crate) fn dual_series(&self, x: &IVec, w: &IMat) -> StateSeries<Dual<I, 6>> {
-        let x0: [Dual<I, 6>; 6] = std::array::from_fn(|i| Dual { v: x[i], d: w[i] });
-        self.ws.series(&self.params_dual, &x0, self.settings.order)
+
+    /// Taylor coefficients over the set's hull: the values to the Taylor order `p` (for the
+    /// a-priori polynomial) and, with duals seeded by the identity, the variational
+    /// coefficients to the Jacobian order `q ≤ p`.
+    ///
+    /// With `c1` the Jacobian order is [`EncloseSettings::jacobian_order`]; without, the
+    /// Jacobian only multiplies the set's radius in the mean-value form, and
+    /// [`EncloseSettings::point_jacobian_order`] serves.
+    pub(crate) fn hull_series(&self, hull: &IVec, c1: bool) -> HullSeries {
+        let q = if c1 {
+            self.settings.jacobian_order
+        } else {
+            self.settings.point_jacobian_order
+        }
+        .clamp(1, self.settings.order);
+        HullSeries {
+            values: self.ws.series(self.params, hull, self.settings.order),
+            jac: self.ws.series(&self.params_dual, &dual_seed(hull, &identity_imat()), q),
+            q,
+        }
     }
 
-    /// Find and prove the a-priori enclosure over `[0, h]`, given the coefficients over the
-    /// set's hull. With `c1`, the variational box is proved jointly.
-    pub(crate) fn apriori(
-        &self,
-        over_set: &StateSeries<Dual<I, 6>>,
-        h: f64,
-        c1: bool,
-    ) -> Option<APriori> {
+    /// Find and prove the a-priori enclosure over `[0, h]`: a box `Y` for the state and a box
+    /// `W` for the flow's Jacobian (the variational equation `V̇ = Df(x) V`, `V(0) = I`).
+    ///
+    /// # Soundness
+    /// `Σ_{i≤p} x_[i]([x]) [0,h]^i + [0,h]^{p+1} x_[p+1](Y) ⊆ int Y` proves that every solution
+    /// from the hull `[x]` stays in `Y` on `[0, h]`; then
+    /// `Σ_{i≤q} V_[i]([x]) [0,h]^i + [0,h]^{q+1} V_[q+1](Y, W) ⊆ int W` proves that the flow's
+    /// Jacobian stays in `W` (the joint system is autonomous, so its Lagrange remainders are its
+    /// coefficients at points of the trajectory). Returns `None` when the inclusions fail.
+    pub(crate) fn apriori(&self, hs: &HullSeries, h: f64) -> Option<APriori> {
         let p = self.settings.order;
+        let q = hs.q;
         let t = I::new(0.0, h)?;
         let tp1 = pow_interval(t, p + 1);
-        let poly = values(over_set);
-        let p_enc = poly.eval(&t, p);
-        let vpoly = jacobian_poly(over_set, t, p);
-        let identity: IMat = std::array::from_fn(|i| {
-            std::array::from_fn(|j| if i == j { I::one() } else { I::zero() })
-        });
-        // First guess: the polynomial part plus the remainder estimated over the set.
-        let z0: IVec = std::array::from_fn(|i| over_set.coef[p + 1][i].v);
-        // The remainder over Y is larger than over the set; a generous slack (tiny next to the
-        // box itself) makes the first inclusion test succeed in most steps.
-        let slack = |enc: &IVec, z: &IVec| -> IVec {
+        let tq1 = pow_interval(t, q + 1);
+        let p_enc = hs.values.eval(&t, p);
+        let vpoly = jacobian_poly(&hs.jac, t, q);
+        // First guesses: the polynomial parts plus the remainders estimated over the set. The
+        // remainders over Y are larger than over the set; a generous slack (tiny next to the
+        // boxes themselves) makes the first inclusion test succeed in most steps.
+        let slack = |enc: &IVec, z: &IVec, tt: I| -> IVec {
             std::array::from_fn(|i| {
-                let r = (z[i] * tp1).mag();
+                let r = (z[i] * tt).mag();
                 enc[i].inflate(
                     1e3 * r + 1e-9 * enc[i].wid() + 1e-14 * enc[i].mag() + 1e-300,
                     0.0,
                 )
             })
         };
-        let mut y = slack(&p_enc, &z0);
-        let mut w = if c1 {
-            let zd: IMat = std::array::from_fn(|i| over_set.coef[p + 1][i].d);
-            std::array::from_fn(|i| slack(&vpoly[i], &zd[i]))
-        } else {
-            identity
-        };
+        let z0 = hs.values.coef[p + 1];
+        let zd0: IMat = std::array::from_fn(|i| hs.jac.coef[q + 1][i].d);
+        let mut y = slack(&p_enc, &z0, tp1);
+        let mut w: IMat = std::array::from_fn(|i| slack(&vpoly[i], &zd0[i], tq1));
         for _iteration in 0..10 {
             APRIORI_ITERATIONS.with(|c| c.set(c.get() + 1));
-            if !finite(&y) {
+            if !finite(&y) || !w.iter().all(finite) {
                 return None;
             }
-            let (z, zd) = if c1 {
-                let s = self.dual_series(&y, &w);
-                let z: IVec = std::array::from_fn(|i| s.coef[p + 1][i].v);
-                let zd: IMat = std::array::from_fn(|i| s.coef[p + 1][i].d);
-                (z, Some(zd))
-            } else {
-                // Without C¹ only the values are needed.
-                (self.ws.series(self.params, &y, p).coef[p + 1], None)
-            };
+            let z = self.ws.series(self.params, &y, p).coef[p + 1];
+            let sd = self.ws.series(&self.params_dual, &dual_seed(&y, &w), q);
+            let zd: IMat = std::array::from_fn(|i| sd.coef[q + 1][i].d);
             let y_new = ivec_add(&p_enc, &scale(&z, tp1));
+            let w_new = imat_add(&vpoly, &imat_scale(&zd, tq1));
             let ok_y = interior(&y_new, &y);
-            let (ok_w, w_new) = match &zd {
-                Some(zd) => {
-                    let w_new = imat_add(&vpoly, &imat_scale(zd, tp1));
-                    ((0..6).all(|i| interior(&w_new[i], &w[i])), w_new)
-                }
-                None => (true, w),
-            };
+            let ok_w = (0..6).all(|i| interior(&w_new[i], &w[i]));
             if ok_y && ok_w {
                 return Some(APriori { y: y_new, z, zd });
             }
             y = widen(&y, &y_new);
-            if c1 {
-                w = std::array::from_fn(|i| widen(&w[i], &w_new[i]));
-            }
+            w = std::array::from_fn(|i| widen(&w[i], &w_new[i]));
         }
         None
+    }
+
+    /// The flow's Jacobian at time `s ∈ [0, h]` over the set:
+    /// `Dφ_s ∈ Σ_{i≤q} V_[i]([x]) s^i + s^{q+1} V_[q+1](Y, W)`.
+    pub(crate) fn jacobian_at(&self, hs: &HullSeries, ap: &APriori, s: I) -> IMat {
+        let q = hs.q;
+        imat_add(
+            &jacobian_poly(&hs.jac, s, q),
+            &imat_scale(&ap.zd, pow_interval(s, q + 1)),
+        )
     }
 
     /// Enclose the flow from the box `x0` to the section `x0 = 0` (decreasing), with
@@ -543,9 +563,6 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         // R_V with DΦ E = B R_V: the state's Jacobian with respect to the unknowns, in the
         // coordinates of the set's basis B (the identity at the start).
         let mut ve: IJac = std::array::from_fn(|i| embedding[i].map(I::point));
-        let identity: IMat = std::array::from_fn(|i| {
-            std::array::from_fn(|j| if i == j { I::one() } else { I::zero() })
-        });
         let mut t = I::zero();
         let mut steps: Vec<StepRecord> = Vec::new();
         let mut theta1_min_before = f64::INFINITY;
@@ -594,10 +611,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                     Err(CrossingFallback::Fail(e)) => return Err(e),
                 }
             }
-            let over_set = self.dual_series(&hull, &identity);
+            let over_set = self.hull_series(&hull, c1);
             let mut attempt = 0;
             let ap = loop {
-                if let Some(ap) = self.apriori(&over_set, h, c1) {
+                if let Some(ap) = self.apriori(&over_set, h) {
                     if ap.y[0].is_certainly_positive() {
                         break ap;
                     }
@@ -606,7 +623,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 h *= 0.5;
                 if attempt > 12 {
                     let y = self
-                        .apriori(&over_set, h, false)
+                        .apriori(&over_set, h)
                         .map(|a| a.y[0])
                         .unwrap_or_else(I::entire);
                     if !y.is_certainly_positive() && y.inf().is_finite() {
@@ -620,16 +637,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             };
             theta1_min_before = theta1_min_before.min(ap.y[0].inf());
             steps.push(self.record(t, h, &hull, &ap.y));
-            let (next, jh, binv) = self.advance(&set, &over_set, &ap, h);
+            let (next, jstep, binv) = self.advance(&set, &over_set, &ap, h);
             if c1 {
                 // DΦ E = B R_V: carried in the state's own basis, so that the interval product
                 // B'⁻¹ J_step B ≈ I wraps little (the same idea as Lohner's method for the state).
-                let zd = ap
-                    .zd
-                    .as_ref()
-                    .expect("C¹ a-priori has the variational remainder");
-                let hp1 = pow_interval(I::point(h), p + 1);
-                let jstep = imat_add(&jh, &imat_scale(zd, hp1));
                 let m = imat_mul(&binv, &imat_fmat(&jstep, &set.b));
                 ve = imat_ijac(&m, &ve);
             }
@@ -681,7 +692,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     pub(crate) fn advance(
         &self,
         set: &LohnerSet,
-        over_set: &StateSeries<Dual<I, 6>>,
+        over_set: &HullSeries,
         ap: &APriori,
         s: f64,
     ) -> (LohnerSet, IMat, IMat) {
@@ -719,7 +730,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     pub(crate) fn affine_at(
         &self,
         set: &LohnerSet,
-        over_set: &StateSeries<Dual<I, 6>>,
+        over_set: &HullSeries,
         ap: &APriori,
         s: f64,
     ) -> (IVec, IMat, IMat) {
@@ -732,7 +743,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         increment.coef[0] = std::array::from_fn(|_| I::zero());
         let tc = increment.eval(&si, p);
         let y = ivec_add(&tc, &scale(&ap.z, pow_interval(si, p + 1)));
-        let js = jacobian_poly(over_set, si, p);
+        let js = self.jacobian_at(over_set, ap, si);
         let a = imat_fmat(&js, &set.b);
         (y, a, js)
     }
@@ -767,8 +778,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 ),
             }));
         }
-        let identity = identity_imat();
-        let over_set = self.dual_series(&hull, &identity);
+        let over_set = self.hull_series(&hull, c1);
         // Margin past the predicted crossing: enough for θ1 to be certainly negative at the end.
         let rate = self.ws.vector_field(self.params, &hull)[0]
             .mid()
@@ -777,7 +787,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let margin = (1e-6 * (1.0 + s_cross)).max(8.0 * hull[0].wid() / rate);
         let h_y = s_cross + margin;
         let ap = self
-            .apriori(&over_set, h_y, c1)
+            .apriori(&over_set, h_y)
             .ok_or(CrossingFallback::Shorten)?;
         // ẋ_0 over the whole a-priori box (θ̇1 for the walker).
         let f_y = self.ws.vector_field(self.params, &ap.y);
@@ -838,13 +848,8 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         x_tau[2] = x_tau[2].intersect(h2).unwrap_or(h2);
         let mut grad = None;
         let dh = if c1 {
-            // DΦ at τ: J_S V_k with J_S = Σ V_[i](hull) S^i + S^{p+1} V_[p+1](Y, W).
-            let js = jacobian_poly(&over_set, offset, p);
-            let zd = ap
-                .zd
-                .as_ref()
-                .expect("C¹ a-priori has the variational remainder");
-            let j_step = imat_add(&js, &imat_scale(zd, pow_interval(offset, p + 1)));
+            // DΦ at τ: J_S V_k with J_S = Σ V_[i](hull) S^i + S^{q+1} V_[q+1](Y, W).
+            let j_step = self.jacobian_at(&over_set, &ap, offset);
             let dphi_e = imat_ijac(&imat_fmat(&j_step, &set.b), ve);
             let f = self.ws.vector_field(self.params, &x_tau);
             let grad_tau: [I; 2] = std::array::from_fn(|j| -(dphi_e[0][j] / f[0]));

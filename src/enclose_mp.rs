@@ -69,8 +69,8 @@
 
 use crate::dynamics::{Dynamics, Walker};
 use crate::enclose::{
-    first_root_theta1, identity_imat, imat_fmat, imat_ivec, imat_mid, imat_mul, ivec_add,
-    jacobian_poly, pow_interval, scale, EncloseError, EncloseSettings, FlowEncloser, IMat, IVec,
+    first_root_theta1, imat_fmat, imat_ivec, imat_mid, imat_mul, ivec_add, pow_interval, scale,
+    APriori, EncloseError, HullSeries, EncloseSettings, FlowEncloser, IMat, IVec,
     Wrapping,
 };
 use crate::interval::Interval as I;
@@ -365,6 +365,9 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
     ) -> Self {
         let f64_settings = EncloseSettings {
             order: settings.order,
+            // The Jacobian multiplies the set's radius (~1e-29): a modest order is plenty.
+            jacobian_order: settings.order.min(16),
+            point_jacobian_order: settings.order.min(16),
             step_tolerance: settings.step_tolerance,
             max_steps: settings.max_steps,
             t_max: settings.t_max,
@@ -412,7 +415,6 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
         if !crate::enclose::finite(&set.r) {
             return Err(EncloseError::BlowUp { t: 0.0 });
         }
-        let identity = identity_imat();
         let mut t = MpInterval::zero();
         let mut steps: Vec<MpStepRecord> = Vec::new();
         let mut theta1_min_before = f64::INFINITY;
@@ -461,10 +463,10 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
                     Err(Fallback::Fail(e)) => return Err(e),
                 }
             }
-            let over_set = self.fe.dual_series(&hull, &identity);
+            let over_set = self.fe.hull_series(&hull, false);
             let mut attempt = 0;
             let ap = loop {
-                if let Some(ap) = self.fe.apriori(&over_set, h, false) {
+                if let Some(ap) = self.fe.apriori(&over_set, h) {
                     if ap.y[0].is_certainly_positive() {
                         break ap;
                     }
@@ -474,7 +476,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
                 if attempt > 12 {
                     let y = self
                         .fe
-                        .apriori(&over_set, h, false)
+                        .apriori(&over_set, h)
                         .map(|a| a.y[0])
                         .unwrap_or_else(I::entire);
                     if !y.is_certainly_positive() && y.inf().is_finite() {
@@ -485,7 +487,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             };
             theta1_min_before = theta1_min_before.min(ap.y[0].inf());
             let h_mp = MpInterval::from_exact(h);
-            let aff = self.affine(&set, &inc, &over_set, &ap.z, &h_mp);
+            let aff = self.affine(&set, &inc, &over_set, &ap, &h_mp);
             steps.push(self.record(t_f, h, &set, &inc, &aff));
             set = self.advance(&set, &aff)?;
             t = t + h_mp;
@@ -561,15 +563,15 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
         &self,
         set: &MpSet,
         inc: &StateSeries<MpInterval>,
-        over_set: &StateSeries<crate::dual::Dual<I, 6>>,
-        z: &IVec,
+        over_set: &HullSeries,
+        ap: &APriori,
         s: &MpInterval,
     ) -> Affine {
         let p = self.settings.order;
         let s_f = mp_to_interval(s);
         let incv = inc.eval(s, p);
-        let rem = scale(z, pow_interval(s_f, p + 1));
-        let js = jacobian_poly(over_set, s_f, p);
+        let rem = scale(&ap.z, pow_interval(s_f, p + 1));
+        let js = self.fe.jacobian_at(over_set, ap, s_f);
         Affine {
             inc: incv,
             rem,
@@ -662,7 +664,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
                 ),
             }));
         }
-        let over_set = self.fe.dual_series(&hull, &identity_imat());
+        let over_set = self.fe.hull_series(&hull, false);
         let rate = self.fe.ws.vector_field(self.fe.params, &hull)[0]
             .mid()
             .abs()
@@ -671,7 +673,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
         let h_y = s_cross + margin;
         let ap = self
             .fe
-            .apriori(&over_set, h_y, false)
+            .apriori(&over_set, h_y)
             .ok_or(Fallback::Shorten)?;
         let f_y = self.fe.ws.vector_field(self.fe.params, &ap.y);
         let u1 = f_y[0];
@@ -685,7 +687,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             }));
         }
         // θ1 < 0 at the end of [0, h_y] over the whole set: a crossing exists.
-        let end = self.affine(set, inc, &over_set, &ap.z, &MpInterval::from_exact(h_y));
+        let end = self.affine(set, inc, &over_set, &ap, &MpInterval::from_exact(h_y));
         let theta1_end = set.c[0].clone()
             + end.inc[0].clone()
             + interval_to_mp(end.rem[0] + row_times(&end.a, &set.r, 0));
@@ -698,7 +700,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             }));
         }
         let s_t = self.refine_crossing(&set.c[0], inc, s_cross, h_y);
-        let at = self.affine(set, inc, &over_set, &ap.z, &s_t);
+        let at = self.affine(set, inc, &over_set, &ap, &s_t);
         steps.push(self.record(t_f, h_y, set, inc, &at));
         // x(s̃) ∈ xs + A r, with xs = c + inc + rem in multiprecision.
         let xs: MpVec = std::array::from_fn(|i| {

@@ -141,11 +141,7 @@ pub fn kinematics<S: Scalar>(p: &Params<S>, x: &[S], pinned: Pinned) -> Kinemati
 
 fn masses<S: Scalar>(p: &Params<S>) -> ([S; 3], [S; 3]) {
     (
-        [
-            p.leg_mass.clone(),
-            p.leg_mass.clone(),
-            p.torso_mass.clone(),
-        ],
+        [p.leg_mass.clone(), p.leg_mass.clone(), p.torso_mass.clone()],
         [
             p.leg_inertia.clone(),
             p.leg_inertia.clone(),
@@ -356,14 +352,22 @@ pub enum FallReason {
 #[derive(Clone, Debug)]
 pub enum StanceEnd {
     /// The swing foot landed in front: time from the phase's start and the state just before.
-    Touchdown { time: f64, state: State<f64> },
+    Touchdown {
+        time: f64,
+        state: State<f64>,
+    },
     Fell {
         time: f64,
         state: State<f64>,
         reason: FallReason,
     },
-    NeverLanded { time: f64, state: State<f64> },
-    NonFinite { time: f64 },
+    NeverLanded {
+        time: f64,
+        state: State<f64>,
+    },
+    NonFinite {
+        time: f64,
+    },
 }
 
 /// A single-stance phase and what was seen on the way.
@@ -699,13 +703,7 @@ pub fn walk(
         });
         x = imp.post;
     }
-    finish(
-        x0,
-        gait,
-        p,
-        steps,
-        WalkEnd::Completed { steps: n_steps },
-    )
+    finish(x0, gait, p, steps, WalkEnd::Completed { steps: n_steps })
 }
 
 fn finish(

@@ -317,7 +317,8 @@ pub fn monodromy(ws: &WalkerSeries, g: &Gait) -> Monodromy {
         matrix,
         eigenvalues,
         spectral_radius,
-        note: "linearisation of the smooth single-stance flow over one step (relabelled), continued \
+        note:
+            "linearisation of the smooth single-stance flow over one step (relabelled), continued \
                through the tangential touchdown without a collision; not the step-to-step map, \
                which is not differentiable (and on one side not continuous) at the gait, so these \
                are not Floquet multipliers of the walker",
@@ -813,7 +814,8 @@ pub fn certify_sqrt_law(
                 Direction::StanceRate => col(&dh_rates, 1),
             };
             let c0 = two * (df[0] * dh[0] + df[1] * dh[1]);
-            let k = touchdown.acceleration_norm * (c0.abs() / touchdown.quadratic_coefficient).sqrt();
+            let k =
+                touchdown.acceleration_norm * (c0.abs() / touchdown.quadratic_coefficient).sqrt();
             let crossing_side = if c0.is_certainly_positive() {
                 Some(1.0)
             } else if c0.is_certainly_negative() {
@@ -853,14 +855,7 @@ fn jump_dynamics() -> Explicit {
     Explicit::new(|p, z| {
         let x = jump_x_of_z(z);
         let f = model::vector_field(p, &x);
-        [
-            z[3],
-            z[4],
-            z[5],
-            f[3] + f[4],
-            f[4],
-            f[5],
-        ]
+        [z[3], z[4], z[5], f[3] + f[4], f[4], f[5]]
     })
 }
 
@@ -895,14 +890,7 @@ pub fn certify_jump(
 ) -> Result<CertifiedJump, String> {
     let c = I::from_exact(JUMP_OFFSET);
     // R x0 = (−a, a, 0, 0, 0, w): θ1 + θ2 = 0 and θ̇1 + θ̇2 = 0 exactly.
-    let z0: IVec = [
-        c,
-        root_box[0],
-        I::zero(),
-        I::zero(),
-        I::zero(),
-        root_box[1],
-    ];
+    let z0: IVec = [c, root_box[0], I::zero(), I::zero(), I::zero(), root_box[1]];
     let enc = FlowEncloser::with_dynamics(jump_dynamics(), params, settings.clone());
     let e = enc
         .enclose_section(&z0, &[[0.0; 2]; 6], false, |_| {})
@@ -916,12 +904,17 @@ pub fn certify_jump(
         // sign h = sign(θ1 + θ2) needs θ2 − θ1 ∈ (0, 2π).
         let spread = x[1] - x[0];
         if !(spread.is_certainly_positive() && (two_pi - spread).is_certainly_positive()) {
-            return Err(format!("step {k}: the legs' spread {spread} is not in (0, 2π)"));
+            return Err(format!(
+                "step {k}: the legs' spread {spread} is not in (0, 2π)"
+            ));
         }
         let (hip, top) = hybrid::fall_heights(params, &x);
-        if !((hip - l * I::from_exact(hip_min)).is_certainly_positive() && top.is_certainly_positive())
+        if !((hip - l * I::from_exact(hip_min)).is_certainly_positive()
+            && top.is_certainly_positive())
         {
-            return Err(format!("step {k}: a fall is not excluded (hip {hip}, torso top {top})"));
+            return Err(format!(
+                "step {k}: a fall is not excluded (hip {hip}, torso top {top})"
+            ));
         }
         if k == 0 {
             sigma_positive_first_step(params, &z0, s.h, &s.apriori, settings.order)?;
@@ -1027,7 +1020,13 @@ pub fn certified_part(
     hs: &HybridSettings,
 ) -> Result<CertifiedPart, String> {
     let params = pf.params_interval();
-    let settings = crate::certify::settings_from(pf);
+    // The flow's Jacobian to the full Taylor order: the derivatives here are the results, not
+    // only a preconditioner, and a lower order widens `c0` several-fold.
+    let base = crate::certify::settings_from(pf);
+    let settings = EncloseSettings {
+        jacobian_order: base.order,
+        ..base
+    };
     let touchdown = certify_touchdown(&params, cert, hs.min_foot_ahead)
         .ok_or_else(|| "no box with a unique root: nothing to build on".to_string())?;
     let x = touchdown.root_box;
@@ -1140,7 +1139,7 @@ pub fn statements(
             if c.instability_certified() {
                 let d = c.jump.as_ref().map(|j| j.deviation_lower).unwrap_or(0.0);
                 out.push(cert(format!(
-                    "the gait is not Lyapunov stable: in each of the four directions, perturbations of arbitrarily small size on the missing side leave the ball of radius {d:.3e} around x* after one step (continuity argument over certified strict inequalities)"
+                    "the gait is not Lyapunov stable: in each of the four directions, perturbations of arbitrarily small size on the missing side leave every ball of radius below {d:.3e} around x* after one step (continuity argument over certified strict inequalities)"
                 )));
             }
         }
@@ -1223,20 +1222,15 @@ fn draw_perturb(
     let root = SVGBackend::new(path, (1100, 900)).into_drawing_area();
     root.fill(&WHITE)?;
     let title = format!(
-        "Perturbed gait: deviation and energy after each collision ({} runs; gait energy {:.5})",
+        "Perturbed gait: deviation and energy after each collision ({} run{}; gait energy {:.5})",
         runs.len(),
+        if runs.len() == 1 { "" } else { "s" },
         g.energy
     );
     let root = root.titled(&title, ("sans-serif", 20))?;
     let (top, bottom) = root.split_vertically(520);
     let series: Vec<(Points, Points)> = runs.iter().map(run_series).collect();
-    let n_max = series
-        .iter()
-        .map(|s| s.0.len())
-        .max()
-        .unwrap_or(1)
-        .max(2) as f64
-        - 1.0;
+    let n_max = series.iter().map(|s| s.0.len()).max().unwrap_or(1).max(2) as f64 - 1.0;
     let (dlo, dhi) = series
         .iter()
         .flat_map(|s| s.0.iter().map(|p| p.1))

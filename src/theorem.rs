@@ -40,30 +40,33 @@
 //!
 //! ```text
 //! D = p_l (2u − t)
-//! N = p_l u (2 q s + r m) + p_l² t² + p_l v D
-//! S = [(2v − t) D + 2 q r + r (m_t v + m u)] / r
+//! N = N⁺ + p_l v D,    N⁺ = p_l u (2 q s + r m) + p_l² t²
+//! S = [p_l q² + s q (p_l (r + p_l) + 2q) + 4 p_l u v] / r + m_t v + m u
 //! Q = p_l sin a (4u + 2 q s + m_t (u + r) + m u) + K a (2q + m_t v + m u)
 //! ```
 //!
 //! These are algebraically equal to the definitions (checked exactly in the tests) and have few
 //! repeated variables, so their interval enclosures are tight. They also show why the theorem
-//! holds: `N > 0` wherever `D ≥ 0` (so `N ≤ 0` happens only where `D < 0`), and `Q > 0`
-//! everywhere, so at `w = 0` the foot never lifts: only the torso's spin can lift it.
+//! holds, which is why the default region is decided in very few boxes: `N ≥ N⁺ > 0` wherever
+//! `D ≥ 0` (so `N ≤ 0` happens only where `D < 0`), `S > 0`, and `Q > 0` everywhere, so at `w = 0`
+//! the foot never lifts: only the torso's spin can lift it.
 //!
 //! # The proof per sub-box
 //!
 //! Each leaf of the bisection is proved by one of three arguments, every inequality checked
 //! *certainly* in outward-rounded interval arithmetic over the whole leaf:
 //!
-//! * **pull** (`P`): `sin a > 0`, `J > 0`, `D > 0`, `N > 0` and `B = −P X cos² a / (D sin a) < 0`.
-//!   If lift-off `≥ 0` then `θ̈1 + θ̈2 ≤ 0`, so `D θ̈1 + P ≤ 0` and `θ̈1 ≤ −P/D`; with `N > 0`,
-//!   `J sin(a) F_y ≤ −N P/D + A2 P = −J X P cos² a / D`, i.e. `F_y ≤ B < 0`.
+//! * **pull** (`P`): `sin a > 0`, `J > 0`, `D > 0`, `N⁺ > 0` (so `N = N⁺ + p_l v D > 0`) and
+//!   `B = −P X cos² a / (D sin a) < 0`. If lift-off `≥ 0` then `θ̈1 + θ̈2 ≤ 0`, so `D θ̈1 + P ≤ 0`
+//!   and `θ̈1 ≤ −P/D`; with `N > 0`, `J sin(a) F_y ≤ −N P/D + A2 P = −J X P cos² a / D`, i.e.
+//!   `F_y ≤ B < 0`.
 //! * **no-lift** (`N`): `sin a > 0`, `J > 0`, `S > 0`, `m_t, p_t ≥ 0`, `D ≤ 0` and the lift-off
 //!   acceleration at `w = 0`, `L0`, negative. Then `θ̈1(w) ≤ θ̈1(0)`, so `D θ̈1(w) ≥ D θ̈1(0)` and
 //!   `lift-off(w) = −sin(a) (D θ̈1(w) + P)/J ≤ L0 < 0` for every `w`.
-//! * **split** (`S`): the sign of `D` is unknown, but `N > 0`, `P > 0`, `X > 0`, `cos a > 0`
-//!   and the no-lift conditions other than `D ≤ 0` hold. At each point either `D > 0` (the pull
-//!   argument applies) or `D ≤ 0` (the no-lift argument applies).
+//! * **split** (`S`): the sign of `D` is unknown, but `N⁺ > 0`, `P > 0`, `X > 0`, `cos a > 0`
+//!   and the no-lift conditions other than `D ≤ 0` hold. At each point either `D > 0` (then
+//!   `N > N⁺ > 0`, `B < 0`, and the pull argument applies) or `D ≤ 0` (the no-lift argument
+//!   applies).
 //!
 //! `L0` is enclosed three ways, and the intersection is used (each contains the true value at
 //! every point of the leaf): from the model's own interval instantiation
@@ -89,7 +92,7 @@ use crate::model::{self, Params};
 use crate::params::InputError;
 use crate::scalar::Scalar;
 use serde_json::{json, Value as Json};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 use toml_edit::{ImDocument, Item, Value};
 
@@ -390,8 +393,10 @@ pub struct ClosedForms<S> {
     pub a2: S,
     /// `X = 2(1 − p_l) + m_t I_t / I3`.
     pub x: S,
-    /// `N = A2 D + J X cos² a` (rewritten form).
+    /// `N = A2 D + J X cos² a` (rewritten form `N⁺ + p_l sin² a · D`).
     pub n: S,
+    /// `N⁺ = N − p_l sin² a · D`, a lower bound of `N` wherever `D ≥ 0`.
+    pub n_plus: S,
     /// `P = K a + p_l sin a`.
     pub p: S,
     /// `S = det M / (J I3)`, the Schur complement of `M` on `θ1` (rewritten form).
@@ -422,15 +427,19 @@ pub fn closed_forms<S: Scalar>(x: &[S; 7], sin_a: S, cos_a: S) -> ClosedForms<S>
     let x_ = two.clone() * q.clone() + m.clone();
     let a2 = pl.clone() * (r.clone() - u.clone());
     let p = k.clone() * a.clone() + pl.clone() * sin_a.clone();
-    let n = pl.clone() * u.clone() * (two.clone() * q.clone() * s.clone() + r.clone() * m.clone())
-        + (pl.clone() * t.clone()).sqr()
-        + pl.clone() * v.clone() * d.clone();
-    let schur = ((two.clone() * v.clone() - t) * d.clone()
-        + two.clone() * q.clone() * r.clone()
-        + r.clone() * (mt.clone() * v.clone() + m.clone() * u.clone()))
-        / r.clone();
-    let bound = -(p.clone() * x_.clone() * u.clone()) / (d.clone() * sin_a.clone());
+    let n_plus = pl.clone()
+        * u.clone()
+        * (two.clone() * q.clone() * s.clone() + r.clone() * m.clone())
+        + (pl.clone() * t).sqr();
+    let n = n_plus.clone() + pl.clone() * v.clone() * d.clone();
     let four = S::from_exact(4.0);
+    let schur = (pl.clone() * q.sqr()
+        + s.clone() * q.clone() * (pl.clone() * (r.clone() + pl.clone()) + two.clone() * q.clone())
+        + four.clone() * pl.clone() * u.clone() * v.clone())
+        / r.clone()
+        + mt.clone() * v.clone()
+        + m.clone() * u.clone();
+    let bound = -(p.clone() * x_.clone() * u.clone()) / (d.clone() * sin_a.clone());
     let q_rest = pl * sin_a.clone()
         * (four * u.clone()
             + two.clone() * q.clone() * s
@@ -447,6 +456,7 @@ pub fn closed_forms<S: Scalar>(x: &[S; 7], sin_a: S, cos_a: S) -> ClosedForms<S>
         a2,
         x: x_,
         n,
+        n_plus,
         p,
         schur,
         bound,
@@ -482,15 +492,22 @@ pub struct RestLiftOff {
     pub model: I,
     /// The closed form `−sin(a) Q / (J S)`.
     pub closed: I,
-    /// The intersection of the two: what the proof uses.
+    /// The intersection of the two.
     pub both: I,
+    /// `det M` from the model's mass matrix ([`model::mass_matrix_and_rhs`]).
+    pub det_m: I,
 }
 
 /// The lift-off acceleration at `w = 0` over a box, enclosed from the model and in closed form.
 pub fn lift_off_at_rest(x: &Cube, cf: &ClosedForms<I>) -> RestLiftOff {
     let params = model_params(x);
     let state = model::symmetric_initial_state(x[0], I::point(0.0));
-    let acc = model::accelerations(&params, &state);
+    // `model::accelerations` is exactly these two calls; the mass matrix is kept for `det M`.
+    let (mm, rhs) = model::mass_matrix_and_rhs(&params, &state[0..3], &state[3..6]);
+    let acc = model::solve_sym3(&mm, &rhs);
+    let [m11, m22, m33, m12, m13, m23] = mm;
+    let det_m = m11 * (m22 * m33 - m23.sqr()) - m12 * (m12 * m33 - m13 * m23)
+        + m13 * (m12 * m23 - m13 * m22);
     let direct = model::swing_foot_acceleration_with(&params, &state, &acc)[1];
     let via = -(cf.sin_a * (cf.d * acc[0] + cf.p)) / cf.j;
     // Every enclosure contains the true values, so the intersections are never empty in exact
@@ -502,6 +519,7 @@ pub fn lift_off_at_rest(x: &Cube, cf: &ClosedForms<I>) -> RestLiftOff {
         model,
         closed,
         both,
+        det_m,
     }
 }
 
@@ -509,10 +527,34 @@ pub fn lift_off_at_rest(x: &Cube, cf: &ClosedForms<I>) -> RestLiftOff {
 // The three arguments
 // ---------------------------------------------------------------------------------------------
 
+/// Where the facts at rest (`w = 0`: the lift-off acceleration `L0 < 0` and `S > 0`) come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evidence {
+    /// The closed forms `−sin(a) Q/(J S)` and `S`, intersected with the model's enclosures.
+    ClosedForm,
+    /// The model's own interval code only: `L0` from [`model::accelerations`] (with the second
+    /// identity) and `det M > 0` from [`model::mass_matrix_and_rhs`].
+    Model,
+}
+
+impl Evidence {
+    pub fn name(self) -> &'static str {
+        match self {
+            Evidence::ClosedForm => "closed-form",
+            Evidence::Model => "model",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Evidence> {
+        [Evidence::ClosedForm, Evidence::Model]
+            .into_iter()
+            .find(|e| e.name() == s)
+    }
+}
+
 /// The argument that proves a leaf.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
-    /// `D > 0`, `N > 0`: where lift-off `≥ 0`, `F_y ≤ B < 0`.
+    /// `D > 0`, `N⁺ > 0`: where lift-off `≥ 0`, `F_y ≤ B < 0`.
     Pull,
     /// `D ≤ 0`: lift-off `< 0` for every `w`.
     NoLift,
@@ -578,38 +620,38 @@ fn common_ok(cf: &ClosedForms<I>) -> bool {
 }
 
 fn pull_ok(cf: &ClosedForms<I>) -> bool {
-    common_ok(cf) && pos(cf.d) && pos(cf.n) && cf.bound.is_certainly_negative()
+    common_ok(cf) && pos(cf.d) && pos(cf.n_plus) && cf.bound.is_certainly_negative()
 }
 
 /// The no-lift argument's conditions other than the sign of `D`.
-fn rest_ok(x: &Cube, cf: &ClosedForms<I>, l0: I) -> bool {
-    common_ok(cf)
-        && pos(cf.schur)
-        && x[3].inf() >= 0.0
-        && x[4].inf() >= 0.0
-        && l0.is_certainly_negative()
+fn rest_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
+    let (schur_pos, l0_neg) = match ev {
+        Evidence::ClosedForm => (pos(cf.schur), l0.both.is_certainly_negative()),
+        Evidence::Model => (pos(l0.det_m), l0.model.is_certainly_negative()),
+    };
+    common_ok(cf) && schur_pos && x[3].inf() >= 0.0 && x[4].inf() >= 0.0 && l0_neg
 }
 
-fn no_lift_ok(x: &Cube, cf: &ClosedForms<I>, l0: I) -> bool {
-    rest_ok(x, cf, l0) && !cf.d.is_empty() && cf.d.sup() <= 0.0
+fn no_lift_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
+    rest_ok(x, cf, l0, ev) && !cf.d.is_empty() && cf.d.sup() <= 0.0
 }
 
-fn split_ok(x: &Cube, cf: &ClosedForms<I>, l0: I) -> bool {
-    rest_ok(x, cf, l0) && pos(cf.n) && pos(cf.p) && pos(cf.x) && pos(cf.cos_a)
+fn split_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
+    rest_ok(x, cf, l0, ev) && pos(cf.n_plus) && pos(cf.p) && pos(cf.x) && pos(cf.cos_a)
 }
 
 /// Whether `kind`'s argument proves the statement over the box (every check certain).
-pub fn check(kind: Kind, x: &Cube) -> bool {
+pub fn check(kind: Kind, x: &Cube, ev: Evidence) -> bool {
     let e = evaluate(x);
     match kind {
         Kind::Pull => pull_ok(&e.cf),
-        Kind::NoLift => no_lift_ok(x, &e.cf, lift_off_at_rest(x, &e.cf).both),
-        Kind::Split => split_ok(x, &e.cf, lift_off_at_rest(x, &e.cf).both),
+        Kind::NoLift => no_lift_ok(x, &e.cf, &lift_off_at_rest(x, &e.cf), ev),
+        Kind::Split => split_ok(x, &e.cf, &lift_off_at_rest(x, &e.cf), ev),
     }
 }
 
 /// The first argument that proves the statement over the box, if any.
-pub fn decide(x: &Cube) -> Option<(Kind, BoxEval)> {
+pub fn decide(x: &Cube, ev: Evidence) -> Option<(Kind, BoxEval)> {
     let mut e = evaluate(x);
     if pull_ok(&e.cf) {
         return Some((Kind::Pull, e));
@@ -619,10 +661,10 @@ pub fn decide(x: &Cube) -> Option<(Kind, BoxEval)> {
     }
     let l0 = lift_off_at_rest(x, &e.cf);
     e.l0 = Some(l0);
-    if no_lift_ok(x, &e.cf, l0.both) {
+    if no_lift_ok(x, &e.cf, &l0, ev) {
         return Some((Kind::NoLift, e));
     }
-    if split_ok(x, &e.cf, l0.both) {
+    if split_ok(x, &e.cf, &l0, ev) {
         return Some((Kind::Split, e));
     }
     None
@@ -641,12 +683,12 @@ pub fn diagnose(x: &Cube) -> String {
         ));
     }
     why.push(format!("D ∈ {}", cf.d));
-    why.push(format!("N ∈ {}", cf.n));
+    why.push(format!("N ∈ {}, N⁺ ∈ {}", cf.n, cf.n_plus));
     why.push(format!(
         "lift-off at w = 0 ∈ {} (model {}, closed form {})",
         l0.both, l0.model, l0.closed
     ));
-    why.push(format!("S ∈ {}", cf.schur));
+    why.push(format!("S ∈ {}, det M (model) ∈ {}", cf.schur, l0.det_m));
     why.join("; ")
 }
 
@@ -695,6 +737,8 @@ pub struct Limits {
     pub threads: usize,
     /// How many undecided boxes to keep for the report (all are counted).
     pub keep_undecided: usize,
+    /// Where the facts at rest come from.
+    pub evidence: Evidence,
 }
 
 impl Default for Limits {
@@ -706,6 +750,7 @@ impl Default for Limits {
                 .map(|n| n.get())
                 .unwrap_or(1),
             keep_undecided: 10_000,
+            evidence: Evidence::ClosedForm,
         }
     }
 }
@@ -774,8 +819,30 @@ impl Stats {
 struct Ctx {
     root_wid: [f64; 7],
     limits: Limits,
-    spawn_depth: usize,
+    /// Threads at work (the caller's included).
+    active: AtomicUsize,
     examined: AtomicU64,
+}
+
+impl Ctx {
+    /// Claim a worker slot if one is free.
+    fn acquire_worker(&self) -> bool {
+        let mut a = self.active.load(Ordering::Acquire);
+        while a < self.limits.threads {
+            match self
+                .active
+                .compare_exchange_weak(a, a + 1, Ordering::AcqRel, Ordering::Acquire)
+            {
+                Ok(_) => return true,
+                Err(now) => a = now,
+            }
+        }
+        false
+    }
+
+    fn release_worker(&self) {
+        self.active.fetch_sub(1, Ordering::AcqRel);
+    }
 }
 
 fn undecided(ctx: &Ctx, st: &mut Stats, out: &mut String, x: &Cube, depth: usize, why: String) {
@@ -804,7 +871,7 @@ fn solve(ctx: &Ctx, x: Cube, depth: usize, out: &mut String, st: &mut Stats) {
     }
     st.boxes += 1;
     st.max_depth = st.max_depth.max(depth);
-    if let Some((kind, e)) = decide(&x) {
+    if let Some((kind, e)) = decide(&x, ctx.limits.evidence) {
         out.push(kind.code());
         st.leaves[kind.index()] += 1;
         if kind == Kind::Pull {
@@ -826,36 +893,46 @@ fn solve(ctx: &Ctx, x: Cube, depth: usize, out: &mut String, st: &mut Stats) {
         return;
     };
     out.push(char::from(b'0' + k as u8));
-    if depth < ctx.spawn_depth {
-        let keep = ctx.limits.keep_undecided;
-        let (left, right) = std::thread::scope(|scope| {
-            let handle = std::thread::Builder::new().spawn_scoped(scope, || {
-                let (mut o, mut s) = (String::new(), Stats::new());
-                solve(ctx, l, depth + 1, &mut o, &mut s);
-                (o, s)
-            });
-            let (mut o, mut s) = (String::new(), Stats::new());
-            solve(ctx, r, depth + 1, &mut o, &mut s);
-            let left = match handle {
-                Ok(h) => h
-                    .join()
-                    .unwrap_or_else(|e| std::panic::resume_unwind(e)),
-                Err(_) => {
-                    let (mut o, mut s) = (String::new(), Stats::new());
-                    solve(ctx, l, depth + 1, &mut o, &mut s);
-                    (o, s)
-                }
-            };
-            (left, (o, s))
-        });
-        out.push_str(&left.0);
-        st.merge(left.1, keep);
-        out.push_str(&right.0);
-        st.merge(right.1, keep);
-    } else {
+    if !ctx.acquire_worker() {
         solve(ctx, l, depth + 1, out, st);
         solve(ctx, r, depth + 1, out, st);
+        return;
     }
+    // A worker is idle: hand it the left half. The output does not depend on the scheduling:
+    // the two subtrees' strings are joined left then right.
+    let run = |c: Cube| {
+        let (mut o, mut s) = (String::new(), Stats::new());
+        solve(ctx, c, depth + 1, &mut o, &mut s);
+        (o, s)
+    };
+    let (left, right) = std::thread::scope(|scope| {
+        let spawned = std::thread::Builder::new().spawn_scoped(scope, || {
+            let res = run(l);
+            ctx.release_worker();
+            res
+        });
+        match spawned {
+            Ok(handle) => {
+                let right = run(r);
+                // Idle while waiting: let another split use this core.
+                ctx.release_worker();
+                let left = handle
+                    .join()
+                    .unwrap_or_else(|e| std::panic::resume_unwind(e));
+                ctx.active.fetch_add(1, Ordering::AcqRel);
+                (left, right)
+            }
+            Err(_) => {
+                ctx.release_worker();
+                (run(l), run(r))
+            }
+        }
+    });
+    let keep = ctx.limits.keep_undecided;
+    out.push_str(&left.0);
+    st.merge(left.1, keep);
+    out.push_str(&right.0);
+    st.merge(right.1, keep);
 }
 
 /// The outcome of a proof run.
@@ -867,6 +944,7 @@ pub struct Proof {
     pub stats: Stats,
     pub elapsed_seconds: f64,
     pub threads: usize,
+    pub evidence: Evidence,
 }
 
 impl Proof {
@@ -880,16 +958,13 @@ impl Proof {
 pub fn prove(region: &Region, limits: &Limits) -> Proof {
     let start = Instant::now();
     let threads = limits.threads.max(1);
-    let spawn_depth = if threads > 1 {
-        // A few times more tasks than threads, for balance.
-        (usize::BITS - (threads - 1).leading_zeros()) as usize + 4
-    } else {
-        0
-    };
     let ctx = Ctx {
         root_wid: region.root.map(|c| c.wid()),
-        limits: limits.clone(),
-        spawn_depth,
+        limits: Limits {
+            threads,
+            ..limits.clone()
+        },
+        active: AtomicUsize::new(1),
         examined: AtomicU64::new(0),
     };
     let mut tree = String::new();
@@ -901,6 +976,7 @@ pub fn prove(region: &Region, limits: &Limits) -> Proof {
         stats,
         elapsed_seconds: start.elapsed().as_secs_f64(),
         threads,
+        evidence: limits.evidence,
     }
 }
 
@@ -938,6 +1014,7 @@ pub fn certificate(p: &Proof) -> Json {
         "region": p.region.bounds_json(),
         "coordinates": COORDS,
         "encoding": "preorder, one character per box: '0'-'6' = split along that coordinate at the double 0.5*lo + 0.5*hi, left half first; P = pull, N = no-lift, S = split leaf; U = undecided",
+        "evidence": p.evidence.name(),
         "tree": p.tree,
         "proved": p.proved(),
         "boxes": p.stats.boxes,
@@ -1012,6 +1089,10 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
         .ok_or("`region_text` must be a string")?;
     let region = Region::parse("certificate region_text", text).map_err(|e| e.to_string())?;
     let tree = field("tree")?.as_str().ok_or("`tree` must be a string")?;
+    let evidence = field("evidence")?
+        .as_str()
+        .and_then(Evidence::from_name)
+        .ok_or("`evidence` must be \"closed-form\" or \"model\"")?;
 
     // Replay the tree; collect the leaves.
     let mut leaves: Vec<(char, Cube)> = Vec::new();
@@ -1055,7 +1136,7 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
             let mut first_bad = None;
             for (c, x) in part {
                 if let Some(kind) = Kind::from_code(*c) {
-                    if check(kind, x) {
+                    if check(kind, x, evidence) {
                         ok[kind.index()] += 1;
                     } else {
                         bad[kind.index()] += 1;
@@ -1199,7 +1280,18 @@ pub mod cli {
             /// Worker threads (default: all cores).
             #[arg(long)]
             threads: Option<usize>,
+            /// Where the facts at w = 0 (lift-off < 0, det M > 0) come from: the tight closed
+            /// forms (intersected with the model's enclosures), or the model's own interval code
+            /// alone (many more boxes).
+            #[arg(long, value_enum, default_value = "closed-form")]
+            evidence: EvidenceArg,
         },
+    }
+
+    #[derive(Clone, Copy, clap::ValueEnum)]
+    pub enum EvidenceArg {
+        ClosedForm,
+        Model,
     }
 
     /// Run a theorem subcommand.
@@ -1212,6 +1304,7 @@ pub mod cli {
                 max_depth,
                 max_boxes,
                 threads,
+                evidence,
             } => {
                 let region = match region {
                     Some(path) => match Region::read(&path) {
@@ -1230,6 +1323,10 @@ pub mod cli {
                 let mut limits = Limits {
                     max_depth,
                     max_boxes,
+                    evidence: match evidence {
+                        EvidenceArg::ClosedForm => Evidence::ClosedForm,
+                        EvidenceArg::Model => Evidence::Model,
+                    },
                     ..Limits::default()
                 };
                 if let Some(t) = threads {

@@ -112,6 +112,16 @@ fn assert_in(what: &str, exact: I, enclosure: I) {
     );
 }
 
+/// Containment where the enclosure is much wider than the reference; where it is about as
+/// tight (thin inputs at the double-precision limit), meeting is all that can be checked.
+fn assert_close(what: &str, exact: I, enclosure: I) {
+    if enclosure.wid() > 100.0 * exact.wid() {
+        assert_in(what, exact, enclosure);
+    } else {
+        assert_meets(what, exact, enclosure);
+    }
+}
+
 /// For thin inputs, where the enclosure is a few ulps wide and the reference (enclosed in
 /// intervals itself) is about as wide: both contain the truth, so they must meet. (Each such
 /// case also bounds the enclosure's width.)
@@ -174,15 +184,42 @@ fn check_apriori(m: &MapEnclosure, x0: &[f64; 6], exact: impl Fn(&[f64; 6], f64)
     }
 }
 
+/// `DH` and `∇τ` with respect to the unknowns `(A, B) = (x0(0), x3(0))` contain the exact
+/// derivatives at `x0`; the `f·∇τ` term carries all of `∂H/∂B`.
+fn check_oscillator_dh(m: &MapEnclosure, x0: &[f64; 6]) {
+    let dh = m.dh.expect("C¹ requested");
+    let (a, b, bb, c, d, ee) = (pt(x0[0]), pt(x0[3]), pt(x0[1]), pt(x0[4]), pt(x0[2]), pt(x0[5]));
+    let r = (a.sqr() + b.sqr()).sqrt();
+    let r3 = r * r * r;
+    let exact_dh = [
+        [b * (c * b + bb * a) / r3, -(a * (bb * a + c * b)) / r3],
+        [b * (ee * b + d * a) / r3, -(a * (d * a + ee * b)) / r3],
+    ];
+    for i in 0..2 {
+        for j in 0..2 {
+            assert_close(&format!("DH[{i}][{j}] at {x0:?}"), exact_dh[i][j], dh[i][j]);
+        }
+    }
+    let grad = m.grad_tau.expect("C¹ has ∇τ");
+    assert_close("∂τ/∂A", -b / (r * r), grad[0]);
+    assert_close("∂τ/∂B", a / (r * r), grad[1]);
+}
+
+/// The embedding of the unknowns `(A, B) = (x0(0), x3(0))`.
+fn oscillator_embedding() -> [[f64; 2]; 6] {
+    let mut e = [[0.0; 2]; 6];
+    e[0][0] = 1.0;
+    e[3][1] = 1.0;
+    e
+}
+
 #[test]
 fn harmonic_oscillator_crossing_state_apriori_and_dh() {
     let params = any_params();
     // Unknowns (A, B) = (x0(0), x3(0)): x0 = A cos t + B sin t crosses 0 decreasing at
     // τ = π/2 + atan(B/A). The passengers x1, x2 give H.
     let x0_box = make_box([1.0, 0.4, -0.3, 0.0, 0.2, 0.6], [1e-3; 6]);
-    let mut e = [[0.0; 2]; 6];
-    e[0][0] = 1.0;
-    e[3][1] = 1.0;
+    let e = oscillator_embedding();
     let enc = FlowEncloser::with_dynamics(oscillators(), &params, settings(10.0));
     let m = enc.enclose_section(&x0_box, &e, true, |_| {}).expect("the oscillator crosses transversally");
     let dh = m.dh.expect("C¹ requested");
@@ -229,20 +266,7 @@ fn harmonic_oscillator_crossing_state_apriori_and_dh() {
         }
         assert_in("H[0]", state[1], m.h[0]);
         assert_in("H[1]", state[2], m.h[1]);
-        // DH with respect to (A, B); the f·∇τ term carries all of ∂H/∂B.
-        let r3 = r * r * r;
-        let exact_dh = [
-            [b * (c * b + bb * a) / r3, -(a * (bb * a + c * b)) / r3],
-            [b * (ee * b + d * a) / r3, -(a * (d * a + ee * b)) / r3],
-        ];
-        for i in 0..2 {
-            for j in 0..2 {
-                assert_in(&format!("DH[{i}][{j}] at {x0:?}"), exact_dh[i][j], dh[i][j]);
-            }
-        }
-        let grad = m.grad_tau.expect("C¹ has ∇τ");
-        assert_in("∂τ/∂A", -b / (r * r), grad[0]);
-        assert_in("∂τ/∂B", a / (r * r), grad[1]);
+        check_oscillator_dh(&m, &x0);
         check_apriori(&m, &x0, oscillators_at);
     }
 }
@@ -266,8 +290,11 @@ fn harmonic_oscillator_from_a_point() {
     for (s, width) in [(settings(10.0), 1e-12), (low_order(), 1e-5)] {
         let order = s.order;
         let enc = FlowEncloser::with_dynamics(oscillators(), &params, s);
-        let m = enc.enclose_section(&x0_box, &[[0.0; 2]; 6], false, |_| {}).expect("crosses");
+        let m = enc.enclose_section(&x0_box, &oscillator_embedding(), true, |_| {}).expect("crosses");
         assert_eq!(m.order, order);
+        check_oscillator_dh(&m, &x0);
+        let dh = m.dh.unwrap();
+        assert!(dh.iter().flatten().all(|d| d.wid() < width), "order {order}: DH {dh:?}");
         assert_in("τ = π/2", I::frac_pi_2(), m.crossing_time);
         assert!(m.crossing_time.wid() < width, "order {order}: crossing time {}", m.crossing_time);
         // x1(π/2) = x4(0), x2(π/2) = x5(0).
@@ -497,6 +524,43 @@ fn nearly_grazing_crossing_is_an_error_or_correct() {
                 // Refusing is allowed only near tangency.
                 assert!(e.sup() < 1e-6, "ε = {eps}: a clear crossing was refused: {err}");
             }
+        }
+    }
+}
+
+#[test]
+fn crossing_after_a_flat_point_is_transversal_or_an_error() {
+    // x0 = c − (t − 1)³: decreasing, flat at t = 1 (where x0 = c > 0), crossing at 1 + c^(1/3)
+    // with rate −3 c^(2/3). A last step that still holds the flat point has θ̇1 ∋ 0 and must not
+    // be taken: an answer must come with a certainly negative rate.
+    let params = any_params();
+    let cubic = || {
+        Explicit::new(|_, x| {
+            let z = Rec::zero();
+            [x[3], Rec::one(), z, x[4], Rec::from_exact(-6.0), z]
+        })
+    };
+    let x0_at = |c: I, t: f64| c - (pt(t) - I::one()) * (pt(t) - I::one()) * (pt(t) - I::one());
+    for c in ["1e-1", "1e-3", "1e-6"] {
+        let cc = dec(c);
+        let mut x0 = [I::zero(); 6];
+        x0[0] = cc + I::one();
+        x0[3] = pt(-3.0);
+        x0[4] = pt(6.0);
+        let enc = FlowEncloser::with_dynamics(cubic(), &params, settings(4.0));
+        match enc.enclose_section(&x0, &[[0.0; 2]; 6], false, |_| {}) {
+            Ok(m) => {
+                assert!(m.transversal_rate.is_certainly_negative(), "c = {c}: rate {}", m.transversal_rate);
+                // The exact crossing is the only zero of x0: bracketed by the enclosure.
+                for (what, e) in [("crossing time", m.crossing_time), ("H[0] (a clock)", m.h[0])] {
+                    assert!(e.wid() < 1e-3, "c = {c}: {what} {e}");
+                    assert!(
+                        x0_at(cc, e.inf()).is_certainly_positive() && x0_at(cc, e.sup()).is_certainly_negative(),
+                        "c = {c}: the exact crossing is not in the {what} {e}"
+                    );
+                }
+            }
+            Err(err) => assert!(cc.sup() < 1e-4, "c = {c}: a clear crossing was refused: {err}"),
         }
     }
 }
