@@ -44,8 +44,11 @@ fn enclosures(c: &mut Criterion) {
         .enclose_map(I::point(m[0]) + r, I::point(m[1]) + r, true, |_| {})
         .expect("C¹ enclosure");
     eprintln!(
-        "order {}: point enclosure {} steps, widths {:.2e} {:.2e}; C¹ box (radius 1e-10) {} steps",
+        "order {} (Jacobian orders {} with C¹, {} for the point): point enclosure {} steps, \
+         widths {:.2e} {:.2e}; C¹ box (radius 1e-10) {} steps",
         point.order,
+        settings.jacobian_order,
+        settings.point_jacobian_order,
         point.steps.len(),
         point.h[0].wid(),
         point.h[1].wid(),
@@ -65,8 +68,13 @@ fn enclosures(c: &mut Criterion) {
     g.bench_function("H, DH over radius 1e-10 (C1)", |b| {
         b.iter(|| {
             black_box(
-                enc.enclose_map(I::point(black_box(m[0])) + r, I::point(m[1]) + r, true, |_| {})
-                    .expect("C¹ enclosure"),
+                enc.enclose_map(
+                    I::point(black_box(m[0])) + r,
+                    I::point(m[1]) + r,
+                    true,
+                    |_| {},
+                )
+                .expect("C¹ enclosure"),
             )
         })
     });

@@ -218,7 +218,7 @@ fn cmd_perturb(
             let f = r.walk.steps.first();
             let fmt = |v: Option<f64>| v.map(|x| format!("{x:+.3e}")).unwrap_or("-".into());
             println!(
-                "  {:<12} {:+.0e}   {:>3}        {:<11}  {:<10}  {:<10}  {:<10}  {}",
+                "  {:<12} {:>+7.0e}   {:>3}        {:<11}  {:<10}  {:<10}  {:<10}  {}",
                 r.direction.name(),
                 r.delta,
                 r.walk.steps.len(),

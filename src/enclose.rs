@@ -251,7 +251,6 @@ pub(crate) fn widen(a: &IVec, b: &IVec) -> IVec {
     })
 }
 
-
 /// `Σ_{k≤p} ∂x_[k]/∂x0 · t^k`: the Jacobian of the Taylor polynomial, by Horner.
 pub(crate) fn jacobian_poly(s: &StateSeries<Dual<I, 6>>, t: I, p: usize) -> IMat {
     let mut m: IMat = std::array::from_fn(|i| s.coef[p][i].d);
@@ -452,7 +451,6 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         }
     }
 
-
     /// Taylor coefficients over the set's hull: the values to the Taylor order `p` (for the
     /// a-priori polynomial) and, with duals seeded by the identity, the variational
     /// coefficients to the Jacobian order `q ≤ p`.
@@ -469,7 +467,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         .clamp(1, self.settings.order);
         HullSeries {
             values: self.ws.series(self.params, hull, self.settings.order),
-            jac: self.ws.series(&self.params_dual, &dual_seed(hull, &identity_imat()), q),
+            jac: self
+                .ws
+                .series(&self.params_dual, &dual_seed(hull, &identity_imat()), q),
             q,
         }
     }
@@ -585,7 +585,8 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             let centre: [f64; 6] = std::array::from_fn(|i| set.c[i]);
             let s64 = self.ws.series(&self.params_mid, &centre, p);
             // A polynomial solution has an infinite Jorba–Zou step: never step past t_max.
-            let mut h = jorba_zou_step(&s64, p, self.settings.step_tolerance).min(self.settings.t_max);
+            let mut h =
+                jorba_zou_step(&s64, p, self.settings.step_tolerance).min(self.settings.t_max);
             // Does the centre cross θ1 = 0 within this step?
             if let Some(s_cross) = first_root_theta1(&s64, p, h * 1.02) {
                 match self.crossing_step(
@@ -697,7 +698,10 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         s: f64,
     ) -> (LohnerSet, IMat, IMat) {
         let (y, a, js) = self.affine_at(set, over_set, ap, s);
-        let a_finite = a.iter().flatten().all(|v| v.inf().is_finite() && v.sup().is_finite());
+        let a_finite = a
+            .iter()
+            .flatten()
+            .all(|v| v.inf().is_finite() && v.sup().is_finite());
         if !finite(&y) || !a_finite {
             // An unbounded set: the next step reports the blow-up.
             let blown = LohnerSet {

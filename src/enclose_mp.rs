@@ -70,8 +70,7 @@
 use crate::dynamics::{Dynamics, Walker};
 use crate::enclose::{
     first_root_theta1, imat_fmat, imat_ivec, imat_mid, imat_mul, ivec_add, pow_interval, scale,
-    APriori, EncloseError, HullSeries, EncloseSettings, FlowEncloser, IMat, IVec,
-    Wrapping,
+    APriori, EncloseError, EncloseSettings, FlowEncloser, HullSeries, IMat, IVec, Wrapping,
 };
 use crate::interval::Interval as I;
 use crate::model::{self, Params};
@@ -671,10 +670,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             .max(1e-300);
         let margin = (1e-6 * (1.0 + s_cross)).max(8.0 * hull[0].wid() / rate);
         let h_y = s_cross + margin;
-        let ap = self
-            .fe
-            .apriori(&over_set, h_y)
-            .ok_or(Fallback::Shorten)?;
+        let ap = self.fe.apriori(&over_set, h_y).ok_or(Fallback::Shorten)?;
         let f_y = self.fe.ws.vector_field(self.fe.params, &ap.y);
         let u1 = f_y[0];
         if !u1.is_certainly_negative() {

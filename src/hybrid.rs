@@ -183,8 +183,8 @@ pub fn linear_momentum<S: Scalar>(p: &Params<S>, x: &[S], pinned: Pinned) -> V2<
     let k = kinematics(p, x, pinned);
     let (m, _) = masses(p);
     let mut s = [S::zero(), S::zero()];
-    for j in 0..3 {
-        s = add(&s, &scale(&m[j], &k.com_velocity[j]));
+    for (mj, v) in m.iter().zip(&k.com_velocity) {
+        s = add(&s, &scale(mj, v));
     }
     s
 }

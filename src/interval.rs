@@ -401,7 +401,10 @@ fn fast_mul(x: Interval, y: Interval) -> Option<Interval> {
         let (p2l, p2u) = product_down_up(a, d)?;
         let (p3l, p3u) = product_down_up(b, c)?;
         let (p4l, p4u) = product_down_up(b, d)?;
-        (p1l.min(p2l).min(p3l.min(p4l)), p1u.max(p2u).max(p3u.max(p4u)))
+        (
+            p1l.min(p2l).min(p3l.min(p4l)),
+            p1u.max(p2u).max(p3u.max(p4u)),
+        )
     };
     // −0 bounds are harmless; normalise them for equality with inari's results.
     Some(Interval(Iv::try_from((lo + 0.0, hi + 0.0)).ok()?))

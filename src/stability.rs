@@ -942,8 +942,8 @@ pub fn certify_jump(
     let imp = hybrid::collision(params, &landing_state);
     let x0 = model::symmetric_initial_state(root_box[0], root_box[1]);
     let (mut best, mut comp) = (0.0, 0);
-    for i in 0..6 {
-        let m = (imp.post[i] - x0[i]).mig();
+    for (i, (post, start)) in imp.post.iter().zip(&x0).enumerate() {
+        let m = (*post - *start).mig();
         if m > best {
             best = m;
             comp = i;

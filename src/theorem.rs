@@ -18,25 +18,27 @@
 //! # The identities (`MODEL.md`, last section)
 //!
 //! With `J = I_l + p_l²`, `I3 = I_t + m_t p_t²`, `D = J + p_l cos 2a`, `A2 = J − p_l cos² a`,
-//! `X = 2(1 − p_l) + m_t I_t / I3`, `N = A2 D + J X cos² a`, `P = K a + p_l sin a`, the equations
-//! of motion at the symmetric state give, for every `w`,
+//! `X = 2(1 − p_l) + m_t I_t / I3`, `N = A2 D + J X cos² a`, `P = K a + p_l sin a`, `W = 2 + m_t`
+//! (the weight) and `m = m_t I_t / I3`, the equations of motion at the symmetric state give, for
+//! every `w`,
 //!
 //! ```text
 //! J sin(a) F_y = N θ̈1 + A2 P,      J (θ̈1 + θ̈2) = D θ̈1 + P,      lift-off = −sin(a) (θ̈1 + θ̈2),
-//! θ̈1(w) = θ̈1(0) − m_t p_t sin(a) w² / S,     S = det M / (J I3) > 0,
-//! lift-off(w = 0) = −sin(a) Q / (J S),     Q = D W sin a + P (2(1 − p_l) + m_t sin² a + m cos² a),
+//! θ̈1(w) = θ̈1(0) − m_t p_t sin(a) w² / S,       S = det M / (J I3),
+//! lift-off(w = 0) = −sin(a) Q / (J S),      Q = D W sin a + P (2(1 − p_l) + m_t sin² a + m cos² a).
 //! ```
 //!
-//! with `W = 2 + m_t` the weight and `m = m_t I_t / I3`. (The first two eliminate `w`; the third
-//! says the torso's spin only ever lowers `θ̈1`; the last is the second at `w = 0` with `θ̈1(0)`
-//! solved from the equations of motion.) The
-//! tests check every one of them against the model's own equations ([`crate::model`]) in `f64`
-//! and in intervals, and check the rewritten forms below exactly, in rational arithmetic.
+//! The first two eliminate `w`; the third says that the torso's spin only ever lowers `θ̈1`
+//! (`S > 0`, the Schur complement of the positive definite `M`); the last is the second at `w = 0`
+//! with `θ̈1(0)` solved from the equations. `tests/theorem.rs` checks all of them against the
+//! model's own code ([`crate::model`]: `accelerations`, `ground_reaction`,
+//! `lift_off_acceleration`, `mass_matrix_and_rhs`) *exactly*, by running that generic code on
+//! rational numbers at angles with rational sine and cosine, and also in `f64` and in intervals.
 //!
 //! # The rewritten forms used for enclosures
 //!
 //! With `q = 1 − p_l`, `t = q (1 − s)`, `r = 1 − t` (so `J = p_l r`), `u = cos² a`, `v = sin² a`
-//! and `m = m_t I_t / I3 = 1 / (1/m_t + p_t²/I_t)`:
+//! and `m = 1 / (1/m_t + p_t²/I_t)`:
 //!
 //! ```text
 //! D = p_l (2u − t)
@@ -45,37 +47,49 @@
 //! Q = p_l sin a (4u + 2 q s + m_t (u + r) + m u) + K a (2q + m_t v + m u)
 //! ```
 //!
-//! These are algebraically equal to the definitions (checked exactly in the tests) and have few
-//! repeated variables, so their interval enclosures are tight. They also show why the theorem
-//! holds, which is why the default region is decided in very few boxes: `N ≥ N⁺ > 0` wherever
-//! `D ≥ 0` (so `N ≤ 0` happens only where `D < 0`), `S > 0`, and `Q > 0` everywhere, so at `w = 0`
-//! the foot never lifts: only the torso's spin can lift it.
+//! These equal the definitions (checked exactly in the tests, against the definitions and the
+//! model) and repeat few variables, so their interval enclosures are tight. They also show why
+//! the theorem holds: every term is non-negative, so `N ≥ N⁺ > 0` wherever `D ≥ 0` (`N ≤ 0`
+//! happens only where `D < 0`), `S > 0`, and `Q > 0` everywhere: at `w = 0` the foot never lifts,
+//! only the torso's spin can lift it. In these forms one interval evaluation decides the whole
+//! default region (and far wider ones); the branch-and-bound does real work with model evidence
+//! (below) and where a region reaches `a = 0`, where the statement is false.
 //!
 //! # The proof per sub-box
 //!
 //! Each leaf of the bisection is proved by one of three arguments, every inequality checked
 //! *certainly* in outward-rounded interval arithmetic over the whole leaf:
 //!
-//! * **pull** (`P`): `sin a > 0`, `J > 0`, `D > 0`, `N⁺ > 0` (so `N = N⁺ + p_l v D > 0`) and
-//!   `B = −P X cos² a / (D sin a) < 0`. If lift-off `≥ 0` then `θ̈1 + θ̈2 ≤ 0`, so `D θ̈1 + P ≤ 0`
-//!   and `θ̈1 ≤ −P/D`; with `N > 0`, `J sin(a) F_y ≤ −N P/D + A2 P = −J X P cos² a / D`, i.e.
-//!   `F_y ≤ B < 0`.
-//! * **no-lift** (`N`): `sin a > 0`, `J > 0`, `S > 0`, `m_t, p_t ≥ 0`, `D ≤ 0` and the lift-off
-//!   acceleration at `w = 0`, `L0`, negative. Then `θ̈1(w) ≤ θ̈1(0)`, so `D θ̈1(w) ≥ D θ̈1(0)` and
-//!   `lift-off(w) = −sin(a) (D θ̈1(w) + P)/J ≤ L0 < 0` for every `w`.
+//! * **pull** (`P`): `sin a > 0`, `J > 0`, `p_l > 0`, `D > 0`, `N⁺ > 0` (so
+//!   `N = N⁺ + p_l v D > 0`) and `B = −P X cos² a / (D sin a) < 0`. If lift-off `≥ 0` then
+//!   `θ̈1 + θ̈2 ≤ 0`, so `D θ̈1 + P ≤ 0` and `θ̈1 ≤ −P/D`; with `N > 0`,
+//!   `J sin(a) F_y ≤ −N P/D + A2 P = −J X P cos² a / D`, i.e. `F_y ≤ B < 0`.
+//! * **no-lift** (`N`): `sin a > 0`, `J > 0`, `p_l > 0`, `S > 0`, `m_t, p_t ≥ 0`, `D ≤ 0` and the
+//!   lift-off acceleration at `w = 0`, `L0`, negative. Then `θ̈1(w) ≤ θ̈1(0)`, so
+//!   `D θ̈1(w) ≥ D θ̈1(0)` and `lift-off(w) = −sin(a) (D θ̈1(w) + P)/J ≤ L0 < 0` for every `w`.
 //! * **split** (`S`): the sign of `D` is unknown, but `N⁺ > 0`, `P > 0`, `X > 0`, `cos a > 0`
 //!   and the no-lift conditions other than `D ≤ 0` hold. At each point either `D > 0` (then
 //!   `N > N⁺ > 0`, `B < 0`, and the pull argument applies) or `D ≤ 0` (the no-lift argument
 //!   applies).
 //!
-//! `L0` is enclosed three ways, and the intersection is used (each contains the true value at
-//! every point of the leaf): from the model's own interval instantiation
-//! ([`crate::model::accelerations`] and [`crate::model::swing_foot_acceleration_with`] at
-//! `w = 0`, no ODE); as `−sin(a) (D θ̈1(0) + P)/J`, the second identity applied to the model's
-//! `θ̈1(0)`; and in the closed form `−sin(a) Q/(J S)`. The model's Cramer-rule enclosures lose
-//! the cancellations that the closed form keeps (where `J = I_l + p_l²` is small they are wide),
-//! so the closed form decides most boxes; the report counts the leaves that the model's own
-//! enclosure decides by itself.
+//! # Evidence for the facts at rest
+//!
+//! The facts at `w = 0`, `L0 < 0` and `S > 0`, come from one of two sources ([`Evidence`]):
+//!
+//! * **closed form** (default): `S` in its rewritten form, and `L0` enclosed as the intersection of
+//!   the closed form `−sin(a) Q/(J S)` with the model's own enclosure (below). Each contains the
+//!   true value at every point of the leaf, so the intersection does.
+//! * **model**: `det M > 0` from the model's mass matrix ([`crate::model::mass_matrix_and_rhs`];
+//!   `S = det M/(J I3)`), and `L0` from the model's own interval instantiation alone, no ODE:
+//!   `ÿ_swing` by [`crate::model::swing_foot_acceleration_with`] from `θ̈` by
+//!   [`crate::model::solve_sym3`] (that is, [`crate::model::accelerations`]), intersected with
+//!   `−sin(a) (D θ̈1(0) + P)/J`, the second identity applied to the model's `θ̈1(0)`. Cramer's rule
+//!   in intervals loses the cancellations that the closed forms keep, badly where
+//!   `J = I_l + p_l²` is small, so this needs many boxes and is practical on moderate regions
+//!   (`proofs/pull-at-liftoff/model-evidence/`), not on the default one.
+//!
+//! Either way the elimination of `w` rests on the first three identities, and the pull argument
+//! on `D` and `N⁺` in closed form.
 //!
 //! # Bisection and certificate
 //!
@@ -83,9 +97,10 @@
 //! relative to the region's (coordinates of zero width are never split), at the double
 //! `0.5·lo + 0.5·hi`, left half first. The tree is written in preorder as one character per
 //! box: `'0'`–`'6'` a split along that coordinate, `P`/`N`/`S` a leaf and its argument, `U` an
-//! undecided leaf. The certificate stores this string with the region's text; [`verify`]
-//! re-encloses the region from the text, replays the splits (two halves always cover their box,
-//! so the leaves cover the region) and re-checks every leaf's argument with the current code.
+//! undecided leaf. The certificate stores this string with the region's text and the evidence;
+//! [`verify`] re-encloses the region from the text, replays the splits (two halves always cover
+//! their box, so the leaves cover the region) and re-checks every leaf's argument with the
+//! current code.
 
 use crate::interval::Interval as I;
 use crate::model::{self, Params};
@@ -344,34 +359,20 @@ fn number(
 }
 
 fn domain_check(name: &str, lo: &Num, hi: &Num, enc: I) -> Result<(), String> {
-    let bad = |what: &str| Err(format!("[{}, {}]: {what}", lo.0, hi.0));
-    match name {
-        "half_phi" => {
-            if lo.1 < 0.0 {
-                return bad("half_phi must not be negative");
-            }
-            if enc.sup() >= I::frac_pi_2().inf() {
-                return bad("half_phi must stay below pi/2");
-            }
+    let problem = match name {
+        "half_phi" if lo.1 < 0.0 => Some("half_phi must not be negative"),
+        "half_phi" if enc.sup() >= I::frac_pi_2().inf() => Some("half_phi must stay below pi/2"),
+        "leg_com" if lo.1 <= 0.0 || hi.1 >= 1.0 => {
+            Some("leg_com must lie strictly between 0 and the leg length 1")
         }
-        "leg_com" => {
-            if lo.1 <= 0.0 || hi.1 >= 1.0 {
-                return bad("leg_com must lie strictly between 0 and the leg length 1");
-            }
-        }
-        "leg_inertia_ratio" | "torso_com" | "spring" => {
-            if lo.1 < 0.0 {
-                return bad("must not be negative");
-            }
-        }
-        "torso_mass" | "torso_inertia" => {
-            if lo.1 <= 0.0 {
-                return bad("must be positive");
-            }
-        }
-        _ => {}
+        "leg_inertia_ratio" | "torso_com" | "spring" if lo.1 < 0.0 => Some("must not be negative"),
+        "torso_mass" | "torso_inertia" if lo.1 <= 0.0 => Some("must be positive"),
+        _ => None,
+    };
+    match problem {
+        Some(what) => Err(format!("[{}, {}]: {what}", lo.0, hi.0)),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -427,20 +428,22 @@ pub fn closed_forms<S: Scalar>(x: &[S; 7], sin_a: S, cos_a: S) -> ClosedForms<S>
     let x_ = two.clone() * q.clone() + m.clone();
     let a2 = pl.clone() * (r.clone() - u.clone());
     let p = k.clone() * a.clone() + pl.clone() * sin_a.clone();
-    let n_plus = pl.clone()
-        * u.clone()
-        * (two.clone() * q.clone() * s.clone() + r.clone() * m.clone())
-        + (pl.clone() * t).sqr();
+    let n_plus =
+        pl.clone() * u.clone() * (two.clone() * q.clone() * s.clone() + r.clone() * m.clone())
+            + (pl.clone() * t).sqr();
     let n = n_plus.clone() + pl.clone() * v.clone() * d.clone();
     let four = S::from_exact(4.0);
     let schur = (pl.clone() * q.sqr()
-        + s.clone() * q.clone() * (pl.clone() * (r.clone() + pl.clone()) + two.clone() * q.clone())
+        + s.clone()
+            * q.clone()
+            * (pl.clone() * (r.clone() + pl.clone()) + two.clone() * q.clone())
         + four.clone() * pl.clone() * u.clone() * v.clone())
         / r.clone()
         + mt.clone() * v.clone()
         + m.clone() * u.clone();
     let bound = -(p.clone() * x_.clone() * u.clone()) / (d.clone() * sin_a.clone());
-    let q_rest = pl * sin_a.clone()
+    let q_rest = pl
+        * sin_a.clone()
         * (four * u.clone()
             + two.clone() * q.clone() * s
             + mt.clone() * (u.clone() + r)
@@ -615,21 +618,27 @@ fn pos(x: I) -> bool {
     x.is_certainly_positive()
 }
 
-fn common_ok(cf: &ClosedForms<I>) -> bool {
-    pos(cf.sin_a) && pos(cf.j)
+/// `sin a > 0`, `J > 0` and `p_l > 0` (the last for `N = N⁺ + p_l sin² a · D ≥ N⁺` where
+/// `D ≥ 0`).
+fn common_ok(x: &Cube, cf: &ClosedForms<I>) -> bool {
+    pos(cf.sin_a) && pos(cf.j) && pos(x[1])
 }
 
-fn pull_ok(cf: &ClosedForms<I>) -> bool {
-    common_ok(cf) && pos(cf.d) && pos(cf.n_plus) && cf.bound.is_certainly_negative()
+fn pull_ok(x: &Cube, cf: &ClosedForms<I>) -> bool {
+    common_ok(x, cf) && pos(cf.d) && pos(cf.n_plus) && cf.bound.is_certainly_negative()
 }
 
 /// The no-lift argument's conditions other than the sign of `D`.
 fn rest_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
     let (schur_pos, l0_neg) = match ev {
         Evidence::ClosedForm => (pos(cf.schur), l0.both.is_certainly_negative()),
-        Evidence::Model => (pos(l0.det_m), l0.model.is_certainly_negative()),
+        // S = det M / (J I3), with J > 0 and I3 > 0.
+        Evidence::Model => (
+            pos(l0.det_m) && pos(cf.i3),
+            l0.model.is_certainly_negative(),
+        ),
     };
-    common_ok(cf) && schur_pos && x[3].inf() >= 0.0 && x[4].inf() >= 0.0 && l0_neg
+    common_ok(x, cf) && schur_pos && x[3].inf() >= 0.0 && x[4].inf() >= 0.0 && l0_neg
 }
 
 fn no_lift_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
@@ -644,7 +653,7 @@ fn split_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bo
 pub fn check(kind: Kind, x: &Cube, ev: Evidence) -> bool {
     let e = evaluate(x);
     match kind {
-        Kind::Pull => pull_ok(&e.cf),
+        Kind::Pull => pull_ok(x, &e.cf),
         Kind::NoLift => no_lift_ok(x, &e.cf, &lift_off_at_rest(x, &e.cf), ev),
         Kind::Split => split_ok(x, &e.cf, &lift_off_at_rest(x, &e.cf), ev),
     }
@@ -653,10 +662,10 @@ pub fn check(kind: Kind, x: &Cube, ev: Evidence) -> bool {
 /// The first argument that proves the statement over the box, if any.
 pub fn decide(x: &Cube, ev: Evidence) -> Option<(Kind, BoxEval)> {
     let mut e = evaluate(x);
-    if pull_ok(&e.cf) {
+    if pull_ok(x, &e.cf) {
         return Some((Kind::Pull, e));
     }
-    if !common_ok(&e.cf) {
+    if !common_ok(x, &e.cf) {
         return None;
     }
     let l0 = lift_off_at_rest(x, &e.cf);
@@ -877,7 +886,9 @@ fn solve(ctx: &Ctx, x: Cube, depth: usize, out: &mut String, st: &mut Stats) {
         if kind == Kind::Pull {
             st.weakest_bound = st.weakest_bound.max(e.cf.bound.sup());
         }
-        if e.l0.is_some_and(|l| kind != Kind::Pull && l.model.is_certainly_negative()) {
+        if e.l0
+            .is_some_and(|l| kind != Kind::Pull && l.model.is_certainly_negative())
+        {
             st.model_decided += 1;
         }
         return;
@@ -1063,6 +1074,9 @@ impl Verification {
     }
 }
 
+/// Per kind: leaves that hold, leaves that fail; and the first failing leaf.
+type LeafTally = ([u64; 3], [u64; 3], Option<(char, Cube)>);
+
 /// Deepest tree a certificate may hold.
 const MAX_TREE_DEPTH: usize = 400;
 
@@ -1079,7 +1093,9 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
         return Err(format!("`format` is not \"{FORMAT}\""));
     }
     if field("format_version")?.as_u64() != Some(FORMAT_VERSION) {
-        return Err(format!("unsupported `format_version` (this tool reads {FORMAT_VERSION})"));
+        return Err(format!(
+            "unsupported `format_version` (this tool reads {FORMAT_VERSION})"
+        ));
     }
     if field("theorem")?.as_str() != Some(THEOREM) {
         return Err(format!("unknown `theorem` (this tool knows \"{THEOREM}\")"));
@@ -1113,13 +1129,20 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
                 }
                 let k = (c as u8 - b'0') as usize;
                 let (l, r) = split_at(&x, k).ok_or_else(|| {
-                    format!("`tree` position {pos}: coordinate {} cannot be split", COORDS[k])
+                    format!(
+                        "`tree` position {pos}: coordinate {} cannot be split",
+                        COORDS[k]
+                    )
                 })?;
                 stack.push((r, depth + 1));
                 stack.push((l, depth + 1));
             }
             'P' | 'N' | 'S' | 'U' => leaves.push((c, x)),
-            other => return Err(format!("`tree` position {pos}: unexpected character {other:?}")),
+            other => {
+                return Err(format!(
+                    "`tree` position {pos}: unexpected character {other:?}"
+                ))
+            }
         }
     }
     if chars.next().is_some() {
@@ -1129,7 +1152,7 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
     // Re-check the leaves, in parallel.
     let threads = threads.max(1).min(leaves.len().max(1));
     let chunk = leaves.len().div_ceil(threads).max(1);
-    let results: Vec<([u64; 3], [u64; 3], Option<(char, Cube)>)> = std::thread::scope(|scope| {
+    let results: Vec<LeafTally> = std::thread::scope(|scope| {
         let work = |part: &[(char, Cube)]| {
             let mut ok = [0u64; 3];
             let mut bad = [0u64; 3];
@@ -1180,14 +1203,18 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
         claim: "the tree is a complete bisection of the region".into(),
         holds: true,
         detail: format!(
-            "{boxes} boxes, {} leaves, depth {max_depth}; the region re-enclosed from its text, every split replayed (two halves cover their box)",
-            leaves.len()
+            "{boxes} boxes, {} leaves, depth {max_depth}; the region re-enclosed from its text, every split replayed (two halves cover their box); facts at w = 0 from the {}",
+            leaves.len(),
+            match evidence {
+                Evidence::ClosedForm => "closed forms (with the model's enclosures)",
+                Evidence::Model => "model's own interval code",
+            }
         ),
     }];
     let what = [
-        "pull leaves: D > 0, N > 0 and F_y <= -P X cos^2 a / (D sin a) < 0 wherever lift-off >= 0",
-        "no-lift leaves: D <= 0, S > 0 and lift-off at w = 0 negative, so lift-off < 0 for every w",
-        "split leaves: N > 0, S > 0 and lift-off at w = 0 negative, each point by one of the two",
+        "pull leaves: D > 0, N > 0, so F_y <= -P X cos^2 a / (D sin a) < 0 wherever lift-off >= 0",
+        "no-lift leaves: D <= 0, S > 0, lift-off at w = 0 negative, so lift-off < 0 for every w",
+        "split leaves: N > 0 where D > 0, S > 0, lift-off at w = 0 negative: one of the two at each point",
     ];
     for kind in Kind::ALL {
         let i = kind.index();

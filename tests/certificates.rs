@@ -1,89 +1,153 @@
 //! Every certificate under `proofs/` is re-verified with the current code (issue 4, "proofs/ and
 //! CI"): a change to the model or the integrator that breaks a shipped proof turns CI red.
 //!
-//! Layout: `proofs/NAME/params.toml` and `proofs/NAME/certificate.json`, where the certificate's
-//! `params_text` is the parameter file verbatim. To add a proof, make the folder, write the
-//! parameter file and run `walker-prove certify proofs/NAME/params.toml -o
-//! proofs/NAME/certificate.json`.
+//! Every file named `certificate.json` anywhere under `proofs/` is found and dispatched on its
+//! `format`; an unknown format fails, so no certificate is skipped silently.
+//!
+//! * A gait certificate (`walker-prove certificate`) sits beside the parameter file it was made
+//!   from, `params.toml`, and its `params_text` is that file verbatim. To add one, make the
+//!   folder, write `proofs/NAME/params.toml` and run
+//!   `walker-prove certify proofs/NAME/params.toml -o proofs/NAME/certificate.json`.
+//! * A theorem certificate (`walker-prove theorem certificate`) sits beside its `region.toml`,
+//!   and its `region_text` is that file verbatim.
 
+use serde_json::Value;
 use std::path::{Path, PathBuf};
 use walker_prove::certificate::{self, Certificate};
 use walker_prove::interval::Interval as I;
+use walker_prove::theorem;
 
 fn proofs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("proofs")
 }
 
-/// The proof folders, sorted.
-fn proof_folders() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(proofs_dir())
-        .expect("proofs/ exists")
-        .map(|e| e.expect("readable entry").path())
-        .filter(|p| p.is_dir())
-        .collect();
-    v.sort();
-    v
+/// Every `certificate.json` under `dir`, sorted.
+fn certificates_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
+            let p = e.expect("readable entry").path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.file_name().is_some_and(|n| n == "certificate.json") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
 }
 
-fn read_certificate(folder: &Path) -> Certificate {
-    let path = folder.join("certificate.json");
-    Certificate::read(path.to_str().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON: {e}", path.display()))
 }
 
-#[test]
-fn every_proof_folder_has_parameters_and_a_matching_certificate() {
-    let folders = proof_folders();
-    assert!(
-        folders.iter().any(|f| f.ends_with("gomes-ruina-2005")),
-        "the paper's proof is shipped: {folders:?}"
-    );
-    for f in &folders {
-        let params = f.join("params.toml");
-        let text = std::fs::read_to_string(&params)
-            .unwrap_or_else(|e| panic!("{}: {e}", params.display()));
-        let c = read_certificate(f);
-        assert_eq!(
-            c.params_text,
-            text,
-            "{}: the certificate was made from another parameter file; regenerate it with \
-             `walker-prove certify {} -o {}`",
-            f.display(),
-            params.display(),
-            f.join("certificate.json").display()
-        );
-        assert!(c.claims.certified, "{}: a shipped certificate certifies a root", f.display());
+/// The text of the file `name` beside the certificate `path`.
+fn sibling(path: &Path, name: &str) -> String {
+    let p = path.with_file_name(name);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| {
+        panic!(
+            "{}: the certificate's {name} is missing ({e})",
+            path.display()
+        )
+    })
+}
+
+/// Re-verify one certificate; the failing checks, or why it could not be checked.
+fn reverify(path: &Path) -> Result<Vec<String>, String> {
+    let json = read_json(path);
+    let format = json["format"].as_str().unwrap_or_default().to_string();
+    if format == certificate::FORMAT {
+        let c = Certificate::read(path.to_str().unwrap()).map_err(|e| e.to_string())?;
+        let params = sibling(path, "params.toml");
+        if c.params_text != params {
+            return Err(format!(
+                "made from another parameter file than {}; regenerate it with `walker-prove \
+                 certify {} -o {}`",
+                path.with_file_name("params.toml").display(),
+                path.with_file_name("params.toml").display(),
+                path.display()
+            ));
+        }
+        if !c.claims.certified {
+            return Err("a shipped gait certificate must certify a root".into());
+        }
+        let v = certificate::verify(&c, |_, _| {})?;
+        if v.checks.is_empty() {
+            return Err("verify checked nothing".into());
+        }
+        Ok(v.checks
+            .iter()
+            .filter(|k| !k.holds)
+            .map(|k| format!("{}: {}", k.claim, k.detail))
+            .collect())
+    } else if format == theorem::FORMAT {
+        let region = sibling(path, "region.toml");
+        if json["region_text"].as_str() != Some(region.as_str()) {
+            return Err(format!(
+                "made from another region than {}",
+                path.with_file_name("region.toml").display()
+            ));
+        }
+        let v = theorem::verify(&json, 1)?;
+        if v.checks.is_empty() {
+            return Err("verify checked nothing".into());
+        }
+        Ok(v.checks
+            .iter()
+            .filter(|k| !k.holds)
+            .map(|k| format!("{}: {}", k.claim, k.detail))
+            .collect())
+    } else {
+        Err(format!("unknown certificate format `{format}`"))
     }
 }
 
 #[test]
-fn every_certificate_verifies() {
-    let folders = proof_folders();
-    assert!(!folders.is_empty());
+fn every_certificate_under_proofs_verifies() {
+    let paths = certificates_under(&proofs_dir());
+    assert!(
+        paths
+            .iter()
+            .any(|p| p.ends_with("gomes-ruina-2005/certificate.json")),
+        "the paper's proof is shipped: {paths:?}"
+    );
     // One thread per certificate (each verification is independent).
     let results: Vec<(PathBuf, Result<Vec<String>, String>)> = std::thread::scope(|s| {
-        let handles: Vec<_> = folders
+        let handles: Vec<_> = paths
             .iter()
-            .map(|f| {
-                s.spawn(move || {
-                    let c = read_certificate(f);
-                    let r = certificate::verify(&c, |_, _| {}).map(|v| {
-                        assert!(!v.checks.is_empty(), "{}: verify checked something", f.display());
-                        v.checks
-                            .iter()
-                            .filter(|k| !k.holds)
-                            .map(|k| format!("{}: {}", k.claim, k.detail))
-                            .collect()
-                    });
-                    (f.clone(), r)
-                })
-            })
+            .map(|p| s.spawn(move || (p.clone(), reverify(p))))
             .collect();
-        handles.into_iter().map(|h| h.join().expect("no panic")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("no panic"))
+            .collect()
     });
-    for (f, r) in results {
+    for (p, r) in results {
         match r {
-            Ok(failing) => assert!(failing.is_empty(), "{}: claims fail: {failing:?}", f.display()),
-            Err(e) => panic!("{}: malformed: {e}", f.display()),
+            Ok(failing) => assert!(
+                failing.is_empty(),
+                "{}: claims fail: {failing:?}",
+                p.display()
+            ),
+            Err(e) => panic!("{}: {e}", p.display()),
+        }
+    }
+}
+
+#[test]
+fn every_gait_parameter_file_has_its_certificate() {
+    // A proof folder with a parameter file but no certificate is a proof nobody re-checks.
+    for entry in std::fs::read_dir(proofs_dir()).unwrap() {
+        let dir = entry.unwrap().path();
+        if dir.join("params.toml").is_file() {
+            assert!(
+                dir.join("certificate.json").is_file(),
+                "{}: params.toml without certificate.json",
+                dir.display()
+            );
         }
     }
 }
@@ -92,18 +156,26 @@ fn every_certificate_verifies() {
 fn the_papers_certificate_holds_the_true_root() {
     // The reference root of MODEL.md (260-bit Taylor, confirmed by a second method) lies in the
     // certified box, and the box is at least as tight as CAPD 6.1's (radius 3.4e-11).
-    let c = read_certificate(&proofs_dir().join("gomes-ruina-2005"));
+    let path = proofs_dir().join("gomes-ruina-2005/certificate.json");
+    let c = Certificate::read(path.to_str().unwrap()).unwrap();
     assert!(c.claims.certified && c.claims.admissible);
     let root = ["0.71674972838629400515", "-7.4312060195342806689"];
-    for i in 0..2 {
-        let b = &c.claims.box_[i];
+    for (b, root) in c.claims.box_.iter().zip(root) {
         let (lo, hi): (f64, f64) = (b[0].parse().unwrap(), b[1].parse().unwrap());
         let x = I::new(lo, hi).unwrap();
-        let r = I::from_decimal(root[i]).unwrap();
+        let r = I::from_decimal(root).unwrap();
         assert!(r.subset(x), "reference {r} ∉ box {x}");
         assert!(x.rad() <= 3.4e-11, "box radius {:e}", x.rad());
     }
-    let t: Vec<f64> = c.claims.half_period.iter().map(|s| s.parse().unwrap()).collect();
+    let t: Vec<f64> = c
+        .claims
+        .half_period
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
     let t = I::new(t[0], t[1]).unwrap();
-    assert!(I::from_decimal("1.3105373550722952759").unwrap().subset(t), "t* ∉ {t}");
+    assert!(
+        I::from_decimal("1.3105373550722952759").unwrap().subset(t),
+        "t* ∉ {t}"
+    );
 }

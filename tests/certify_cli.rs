@@ -8,7 +8,10 @@ use std::process::{Command, Output};
 use walker_prove::interval::Interval as I;
 
 const PAPER: &str = include_str!("../proofs/gomes-ruina-2005/params.toml");
-const PAPER_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/proofs/gomes-ruina-2005/params.toml");
+const PAPER_PATH: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/proofs/gomes-ruina-2005/params.toml"
+);
 
 /// MODEL.md, "Facts about the published gait": a 260-bit Taylor computation confirmed by a
 /// second method.
@@ -16,7 +19,11 @@ const REF_A: &str = "0.71674972838629400515";
 const REF_W: &str = "-7.4312060195342806689";
 const REF_T: &str = "1.3105373550722952759";
 const REF_LIFT_OFF: &str = "0.47891373400956770";
-const REF_RATES: [&str; 3] = ["-2.2124490565028268", "-2.5046632169806837", "9.5954794500171246"];
+const REF_RATES: [&str; 3] = [
+    "-2.2124490565028268",
+    "-2.5046632169806837",
+    "9.5954794500171246",
+];
 
 /// CAPD 6.1 on this problem: H at a point to widths 8e-13 and 4.6e-12; a unique root in a box
 /// of radius 3.4e-11.
@@ -40,11 +47,15 @@ fn stderr(o: &Output) -> String {
 
 fn json(o: &Output) -> Value {
     let s = String::from_utf8_lossy(&o.stdout);
-    serde_json::from_str(s.trim()).unwrap_or_else(|e| panic!("stdout is one JSON object ({e}): {s}"))
+    serde_json::from_str(s.trim())
+        .unwrap_or_else(|e| panic!("stdout is one JSON object ({e}): {s}"))
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("walker-prove-certify-cli-{}-{name}", std::process::id()));
+    let d = std::env::temp_dir().join(format!(
+        "walker-prove-certify-cli-{}-{name}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -110,19 +121,42 @@ fn certify_the_paper() {
     let b = [interval(&j["box"][0]), interval(&j["box"][1])];
     let root = [dec(REF_A), dec(REF_W)];
     for i in 0..2 {
-        assert!(root[i].subset(b[i]), "the reference root {} ∉ box {}", root[i], b[i]);
+        assert!(
+            root[i].subset(b[i]),
+            "the reference root {} ∉ box {}",
+            root[i],
+            b[i]
+        );
         let r = interval_exact(&j["box"][i]).rad();
-        assert!(r > 0.0 && r <= CAPD_RADIUS, "box radius {r:e} > CAPD's {CAPD_RADIUS:e}");
+        assert!(
+            r > 0.0 && r <= CAPD_RADIUS,
+            "box radius {r:e} > CAPD's {CAPD_RADIUS:e}"
+        );
     }
     // K(X) ⊂ int X, as claimed.
-    let k = [interval_exact(&j["krawczyk_image"][0]), interval_exact(&j["krawczyk_image"][1])];
+    let k = [
+        interval_exact(&j["krawczyk_image"][0]),
+        interval_exact(&j["krawczyk_image"][1]),
+    ];
     for i in 0..2 {
-        assert!(k[i].interior(interval_exact(&j["box"][i])), "K(X) = {} not inside X", k[i]);
+        assert!(
+            k[i].interior(interval_exact(&j["box"][i])),
+            "K(X) = {} not inside X",
+            k[i]
+        );
     }
     // The isolating box holds the tight box.
-    let iso = [interval(&j["isolating_box"][0]), interval(&j["isolating_box"][1])];
+    let iso = [
+        interval(&j["isolating_box"][0]),
+        interval(&j["isolating_box"][1]),
+    ];
     for i in 0..2 {
-        assert!(b[i].subset(iso[i]) && iso[i].wid() > b[i].wid(), "isolating {} vs box {}", iso[i], b[i]);
+        assert!(
+            b[i].subset(iso[i]) && iso[i].wid() > b[i].wid(),
+            "isolating {} vs box {}",
+            iso[i],
+            b[i]
+        );
     }
 
     let half = interval(&j["half_period"]);
@@ -131,24 +165,39 @@ fn certify_the_paper() {
     let period = interval(&j["period"]);
     assert!((dec(REF_T) * dec("2")).subset(period));
     let lift = interval(&j["lift_off_acceleration"]);
-    assert!(dec(REF_LIFT_OFF).subset(lift), "lift-off {REF_LIFT_OFF} ∉ {lift}");
+    assert!(
+        dec(REF_LIFT_OFF).subset(lift),
+        "lift-off {REF_LIFT_OFF} ∉ {lift}"
+    );
     assert!(lift.is_certainly_positive() && lift.wid() < 1e-6);
     let rate = interval(&j["transversal_rate"]);
     assert!(rate.is_certainly_negative());
-    assert!(dec(REF_RATES[0]).inflate(1e-15, 0.0).subset(rate), "θ̇1 at midstance ∉ {rate}");
+    assert!(
+        dec(REF_RATES[0]).inflate(1e-15, 0.0).subset(rate),
+        "θ̇1 at midstance ∉ {rate}"
+    );
 
     // The normal force's minimum is at midstance (about −24.27): the pair encloses it.
     let f = j["stance_normal_force_min"].as_array().unwrap();
     let (lo, hi) = (f[0].as_f64().unwrap(), f[1].as_f64().unwrap());
     let fm = midstance_normal_force();
     assert!(fm.inf() > -24.28 && fm.sup() < -24.26, "{fm}");
-    assert!(lo <= fm.inf() && fm.sup() <= hi.next_up(), "[{lo}, {hi}] does not enclose {fm}");
+    assert!(
+        lo <= fm.inf() && fm.sup() <= hi.next_up(),
+        "[{lo}, {hi}] does not enclose {fm}"
+    );
     assert!(hi < 0.0, "the ground must pull: {hi}");
     assert!(j["pull"]["force"][1].as_f64().unwrap() < 0.0);
 
     // The certificate it wrote verifies.
     let o = run(&["verify", &cert]);
-    assert_eq!(code(&o), 0, "{}\n{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert_eq!(
+        code(&o),
+        0,
+        "{}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        stderr(&o)
+    );
     let o = run(&["verify", &cert, "--json"]);
     assert_eq!(code(&o), 0);
     assert_eq!(json(&o)["holds"], true);
@@ -164,11 +213,18 @@ fn certify_the_paper() {
         format!("{:?}", lo + 0.25 * (hi - lo)),
         format!("{:?}", hi - 0.25 * (hi - lo))
     ]);
-    let bad = write(&d, "tampered.json", &serde_json::to_string_pretty(&c).unwrap());
+    let bad = write(
+        &d,
+        "tampered.json",
+        &serde_json::to_string_pretty(&c).unwrap(),
+    );
     let o = run(&["verify", &bad]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("FAILS") && out.contains("half period"), "{out}");
+    assert!(
+        out.contains("FAILS") && out.contains("half period"),
+        "{out}"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -176,7 +232,11 @@ fn certify_the_paper() {
 fn certify_requiring_unilateral_contact_exits_1() {
     let o = run(&["certify", PAPER_PATH, "--require", "unilateral"]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
-    assert!(stderr(&o).to_lowercase().contains("unilateral"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).to_lowercase().contains("unilateral"),
+        "{}",
+        stderr(&o)
+    );
     // The theorem itself is still printed.
     assert!(String::from_utf8_lossy(&o.stdout).contains("THEOREM"));
 }
@@ -203,7 +263,10 @@ fn certify_a_root_whose_gait_is_not_admissible_exits_1() {
     let lift = interval_exact(&j["lift_off_acceleration"]);
     assert!(lift.is_certainly_negative(), "lift-off {lift}");
     let e = stderr(&o).to_lowercase();
-    assert!(e.contains("root exists") && e.contains("not admissible"), "{e}");
+    assert!(
+        e.contains("root exists") && e.contains("not admissible"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -211,7 +274,11 @@ fn certify_a_root_whose_gait_is_not_admissible_exits_1() {
 fn certify_without_a_root_exits_1_with_the_reason() {
     let d = scratch("no-root");
     // No torso spin: the walker falls and never reaches the section.
-    let f = write(&d, "still.toml", &paper_with(&[("torso_rate = -7.43120601953", "torso_rate = 0")]));
+    let f = write(
+        &d,
+        "still.toml",
+        &paper_with(&[("torso_rate = -7.43120601953", "torso_rate = 0")]),
+    );
     let o = run(&["certify", &f, "--json"]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let j = json(&o);
@@ -234,7 +301,11 @@ fn certify_without_a_root_exits_1_with_the_reason() {
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     assert!(stderr(&o).contains("NOT certified"), "{}", stderr(&o));
     // Enclosing toward an unreachable section is a negative answer too.
-    let o = run(&["enclose", &d.join("still.toml").display().to_string(), "--json"]);
+    let o = run(&[
+        "enclose",
+        &d.join("still.toml").display().to_string(),
+        "--json",
+    ]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let j = json(&o);
     assert_eq!(j["enclosed"], false);
@@ -247,7 +318,11 @@ fn bad_input_exits_2() {
     let d = scratch("bad-input");
     let missing = d.join("missing.toml").display().to_string();
     let malformed = write(&d, "malformed.toml", "[model\nspring = 1.5");
-    let negative = write(&d, "negative.toml", &paper_with(&[("torso_mass = 0.7\n", "torso_mass = -0.7\n")]));
+    let negative = write(
+        &d,
+        "negative.toml",
+        &paper_with(&[("torso_mass = 0.7\n", "torso_mass = -0.7\n")]),
+    );
     let cases: Vec<Vec<&str>> = vec![
         vec!["certify", &missing],
         vec!["certify", &malformed],
@@ -277,7 +352,11 @@ fn enclose_at_the_point_beats_capd() {
     assert_eq!(j["enclosed"], true);
     for i in 0..2 {
         let h = interval_exact(&j["h"][i]);
-        assert!(h.wid() > 0.0 && h.wid() <= CAPD_H_WIDTHS[i], "H[{i}] = {h}: width {:e}", h.wid());
+        assert!(
+            h.wid() > 0.0 && h.wid() <= CAPD_H_WIDTHS[i],
+            "H[{i}] = {h}: width {:e}",
+            h.wid()
+        );
         // The guess is within about 1e-12 of the root, so H there is tiny.
         assert!(h.mag() < 1e-10, "H[{i}] = {h}");
     }
@@ -285,7 +364,10 @@ fn enclose_at_the_point_beats_capd() {
     assert!(t.wid() > 0.0 && t.wid() < 1e-11, "{t}");
     // Within ∇τ·(guess − root) ≈ 1e-11 of the root's t*.
     assert!(dec(REF_T).inflate(1e-10, 0.0).intersect(t).is_some(), "{t}");
-    assert!(j.get("contraction").is_none() || j["contraction"].is_null(), "no contraction for a point");
+    assert!(
+        j.get("contraction").is_none() || j["contraction"].is_null(),
+        "no contraction for a point"
+    );
     assert!(j["steps"].as_u64().unwrap() > 0 && j["order"].as_u64().unwrap() >= 4);
 }
 
@@ -294,7 +376,9 @@ fn enclose_over_a_box_contracts() {
     let o = run(&["enclose", PAPER_PATH, "--json", "--radius", "1e-10"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let j = json(&o);
-    let c = j["contraction"].as_f64().expect("contraction present for R > 0");
+    let c = j["contraction"]
+        .as_f64()
+        .expect("contraction present for R > 0");
     assert!(c > 0.0 && c < 1.0, "‖I − C·DH(X)‖∞ = {c}");
     // The root lies within 1e-10 of the guess, so H over the box contains 0.
     for i in 0..2 {

@@ -156,7 +156,7 @@ proptest! {
             let mut fact = I::one();
             for k in 0..LEN {
                 if k > 0 {
-                    fact = fact * I::point(k as f64);
+                    fact *= I::point(k as f64);
                 }
                 let (es, ec) = match k % 4 {
                     0 => (sp, cp),
@@ -178,7 +178,7 @@ proptest! {
                 let sign = if k % 2 == 0 { I::one() } else { -I::one() };
                 let e = sign / pw;
                 prop_assert!(e.intersect(inv.0[k]).is_some(), "1/y, k = {}: {} vs {}", k, e, inv.0[k]);
-                pw = pw * qi;
+                pw *= qi;
             }
             prop_assert!(qi.sqr().intersect(sq.0[0]).is_some());
             prop_assert!((I::point(2.0) * qi).intersect(sq.0[1]).is_some());
@@ -201,7 +201,14 @@ fn params() -> (Params<I>, Params<f64>) {
 
 /// A state box in the walker's range of motion and a point in it.
 fn state_box() -> impl Strategy<Value = ([I; 6], [f64; 6])> {
-    let ranges = [(0.05, 0.8), (-0.8, 0.8), (-0.3, 0.3), (-3.0, 3.0), (-3.0, 3.0), (-10.0, 10.0)];
+    let ranges = [
+        (0.05, 0.8),
+        (-0.8, 0.8),
+        (-0.3, 0.3),
+        (-3.0, 3.0),
+        (-3.0, 3.0),
+        (-10.0, 10.0),
+    ];
     (
         ranges.map(|(lo, hi)| lo..hi),
         prop_oneof![Just(0.0), 1e-12f64..1e-9, 1e-6f64..1e-3],
@@ -209,7 +216,9 @@ fn state_box() -> impl Strategy<Value = ([I; 6], [f64; 6])> {
     )
         .prop_map(|(c, r, t)| {
             let b: [I; 6] = std::array::from_fn(|i| I::new(c[i] - r, c[i] + r).unwrap());
-            let p = std::array::from_fn(|i| (b[i].inf() + t[i] * (b[i].sup() - b[i].inf())).clamp(b[i].inf(), b[i].sup()));
+            let p = std::array::from_fn(|i| {
+                (b[i].inf() + t[i] * (b[i].sup() - b[i].inf())).clamp(b[i].inf(), b[i].sup())
+            });
             (b, p)
         })
 }
@@ -223,12 +232,24 @@ fn series_inclusion(
     for k in 0..wide.len() {
         let scale = f[k].iter().map(|v| v.abs()).fold(1e-300, f64::max);
         for i in 0..6 {
-            prop_assert!(thin[k][i].subset(wide[k][i]), "{}: x{}[{}]: {} ⊄ {}", what, i, k, thin[k][i], wide[k][i]);
+            prop_assert!(
+                thin[k][i].subset(wide[k][i]),
+                "{}: x{}[{}]: {} ⊄ {}",
+                what,
+                i,
+                k,
+                thin[k][i],
+                wide[k][i]
+            );
             // The f64 series carries its own rounding, relative to the coefficients' size.
             prop_assert!(
                 thin[k][i].inflate(1e-11 * scale, 0.0).contains(f[k][i]),
                 "{}: x{}[{}]: f64 {} ∉ {}",
-                what, i, k, f[k][i], thin[k][i]
+                what,
+                i,
+                k,
+                f[k][i],
+                thin[k][i]
             );
         }
     }
@@ -249,8 +270,8 @@ proptest! {
         series_inclusion("walker", &wide.coef, &thin.coef, &f.coef)?;
         // The first coefficient is the vector field (evaluated directly, not through the tape).
         let v = model::vector_field(&pi, &p.map(I::point));
-        for i in 0..6 {
-            prop_assert!(v[i].intersect(thin.coef[1][i]).is_some(), "x{}[1] {} vs f {}", i, thin.coef[1][i], v[i]);
+        for (i, (vi, ti)) in v.iter().zip(&thin.coef[1]).enumerate() {
+            prop_assert!(vi.intersect(*ti).is_some(), "x{}[1] {} vs f {}", i, ti, vi);
         }
     }
 
@@ -275,8 +296,8 @@ proptest! {
         let f = sys.series(&pf, &p, order);
         series_inclusion("explicit", &wide.coef, &thin.coef, &f.coef)?;
         let v = sys.vector_field(&pi, &p.map(I::point));
-        for i in 0..6 {
-            prop_assert!(v[i].intersect(thin.coef[1][i]).is_some(), "x{}[1] {} vs f {}", i, thin.coef[1][i], v[i]);
+        for (i, (vi, ti)) in v.iter().zip(&thin.coef[1]).enumerate() {
+            prop_assert!(vi.intersect(*ti).is_some(), "x{}[1] {} vs f {}", i, ti, vi);
         }
         // x_[k+1] = f(x)_[k] / (k + 1): the recurrence, checked on the constant field x5' = −K x5:
         // x5_[k] = x5 (−K)^k / k!.

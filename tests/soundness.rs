@@ -40,7 +40,10 @@ fn paper_certificate() -> &'static Certificate {
     static C: OnceLock<Certificate> = OnceLock::new();
     C.get_or_init(|| {
         let c = certificate_of(&paper());
-        assert!(c.claims.certified && c.claims.admissible, "the paper's gait certifies");
+        assert!(
+            c.claims.certified && c.claims.admissible,
+            "the paper's gait certifies"
+        );
         c
     })
 }
@@ -50,14 +53,21 @@ fn verify(c: &Certificate) -> Verification {
 }
 
 fn failing(v: &Verification) -> Vec<String> {
-    v.checks.iter().filter(|c| !c.holds).map(|c| format!("{}: {}", c.claim, c.detail)).collect()
+    v.checks
+        .iter()
+        .filter(|c| !c.holds)
+        .map(|c| format!("{}: {}", c.claim, c.detail))
+        .collect()
 }
 
 /// The verification fails, and every failing check's name mentions one of `keywords`.
 fn assert_fails_on(c: &Certificate, keywords: &[&str]) -> Verification {
     let v = verify(c);
     let f = failing(&v);
-    assert!(!v.all_hold() && !f.is_empty(), "a tampered certificate verified");
+    assert!(
+        !v.all_hold() && !f.is_empty(),
+        "a tampered certificate verified"
+    );
     for fc in &f {
         let l = fc.to_lowercase();
         assert!(
@@ -73,7 +83,8 @@ fn assert_each_fails(v: &Verification, keywords: &[&str]) {
     let f = failing(v);
     for k in keywords {
         assert!(
-            f.iter().any(|fc| fc.to_lowercase().contains(&k.to_lowercase())),
+            f.iter()
+                .any(|fc| fc.to_lowercase().contains(&k.to_lowercase())),
             "no failing check about `{k}`; failing: {f:?}"
         );
     }
@@ -138,7 +149,10 @@ fn krawczyk_refuses_boxes_shifted_off_the_root() {
     let c = krawczyk::inverse2(root.map.dh.unwrap()).unwrap();
     let enc = FlowEncloser::new(&params, EncloseSettings::default());
     let r = 1e-10;
-    let reference = [I::from_decimal(REF_A).unwrap(), I::from_decimal(REF_W).unwrap()];
+    let reference = [
+        I::from_decimal(REF_A).unwrap(),
+        I::from_decimal(REF_W).unwrap(),
+    ];
     let outcome = |centre: [f64; 2]| -> (KrawczykOutcome, [I; 2]) {
         let d = I::new(-r, r).unwrap();
         let x = [I::point(centre[0]) + d, I::point(centre[1]) + d];
@@ -146,7 +160,11 @@ fn krawczyk_refuses_boxes_shifted_off_the_root() {
             .enclose_map(I::point(centre[0]), I::point(centre[1]), false, |_| {})
             .expect("point enclosure")
             .h;
-        let dh = enc.enclose_map(x[0], x[1], true, |_| {}).expect("C¹ enclosure").dh.unwrap();
+        let dh = enc
+            .enclose_map(x[0], x[1], true, |_| {})
+            .expect("C¹ enclosure")
+            .dh
+            .unwrap();
         (krawczyk::krawczyk(centre, hm, c, dh, x), x)
     };
     // Control: the box around the root is certified (so the refusals below are not a Krawczyk
@@ -155,20 +173,42 @@ fn krawczyk_refuses_boxes_shifted_off_the_root() {
     assert!(at_root.is_unique(), "{at_root:?}");
     assert!(reference[0].subset(x[0]) && reference[1].subset(x[1]));
     let m = root.aw;
+    // Boxes whose edge lies just past the root, by a quarter of K(X)'s radius: K(X) then
+    // overlaps X without lying inside it, the case a sloppy inclusion test would accept.
+    let k = at_root.k();
+    let (ka, kw) = (k[0].rad(), k[1].rad());
     let mut no_zero = 0;
-    for shift in [[1.5 * r, 0.0], [-3.0 * r, 0.0], [0.0, 1.5 * r], [0.0, -10.0 * r], [2.0 * r, -2.0 * r]] {
+    let mut inconclusive = 0;
+    for shift in [
+        [r + 0.25 * ka, 0.0],
+        [0.0, -(r + 0.25 * kw)],
+        [1.5 * r, 0.0],
+        [-3.0 * r, 0.0],
+        [0.0, 1.5 * r],
+        [0.0, -10.0 * r],
+        [2.0 * r, -2.0 * r],
+    ] {
         let (out, x) = outcome([m[0] + shift[0], m[1] + shift[1]]);
         // The shifted box certainly misses the true root.
         assert!(
             reference[0].intersect(x[0]).is_none() || reference[1].intersect(x[1]).is_none(),
             "the shifted box {x:?} still holds the root"
         );
-        assert!(!out.is_unique(), "a box without the root was certified: {out:?}");
-        if matches!(out, KrawczykOutcome::NoZero { .. }) {
-            no_zero += 1;
+        assert!(
+            !out.is_unique(),
+            "a box without the root was certified: {out:?}"
+        );
+        match out {
+            KrawczykOutcome::NoZero { .. } => no_zero += 1,
+            KrawczykOutcome::Inconclusive { .. } => inconclusive += 1,
+            KrawczykOutcome::Unique { .. } => unreachable!(),
         }
     }
     assert!(no_zero > 0, "no shifted box was proved empty");
+    assert!(
+        inconclusive > 0,
+        "no box just past the root was left undecided"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -180,7 +220,11 @@ fn untouched_weakened_and_recommented_certificates_verify() {
     let c = paper_certificate();
     let v = verify(c);
     assert!(v.all_hold(), "{:?}", failing(&v));
-    assert!(v.checks.len() >= 8, "verify checks the claims: {:?}", v.checks);
+    assert!(
+        v.checks.len() >= 8,
+        "verify checks the claims: {:?}",
+        v.checks
+    );
     // Widening every claimed enclosure keeps a true theorem true.
     let mut weak = c.clone();
     weaken(&mut weak);
@@ -188,7 +232,8 @@ fn untouched_weakened_and_recommented_certificates_verify() {
     assert!(v.all_hold(), "{:?}", failing(&v));
     // The parameter text is data, not a hash: a comment may change.
     let mut recommented = c.clone();
-    recommented.params_text = replace_once(&c.params_text, "# each hip spring", "# both hip springs");
+    recommented.params_text =
+        replace_once(&c.params_text, "# each hip spring", "# both hip springs");
     let v = verify(&recommented);
     assert!(v.all_hold(), "{:?}", failing(&v));
 }
@@ -210,7 +255,11 @@ fn changed_spring_fails_on_the_recomputation() {
 fn changed_torso_mass_fails_on_the_recomputation() {
     let mut c = paper_certificate().clone();
     weaken(&mut c);
-    c.params_text = replace_once(&c.params_text, "torso_mass = 0.7\n", "torso_mass = 0.7001\n");
+    c.params_text = replace_once(
+        &c.params_text,
+        "torso_mass = 0.7\n",
+        "torso_mass = 0.7001\n",
+    );
     assert_fails_on(&c, &["K(X)", "isolating box: K"]);
 }
 
@@ -249,21 +298,33 @@ fn narrowed(i: usize) -> Certificate {
     let cl = &mut c.claims;
     cl.h_at_m[i] = shrink(&cl.h_at_m[i]);
     cl.krawczyk_image[i] = shrink(&cl.krawczyk_image[i]);
-    let k = cl.isolating_krawczyk_image.as_mut().expect("the paper has an isolating box");
+    let k = cl
+        .isolating_krawczyk_image
+        .as_mut()
+        .expect("the paper has an isolating box");
     k[i] = shrink(&k[i]);
     if i == 0 {
         cl.half_period = shrink(&cl.half_period);
         cl.lift_off_acceleration = shrink(&cl.lift_off_acceleration);
         cl.transversal_rate = shrink(&cl.transversal_rate);
         // The normal-force pair: raise the claimed lower bound.
-        let (lo, hi) = (num(&cl.stance_normal_force_min[0]), num(&cl.stance_normal_force_min[1]));
+        let (lo, hi) = (
+            num(&cl.stance_normal_force_min[0]),
+            num(&cl.stance_normal_force_min[1]),
+        );
         cl.stance_normal_force_min[0] = text(lo + 0.25 * (hi - lo));
     } else {
         // The pull witness: its force and where it acts.
-        let f = cl.pull_force.as_ref().expect("the paper's gait needs a pull");
+        let f = cl
+            .pull_force
+            .as_ref()
+            .expect("the paper's gait needs a pull");
         cl.pull_force = Some(shrink(f));
         // The normal-force pair: lower the claimed upper bound.
-        let (lo, hi) = (num(&cl.stance_normal_force_min[0]), num(&cl.stance_normal_force_min[1]));
+        let (lo, hi) = (
+            num(&cl.stance_normal_force_min[0]),
+            num(&cl.stance_normal_force_min[1]),
+        );
         cl.stance_normal_force_min[1] = text(hi - 0.25 * (hi - lo));
     }
     c
@@ -291,10 +352,20 @@ fn narrowed_claims_fail_second_components() {
     let v = verify(&narrowed(1));
     assert_each_fails(
         &v,
-        &["H(m) ⊆ claimed", "K(X) ⊆ claimed", "isolating box: K ⊆ claimed", "pull", "normal force"],
+        &[
+            "H(m) ⊆ claimed",
+            "K(X) ⊆ claimed",
+            "isolating box: K ⊆ claimed",
+            "pull",
+            "normal force",
+        ],
     );
     let mut c = paper_certificate().clone();
-    let t = c.claims.pull_time.as_ref().expect("the paper's gait needs a pull");
+    let t = c
+        .claims
+        .pull_time
+        .as_ref()
+        .expect("the paper's gait needs a pull");
     c.claims.pull_time = Some(shrink(t));
     assert_fails_on(&c, &["pull"]);
 }
@@ -304,12 +375,23 @@ fn flipped_verdicts_fail() {
     let base = paper_certificate();
     assert_eq!(base.claims.unilateral, Unilateral::Violated);
     // The double-precision box is wider than the published digits' rounding intervals.
-    assert_eq!(base.claims.digits_proved, [false, false], "double precision cannot prove the digits");
+    assert_eq!(
+        base.claims.digits_proved,
+        [false, false],
+        "double precision cannot prove the digits"
+    );
     let mut c = base.clone();
     c.claims.unilateral = Unilateral::Holds;
     c.claims.digits_proved = [true, true];
     let v = assert_fails_on(&c, &["unilateral", "rounding interval"]);
-    assert_each_fails(&v, &["unilateral", "rounding interval of 0.7", "rounding interval of -7.4"]);
+    assert_each_fails(
+        &v,
+        &[
+            "unilateral",
+            "rounding interval of 0.7",
+            "rounding interval of -7.4",
+        ],
+    );
     let mut c = base.clone();
     c.claims.unilateral = Unilateral::Undecided;
     assert_fails_on(&c, &["unilateral"]);
@@ -327,7 +409,11 @@ fn non_admissible_gait_claimed_admissible_fails() {
     assert!(honest.claims.certified && !honest.claims.admissible);
     assert!(num(&honest.claims.lift_off_acceleration[1]) < 0.0);
     let v = verify(&honest);
-    assert!(v.all_hold(), "the honest certificate verifies: {:?}", failing(&v));
+    assert!(
+        v.all_hold(),
+        "the honest certificate verifies: {:?}",
+        failing(&v)
+    );
     let mut c = honest.clone();
     c.claims.admissible = true;
     assert_fails_on(&c, &["paper's conditions"]);
@@ -348,7 +434,10 @@ fn verify_exit_code(name: &str, contents: Option<&str>) -> (i32, String) {
         .args(["verify", path.to_str().unwrap()])
         .output()
         .expect("the binary runs");
-    (out.status.code().expect("exited"), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code().expect("exited"),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -363,25 +452,60 @@ fn malformed_certificates_exit_2() {
         ("missing.json", None),
         ("empty.json", Some(String::new())),
         ("not-json.json", Some("this is not JSON".into())),
-        ("truncated.json", Some(serde_json::to_string(&good).unwrap()[..200].to_string())),
+        (
+            "truncated.json",
+            Some(serde_json::to_string(&good).unwrap()[..200].to_string()),
+        ),
         ("object.json", Some("{}".into())),
-        ("format.json", Some(edit(&|v| v["format"] = "something else".into()))),
-        ("version.json", Some(edit(&|v| v["format_version"] = 99.into()))),
-        ("number.json", Some(edit(&|v| v["claims"]["box"][0][0] = "abc".into()))),
+        (
+            "format.json",
+            Some(edit(&|v| v["format"] = "something else".into())),
+        ),
+        (
+            "version.json",
+            Some(edit(&|v| v["format_version"] = 99.into())),
+        ),
+        (
+            "number.json",
+            Some(edit(&|v| v["claims"]["box"][0][0] = "abc".into())),
+        ),
         ("nan.json", Some(edit(&|v| v["m"][0] = "NaN".into()))),
-        ("reversed.json", Some(edit(&|v| {
-            let lo = v["claims"]["box"][1][0].clone();
-            v["claims"]["box"][1][0] = v["claims"]["box"][1][1].clone();
-            v["claims"]["box"][1][1] = lo;
-        }))),
-        ("params.json", Some(edit(&|v| v["params_text"] = "[model\nspring = ".into()))),
-        ("param-value.json", Some(edit(&|v| {
-            let t = v["params_text"].as_str().unwrap().replace("spring = 1.5 ", "spring = -1 ");
-            v["params_text"] = t.into();
-        }))),
-        ("order.json", Some(edit(&|v| v["settings"]["order"] = 1000.into()))),
-        ("wrapping.json", Some(edit(&|v| v["settings"]["wrapping"] = "spiral".into()))),
-        ("isolating.json", Some(edit(&|v| v["claims"]["isolating_krawczyk_image"] = serde_json::Value::Null))),
+        (
+            "reversed.json",
+            Some(edit(&|v| {
+                let lo = v["claims"]["box"][1][0].clone();
+                v["claims"]["box"][1][0] = v["claims"]["box"][1][1].clone();
+                v["claims"]["box"][1][1] = lo;
+            })),
+        ),
+        (
+            "params.json",
+            Some(edit(&|v| v["params_text"] = "[model\nspring = ".into())),
+        ),
+        (
+            "param-value.json",
+            Some(edit(&|v| {
+                let t = v["params_text"]
+                    .as_str()
+                    .unwrap()
+                    .replace("spring = 1.5 ", "spring = -1 ");
+                v["params_text"] = t.into();
+            })),
+        ),
+        (
+            "order.json",
+            Some(edit(&|v| v["settings"]["order"] = 1000.into())),
+        ),
+        (
+            "wrapping.json",
+            Some(edit(&|v| v["settings"]["wrapping"] = "spiral".into())),
+        ),
+        (
+            "isolating.json",
+            Some(edit(&|v| {
+                v["claims"]["isolating_krawczyk_image"] = serde_json::Value::Null
+            })),
+        ),
     ];
     for (name, contents) in &cases {
         let (code, err) = verify_exit_code(name, contents.as_deref());
