@@ -1,8 +1,9 @@
 //! Every certificate under `proofs/` is re-verified with the current code (issue 4, "proofs/ and
 //! CI"): a change to the model or the integrator that breaks a shipped proof turns CI red.
 //!
-//! Every file named `certificate.json` anywhere under `proofs/` is found and dispatched on its
-//! `format`; an unknown format fails, so no certificate is skipped silently.
+//! Every file `certificate*.json` anywhere under `proofs/` (for example `certificate.json` and
+//! `certificate-128bit.json`) is found and dispatched on its `format`; an unknown format fails,
+//! so no certificate is skipped silently.
 //!
 //! * A gait certificate (`walker-prove certificate`) sits beside the parameter file it was made
 //!   from, `params.toml`, and its `params_text` is that file verbatim. To add one, make the
@@ -21,7 +22,7 @@ fn proofs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("proofs")
 }
 
-/// Every `certificate.json` under `dir`, sorted.
+/// Every `certificate*.json` under `dir`, sorted.
 fn certificates_under(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -30,7 +31,11 @@ fn certificates_under(dir: &Path) -> Vec<PathBuf> {
             let p = e.expect("readable entry").path();
             if p.is_dir() {
                 stack.push(p);
-            } else if p.file_name().is_some_and(|n| n == "certificate.json") {
+            } else if p
+                .file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("certificate") && n.ends_with(".json"))
+            {
                 out.push(p);
             }
         }

@@ -545,6 +545,19 @@ fn the_default_region_is_proved_with_no_undecided_box() {
     assert!(v.all_hold(), "{:?}", v.checks);
 }
 
+/// In the rewritten forms every term is non-negative, so far wider regions than the default are
+/// proved just as quickly: `a` up to just below π/2, `leg_com` over (0, 1), leg inertias beyond
+/// the slender-leg bound (`leg_inertia_ratio` up to 10), masses, inertias and springs over many
+/// decades.
+#[test]
+fn a_far_wider_region_is_proved_too() {
+    let text = "[region]\nhalf_phi = [1e-6, 1.5707]\nleg_com = [1e-6, 0.999999]\nleg_inertia_ratio = [0, 10]\ntorso_mass = [1e-6, 1e6]\ntorso_com = [0, 1e3]\ntorso_inertia = [1e-9, 1e6]\nspring = [0, 1e6]\n";
+    let region = Region::parse("wide", text).unwrap();
+    let p = theorem::prove(&region, &limits(Evidence::ClosedForm));
+    assert!(p.proved(), "undecided: {:?}", p.stats.undecided);
+    assert!(p.stats.boxes <= 15, "{} boxes", p.stats.boxes);
+}
+
 #[test]
 fn the_model_evidence_region_is_proved_from_the_models_own_enclosures() {
     let region = Region::parse("model-evidence", MODEL_REGION).unwrap();
