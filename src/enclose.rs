@@ -614,27 +614,24 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             }
             let over_set = self.hull_series(&hull, c1);
             let mut attempt = 0;
+            // Halve the step until θ1 > 0 is proved over its a-priori box (12 halvings at most);
+            // the error reports the last step actually tried.
             let ap = loop {
-                if let Some(ap) = self.apriori(&over_set, h) {
-                    if ap.y[0].is_certainly_positive() {
-                        break ap;
+                match self.apriori(&over_set, h) {
+                    Some(ap) if ap.y[0].is_certainly_positive() => break ap,
+                    Some(ap) if attempt >= 12 => {
+                        return Err(EncloseError::EarlierCrossingNotExcluded {
+                            t: t.mid(),
+                            theta1: ap.y[0],
+                        })
                     }
+                    None if attempt >= 12 => {
+                        return Err(EncloseError::APrioriFailed { t: t.mid(), h })
+                    }
+                    _ => {}
                 }
                 attempt += 1;
                 h *= 0.5;
-                if attempt > 12 {
-                    let y = self
-                        .apriori(&over_set, h)
-                        .map(|a| a.y[0])
-                        .unwrap_or_else(I::entire);
-                    if !y.is_certainly_positive() && y.inf().is_finite() {
-                        return Err(EncloseError::EarlierCrossingNotExcluded {
-                            t: t.mid(),
-                            theta1: y,
-                        });
-                    }
-                    return Err(EncloseError::APrioriFailed { t: t.mid(), h });
-                }
             };
             theta1_min_before = theta1_min_before.min(ap.y[0].inf());
             steps.push(self.record(t, h, &hull, &ap.y));

@@ -754,7 +754,7 @@ impl Default for Limits {
     fn default() -> Self {
         Limits {
             max_depth: 60,
-            max_boxes: 20_000_000,
+            max_boxes: 5_000_000,
             threads: std::thread::available_parallelism()
                 .map(|n| n.get())
                 .unwrap_or(1),
@@ -1302,7 +1302,7 @@ pub mod cli {
             #[arg(long, default_value_t = 60)]
             max_depth: usize,
             /// Largest number of boxes examined.
-            #[arg(long, default_value_t = 20_000_000)]
+            #[arg(long, default_value_t = 5_000_000)]
             max_boxes: u64,
             /// Worker threads (default: all cores).
             #[arg(long)]
