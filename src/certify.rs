@@ -167,7 +167,7 @@ pub fn rounding_interval(text: &str) -> Option<I> {
     let d = frac.len() + 1;
     let lo = I::from_decimal(&format!("{}e-{d}", &n - 5)).ok()?;
     let hi = I::from_decimal(&format!("{}e-{d}", &n + 5)).ok()?;
-    Some(I::new(lo.inf(), hi.sup())?)
+    I::new(lo.inf(), hi.sup())
 }
 
 /// Progress callback: a stage name and a fraction in [0, 1].

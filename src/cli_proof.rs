@@ -2,7 +2,6 @@
 
 use crate::cli::read_params;
 use clap::Subcommand;
-use num_traits::{One, Zero};
 use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -246,25 +245,8 @@ fn cmd_enclose(
             &TaylorControl::default(),
         )
         .ok()?;
-        let d = centre.dh?;
-        let det = d[0][0] * d[1][1] - d[0][1] * d[1][0];
-        let c = [
-            [d[1][1] / det, -d[0][1] / det],
-            [-d[1][0] / det, d[0][0] / det],
-        ];
-        let mut norm: f64 = 0.0;
-        for (i, ci) in c.iter().enumerate() {
-            let mut row = 0.0;
-            for j in 0..2 {
-                let mut e = if i == j { I::one() } else { I::zero() };
-                for (k, cik) in ci.iter().enumerate() {
-                    e = e - I::point(*cik) * dh[k][j];
-                }
-                row += e.mag();
-            }
-            norm = norm.max(row);
-        }
-        Some(norm)
+        let c = walker_prove::krawczyk::inverse2(centre.dh?)?;
+        Some(walker_prove::krawczyk::contraction(&c, &dh))
     });
     let steps = m.steps.len();
     if trace {

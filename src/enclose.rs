@@ -148,7 +148,7 @@ impl LohnerSet {
         std::array::from_fn(|i| {
             let mut s = I::point(self.c[i]);
             for j in 0..6 {
-                s = s + I::point(self.b[(i, j)]) * self.r[j];
+                s += I::point(self.b[(i, j)]) * self.r[j];
             }
             s
         })
@@ -221,7 +221,7 @@ impl MapEnclosure {
 pub(crate) fn pow_interval(h: I, n: usize) -> I {
     let mut s = I::one();
     for _ in 0..n {
-        s = s * h;
+        s *= h;
     }
     s
 }
@@ -278,7 +278,7 @@ pub(crate) fn imat_fmat(a: &IMat, b: &Matrix6<f64>) -> IMat {
         std::array::from_fn(|j| {
             let mut s = I::zero();
             for k in 0..6 {
-                s = s + a[i][k] * I::point(b[(k, j)]);
+                s += a[i][k] * I::point(b[(k, j)]);
             }
             s
         })
@@ -290,7 +290,7 @@ pub(crate) fn imat_mul(a: &IMat, b: &IMat) -> IMat {
         std::array::from_fn(|j| {
             let mut s = I::zero();
             for k in 0..6 {
-                s = s + a[i][k] * b[k][j];
+                s += a[i][k] * b[k][j];
             }
             s
         })
@@ -301,7 +301,7 @@ pub(crate) fn imat_ivec(a: &IMat, v: &IVec) -> IVec {
     std::array::from_fn(|i| {
         let mut s = I::zero();
         for k in 0..6 {
-            s = s + a[i][k] * v[k];
+            s += a[i][k] * v[k];
         }
         s
     })
@@ -312,7 +312,7 @@ pub(crate) fn imat_ijac(a: &IMat, v: &IJac) -> IJac {
         std::array::from_fn(|j| {
             let mut s = I::zero();
             for k in 0..6 {
-                s = s + a[i][k] * v[k][j];
+                s += a[i][k] * v[k][j];
             }
             s
         })
@@ -342,10 +342,10 @@ pub(crate) fn verified_inverse_with(q: &Matrix6<f64>, x: &Matrix6<f64>) -> Optio
         for j in 0..6 {
             let mut s = if i == j { I::one() } else { I::zero() };
             for k in 0..6 {
-                s = s - I::point(x[(i, k)]) * I::point(q[(k, j)]);
+                s -= I::point(x[(i, k)]) * I::point(q[(k, j)]);
             }
-            row = row + I::point(s.mag());
-            xrow = xrow + I::point(x[(i, j)].abs());
+            row += I::point(s.mag());
+            xrow += I::point(x[(i, j)].abs());
         }
         e_norm = I::point(e_norm.sup().max(row.sup()));
         x_norm = I::point(x_norm.sup().max(xrow.sup()));
@@ -643,7 +643,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 ve = imat_ijac(&m, &ve);
             }
             set = next;
-            t = t + I::point(h);
+            t += I::point(h);
         }
     }
 
@@ -825,7 +825,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let h_of = |j: usize, rho: I| -> I {
             let mut acc = ys[j] - rho * ys[0];
             for k in 0..6 {
-                acc = acc + (a_s[j][k] - rho * a_s[0][k]) * set.r[k];
+                acc += (a_s[j][k] - rho * a_s[0][k]) * set.r[k];
             }
             acc
         };
@@ -900,7 +900,7 @@ pub(crate) fn identity_imat() -> IMat {
 pub(crate) fn affine_row(y: &IVec, a: &IMat, r: &IVec, i: usize) -> I {
     let mut acc = y[i];
     for k in 0..6 {
-        acc = acc + a[i][k] * r[k];
+        acc += a[i][k] * r[k];
     }
     acc
 }

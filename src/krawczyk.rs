@@ -56,7 +56,7 @@ fn identity_minus_c_dh(c: &[[f64; 2]; 2], dh: &[[I; 2]; 2]) -> [[I; 2]; 2] {
         std::array::from_fn(|j| {
             let mut e = if i == j { I::one() } else { I::zero() };
             for (k, row) in dh.iter().enumerate() {
-                e = e - I::point(c[i][k]) * row[j];
+                e -= I::point(c[i][k]) * row[j];
             }
             e
         })

@@ -1,4 +1,9 @@
 //! walker-prove: a computer-assisted proof of the Gomes–Ruina collisionless walking gait.
+//!
+//! See the README for the theorem a certificate asserts and how each part is proved.
+
+// Index loops mirror the mathematics (matrix and Taylor-coefficient indices).
+#![allow(clippy::needless_range_loop)]
 pub mod certificate;
 pub mod certify;
 pub mod convergence;

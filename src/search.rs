@@ -259,13 +259,11 @@ pub fn shooting_map_taylor(
     })
 }
 
+/// A vector field in f64.
+type Field<'a> = &'a dyn Fn(&Params<f64>, &State<f64>) -> State<f64>;
+
 /// One classical RK4 step of `ẋ = f(x)`.
-fn rk4_step(
-    p: &Params<f64>,
-    x: &State<f64>,
-    h: f64,
-    f: &dyn Fn(&Params<f64>, &State<f64>) -> State<f64>,
-) -> State<f64> {
+fn rk4_step(p: &Params<f64>, x: &State<f64>, h: f64, f: Field) -> State<f64> {
     let add = |a: &State<f64>, b: &State<f64>, s: f64| -> State<f64> {
         std::array::from_fn(|i| a[i] + s * b[i])
     };

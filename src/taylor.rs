@@ -198,7 +198,7 @@ pub fn square_coefficient<C: Scalar>(a: &[C], k: usize) -> C {
         s = s + a[j].clone() * a[k - j].clone();
     }
     s = s.clone() + s;
-    if k % 2 == 0 {
+    if k.is_multiple_of(2) {
         s = s + a[k / 2].sqr();
     }
     s
