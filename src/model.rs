@@ -393,7 +393,7 @@ pub fn hip_position<S: Scalar>(p: &Params<S>, x: &[S]) -> [S; 2] {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     pub(crate) fn paper() -> Params<f64> {

@@ -591,20 +591,7 @@ impl<S: Scalar> Scalar for Jet<S> {
 mod tests {
     use super::*;
 
-    fn paper() -> Params<f64> {
-        Params {
-            leg_mass: 1.0,
-            leg_length: 1.0,
-            gravity: 1.0,
-            leg_com: 0.5,
-            leg_inertia: 0.09,
-            torso_mass: 0.7,
-            torso_length: 0.6,
-            torso_com: 0.3,
-            torso_inertia: 0.0196,
-            spring: 1.5,
-        }
-    }
+    use crate::model::tests::paper;
 
     #[test]
     fn jet_sin_matches_derivatives() {
