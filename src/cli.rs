@@ -9,6 +9,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::json;
 use std::process::ExitCode;
+use walker_prove::animate;
 use walker_prove::convergence::{self, ConvergenceSettings};
 use walker_prove::model;
 use walker_prove::params::ParamFile;
@@ -117,6 +118,9 @@ enum Command {
         /// Output directory (created if missing).
         #[arg(short = 'o', long = "out", default_value = ".")]
         out: String,
+        /// With `animate`: the number of steps walked.
+        #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
+        steps: u32,
     },
 }
 
@@ -127,6 +131,8 @@ enum PlotWhat {
     Gait,
     /// widths.svg: the validated enclosures' widths along the half step (point and C¹ box).
     Widths,
+    /// walk.svg: an animated SVG (SMIL) of the walker walking several steps.
+    Animate,
 }
 
 /// Run the command line; never panics on bad input.
@@ -163,8 +169,14 @@ pub fn run() -> ExitCode {
             log10_h_max,
             log10_h_min,
         } => cmd_convergence(&file, &out, log10_h_max, log10_h_min),
-        Command::Plot { what, file, out } => match what {
-            PlotWhat::Gait => cmd_plot_gait(&file, &out),
+        Command::Plot {
+            what,
+            file,
+            out,
+            steps,
+        } => match what {
+            PlotWhat::Gait => cmd_plot_gait(&file, &out, None),
+            PlotWhat::Animate => cmd_plot_gait(&file, &out, Some(steps as usize)),
             PlotWhat::Widths => cmd_plot_widths(&file, &out),
         },
     }
@@ -415,7 +427,8 @@ fn cmd_convergence(file: &str, out: &str, log10_h_max: f64, log10_h_min: f64) ->
     ExitCode::SUCCESS
 }
 
-fn cmd_plot_gait(file: &str, out: &str) -> ExitCode {
+/// `plot gait` (the two still figures) or, with `walk_steps`, `plot animate` (walk.svg).
+fn cmd_plot_gait(file: &str, out: &str, walk_steps: Option<usize>) -> ExitCode {
     let pf = match read_params(file) {
         Ok(p) => p,
         Err(c) => return c,
@@ -441,7 +454,19 @@ fn cmd_plot_gait(file: &str, out: &str) -> ExitCode {
             return ExitCode::from(NEGATIVE);
         }
     };
-    match plot::write_gait_figures(&g, std::path::Path::new(out)) {
+    let written = match walk_steps {
+        Some(steps) => {
+            let path = std::path::Path::new(out).join("walk.svg");
+            let settings = animate::WalkSettings {
+                steps,
+                ..Default::default()
+            };
+            animate::write_walking_svg(&g, &settings, &path)
+                .map(|()| vec![path.display().to_string()])
+        }
+        None => plot::write_gait_figures(&g, std::path::Path::new(out)),
+    };
+    match written {
         Ok(files) => {
             println!(
                 "gait: half_phi = {:.15}, torso_rate = {:.14}, period {:.12}",

@@ -4,6 +4,7 @@
 
 // Index loops mirror the mathematics (matrix and Taylor-coefficient indices).
 #![allow(clippy::needless_range_loop)]
+pub mod animate;
 pub mod certificate;
 pub mod certify;
 pub mod convergence;

@@ -132,15 +132,15 @@ pub fn negative_stretches(t: &[f64], y: &[f64]) -> Vec<[f64; 2]> {
 type PosePoint = fn(&Pose) -> (f64, f64);
 
 /// The points of the walker's drawing at state `x`, stance foot at `(x_foot, 0)`.
-struct Pose {
-    stance_foot: (f64, f64),
-    hip: (f64, f64),
-    swing_foot: (f64, f64),
-    torso_top: (f64, f64),
-    coms: [(f64, f64); 3],
+pub(crate) struct Pose {
+    pub(crate) stance_foot: (f64, f64),
+    pub(crate) hip: (f64, f64),
+    pub(crate) swing_foot: (f64, f64),
+    pub(crate) torso_top: (f64, f64),
+    pub(crate) coms: [(f64, f64); 3],
 }
 
-fn pose(p: &Params<f64>, x: &State<f64>, x_foot: f64) -> Pose {
+pub(crate) fn pose(p: &Params<f64>, x: &State<f64>, x_foot: f64) -> Pose {
     let l = p.leg_length;
     let (s1, c1) = x[0].sin_cos();
     let (s2, c2) = x[1].sin_cos();

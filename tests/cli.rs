@@ -28,6 +28,23 @@ fn run(args: &[&str]) -> Output {
     bin().args(args).output().expect("the binary runs")
 }
 
+/// A minimal XML check: every element opened is closed, in order, and the text ends there.
+fn assert_well_formed(svg: &str) {
+    let mut stack: Vec<String> = Vec::new();
+    let mut rest = svg;
+    while let Some(i) = rest.find('<') {
+        let j = rest[i..].find('>').expect("an unclosed tag") + i;
+        let tag = &rest[i + 1..j];
+        if let Some(name) = tag.strip_prefix('/') {
+            assert_eq!(stack.pop().as_deref(), Some(name), "mismatched </{name}>");
+        } else if !tag.ends_with('/') && !tag.starts_with('?') && !tag.starts_with('!') {
+            stack.push(tag.split_whitespace().next().unwrap_or("").to_string());
+        }
+        rest = &rest[j + 1..];
+    }
+    assert!(stack.is_empty(), "unclosed elements {stack:?}");
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -407,6 +424,35 @@ fn convergence_and_plot_write_svg_and_csv() {
         );
         assert!(svg.contains("<text") && svg.contains("<polyline"), "{name}");
     }
+    // The animated walk: well formed, with the animated parts, continuous across the steps.
+    let o = run(&["plot", "animate", file, "-o", &out, "--steps", "3"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(d.join("plots").join("walk.svg")).unwrap();
+    assert_well_formed(&svg);
+    for id in ["leg-a", "leg-b", "torso", "hip", "stance-foot", "cursor"] {
+        assert!(svg.contains(&format!("id=\"{id}\"")), "walk.svg lacks {id}");
+    }
+    assert_eq!(svg.matches("class=\"footprint\"").count(), 4);
+    assert!(svg.contains("repeatCount=\"indefinite\""));
+    // The paper's gait pulls on the ground: the stance foot turns red, and the timeline shades it.
+    assert!(svg.contains("#e63c3c") && svg.contains("class=\"pull\""));
+    let leg_a = &svg[svg.find("id=\"leg-a\"").unwrap()..];
+    let x2 = &leg_a[leg_a.find("attributeName=\"x2\"").unwrap()..];
+    let list = &x2[x2.find("values=\"").unwrap() + 8..];
+    let values: Vec<f64> = list[..list.find('"').unwrap()]
+        .split(';')
+        .map(|v| v.parse().expect("a number"))
+        .collect();
+    assert_eq!(values.len(), 3 * 48 + 1);
+    let jump = values
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    // 48 frames per step: a foot moves at most a few pixels per frame; swapping the legs' roles
+    // wrongly at a step boundary would jump by a leg length (160 px).
+    assert!(jump < 40.0, "leg A jumps by {jump} px between frames");
+    let o = run(&["plot", "animate", file, "-o", &out, "--steps", "0"]);
+    assert_eq!(o.status.code(), Some(2));
     // An output directory that cannot be created.
     let blocker = write(&d, "a-file", "x");
     let o = run(&["plot", "gait", file, "-o", &format!("{blocker}/sub")]);
