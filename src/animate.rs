@@ -71,7 +71,7 @@ pub fn walking_svg(g: &GaitSamples, settings: &WalkSettings) -> String {
     let length = step_length(g);
     let n = steps * fps + 1;
     // World coordinates of every frame; leg A is the stance leg in even steps.
-    let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(n); 13];
+    let mut cols: Vec<Vec<f64>> = (0..13).map(|_| Vec::with_capacity(n)).collect();
     let mut foot_colour: Vec<bool> = Vec::with_capacity(n);
     let mut y_max: f64 = 0.0;
     for f in 0..n {
