@@ -58,6 +58,9 @@ enum Command {
     /// Beyond the paper: perturb, stability.
     #[command(flatten)]
     Beyond(crate::cli_beyond::BeyondCommand),
+    /// Certified continuation: continue, continue-merge.
+    #[command(flatten)]
+    Continue(crate::cli_continue::ContinueCommand),
     /// Theorems about the whole model family, proved by interval branch-and-bound.
     Theorem {
         #[command(subcommand)]
@@ -148,6 +151,7 @@ pub fn run() -> ExitCode {
     match cli.command {
         Command::Proof(c) => crate::cli_proof::run(c),
         Command::Beyond(c) => crate::cli_beyond::run(c),
+        Command::Continue(c) => crate::cli_continue::run(c),
         Command::Theorem { which } => walker_prove::theorem::cli::run(which),
         Command::Search {
             file,

@@ -740,6 +740,9 @@ fn cmd_verify(path: &str, json_out: bool) -> ExitCode {
     if let Some(code) = walker_prove::theorem::cli::verify_if_theorem(path, json_out) {
         return code;
     }
+    if let Some(code) = crate::cli_continue::verify_if_continuation(path, json_out) {
+        return code;
+    }
     let cert = match Certificate::read(path) {
         Ok(c) => c,
         Err(e) => {

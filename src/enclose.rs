@@ -123,12 +123,21 @@ impl Default for EncloseSettings {
     }
 }
 
-/// The set `c + B r` of Lohner's method.
+/// The set `c + B r + b_κ Δ` of Lohner's method.
+///
+/// `Δ` is the exact enclosure of `κ − κ0` for the parameter direction of a
+/// [`ParameterDirection`] (zero without one): every state of the set belongs to one parameter
+/// value, and the generator `b_κ` keeps that correlation from step to step, so that a family of
+/// solutions over a parameter interval is carried as a thin set rather than as a box.
 #[derive(Clone, Debug)]
 pub struct LohnerSet {
     pub c: Vector6<f64>,
     pub b: Matrix6<f64>,
     pub r: IVec,
+    /// The parameter generator `b_κ`.
+    pub bk: Vector6<f64>,
+    /// `Δ ∋ κ − κ0`.
+    pub dk: I,
 }
 
 impl LohnerSet {
@@ -140,17 +149,36 @@ impl LohnerSet {
             c,
             b: Matrix6::identity(),
             r,
+            bk: Vector6::zeros(),
+            dk: I::zero(),
         }
     }
 
-    /// The interval hull `c + B r`.
+    /// The box `[x0]` moved along `b_κ (κ − κ0)`: the set `{x + b_κ (κ − κ0)}` for
+    /// `κ − κ0 ∈ Δ`.
+    pub fn from_box_along(x0: &IVec, bk: [f64; 6], dk: I) -> Self {
+        LohnerSet {
+            bk: Vector6::from_fn(|i, _| bk[i]),
+            dk,
+            ..Self::from_box(x0)
+        }
+    }
+
+    /// The hull joined with the centre `c`: the Taylor polynomial is taken at `c`, so the
+    /// a-priori enclosure must cover the solution from `c` too (rounding may leave `0 ∉ r`).
+    pub fn hull_with_centre(&self) -> IVec {
+        let h = self.hull();
+        std::array::from_fn(|i| h[i].hull(I::point(self.c[i])))
+    }
+
+    /// The interval hull `c + B r + b_κ Δ`.
     pub fn hull(&self) -> IVec {
         std::array::from_fn(|i| {
             let mut s = I::point(self.c[i]);
             for j in 0..6 {
                 s += I::point(self.b[(i, j)]) * self.r[j];
             }
-            s
+            s + I::point(self.bk[i]) * self.dk
         })
     }
 }
@@ -380,6 +408,8 @@ pub(crate) fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
 pub(crate) struct HullSeries {
     pub(crate) values: StateSeries<I>,
     pub(crate) jac: StateSeries<Dual<I, 6>>,
+    /// With a parameter direction: `∂x_[i]/∂κ` at fixed state, to the Taylor order `p`.
+    pub(crate) kjac: Option<StateSeries<Dual<I, 1>>>,
     /// The Jacobian order of `jac`.
     pub(crate) q: usize,
 }
@@ -396,6 +426,57 @@ pub(crate) struct APriori {
     pub(crate) z: IVec,
     /// `V_[q+1](Y, W)`, the variational remainder coefficient at the Jacobian order `q`.
     pub(crate) zd: IMat,
+    /// With a parameter direction: the remainder coefficient (order `p + 1`) of `∂φ/∂κ`, over
+    /// `(Y, W_κ)`.
+    pub(crate) zk: Option<IVec>,
+}
+
+/// A parameter `κ` the flow is differentiated in, and the centre `κ0` of its interval.
+///
+/// With it, the encloser carries sets `c + B r + b_κ (κ − κ0)` ([`LohnerSet`]): the Taylor
+/// polynomial is taken at `(c, κ0)`, and the mean-value form adds `(J b_κ + ∂φ/∂κ)(κ − κ0)` with
+/// `∂φ/∂κ` enclosed over the hull and the whole parameter interval.
+pub struct ParameterDirection {
+    /// Index of the parameter in [`Params::to_array`].
+    pub index: usize,
+    /// `Δ ∋ κ − κ0` for every `κ` of the parameter enclosure.
+    pub offset: I,
+    /// The parameter enclosures with `κ = κ0` exactly.
+    pub(crate) params_centre: Params<I>,
+    /// The parameter enclosures with `κ` seeded as the dual direction.
+    pub(crate) params_kdual: Params<Dual<I, 1>>,
+}
+
+impl ParameterDirection {
+    /// The direction of parameter `index` of `params`, centred at the double `centre` (which must
+    /// lie in the parameter's enclosure). Returns `None` if it does not.
+    pub fn new(params: &Params<I>, index: usize, centre: f64) -> Option<Self> {
+        let mut a = params.to_array();
+        let k = *a.get(index)?;
+        if !k.contains(centre) {
+            return None;
+        }
+        let offset = k - I::point(centre);
+        let kdual = params
+            .to_array()
+            .into_iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if i == index {
+                    Dual::variable(v, 0)
+                } else {
+                    Dual::constant(v)
+                }
+            })
+            .collect::<Vec<_>>();
+        a[index] = I::point(centre);
+        Some(ParameterDirection {
+            index,
+            offset,
+            params_centre: Params::from_array(a),
+            params_kdual: Params::from_array(std::array::from_fn(|i| kdual[i].clone())),
+        })
+    }
 }
 
 /// The validated integrator for one parameter enclosure.
@@ -405,6 +486,8 @@ pub struct FlowEncloser<'a, D: Dynamics = Walker> {
     pub(crate) params_mid: Params<f64>,
     pub(crate) ws: D,
     pub(crate) settings: EncloseSettings,
+    /// The parameter the sets are correlated with, if any.
+    pub(crate) param: Option<ParameterDirection>,
 }
 
 impl<'a> FlowEncloser<'a, Walker> {
@@ -448,7 +531,14 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             params_mid: params.map(|v| v.mid()),
             ws: dynamics,
             settings,
+            param: None,
         }
+    }
+
+    /// Carry the sets' dependence on one parameter (see [`ParameterDirection`]).
+    pub fn with_parameter(mut self, direction: ParameterDirection) -> Self {
+        self.param = Some(direction);
+        self
     }
 
     /// Taylor coefficients over the set's hull: the values to the Taylor order `p` (for the
@@ -459,7 +549,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     /// Jacobian only multiplies the set's radius in the mean-value form, and
     /// [`EncloseSettings::point_jacobian_order`] serves.
     pub(crate) fn hull_series(&self, hull: &IVec, c1: bool) -> HullSeries {
-        let q = if c1 {
+        // With a parameter direction, J also multiplies the generator b_κ over the whole
+        // parameter interval (not only the set's radius): a thin set then needs the C¹ order.
+        let q = if c1 || self.param.is_some() {
             self.settings.jacobian_order
         } else {
             self.settings.point_jacobian_order
@@ -470,8 +562,25 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             jac: self
                 .ws
                 .series(&self.params_dual, &dual_seed(hull, &identity_imat()), q),
+            // The parameter column multiplies the whole parameter interval (not the set's small
+            // radius), so it takes the full Taylor order; with one direction it is cheap.
+            kjac: self.param.as_ref().map(|d| {
+                let x: [Dual<I, 1>; 6] = std::array::from_fn(|i| Dual::constant(hull[i]));
+                self.ws.series(&d.params_kdual, &x, self.settings.order)
+            }),
             q,
         }
+    }
+
+    /// `Σ_{i≤q} ∂x_[i]/∂κ t^i`: the parameter derivative of the Taylor polynomial at fixed state.
+    fn kcol_poly(kjac: &StateSeries<Dual<I, 1>>, t: I, q: usize) -> IVec {
+        let mut v: IVec = std::array::from_fn(|i| kjac.coef[q][i].d[0]);
+        for k in (0..q).rev() {
+            for (i, e) in v.iter_mut().enumerate() {
+                *e = *e * t + kjac.coef[k][i].d[0];
+            }
+        }
+        v
     }
 
     /// Find and prove the a-priori enclosure over `[0, h]`: a box `Y` for the state and a box
@@ -507,9 +616,15 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let zd0: IMat = std::array::from_fn(|i| hs.jac.coef[q + 1][i].d);
         let mut y = slack(&p_enc, &z0, tp1);
         let mut w: IMat = std::array::from_fn(|i| slack(&vpoly[i], &zd0[i], tq1));
+        // The parameter column V_κ = ∂φ/∂κ (V_κ(0) = 0) of the joint system, likewise.
+        let kpoly = hs.kjac.as_ref().map(|kj| Self::kcol_poly(kj, t, p));
+        let mut wk: Option<IVec> = hs.kjac.as_ref().zip(kpoly.as_ref()).map(|(kj, kp)| {
+            let zk0: IVec = std::array::from_fn(|i| kj.coef[p + 1][i].d[0]);
+            slack(kp, &zk0, tp1)
+        });
         for _iteration in 0..10 {
             APRIORI_ITERATIONS.with(|c| c.set(c.get() + 1));
-            if !finite(&y) || !w.iter().all(finite) {
+            if !finite(&y) || !w.iter().all(finite) || !wk.as_ref().is_none_or(finite) {
                 return None;
             }
             let z = self.ws.series(self.params, &y, p).coef[p + 1];
@@ -519,11 +634,35 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             let w_new = imat_add(&vpoly, &imat_scale(&zd, tq1));
             let ok_y = interior(&y_new, &y);
             let ok_w = (0..6).all(|i| interior(&w_new[i], &w[i]));
-            if ok_y && ok_w {
-                return Some(APriori { y: y_new, z, zd });
+            // V̇_κ = Df V_κ + ∂f/∂κ: seed the state with W_κ and the parameter with 1.
+            let k_step = match (&self.param, &wk, &kpoly) {
+                (Some(dir), Some(wk), Some(kp)) => {
+                    let x: [Dual<I, 1>; 6] = std::array::from_fn(|i| Dual {
+                        v: y[i],
+                        d: [wk[i]],
+                    });
+                    let sk = self.ws.series(&dir.params_kdual, &x, p);
+                    let zk: IVec = std::array::from_fn(|i| sk.coef[p + 1][i].d[0]);
+                    let wk_new = ivec_add(kp, &scale(&zk, tp1));
+                    let ok = interior(&wk_new, wk);
+                    Some((zk, wk_new, ok))
+                }
+                _ => None,
+            };
+            let ok_k = k_step.as_ref().is_none_or(|(_, _, ok)| *ok);
+            if ok_y && ok_w && ok_k {
+                return Some(APriori {
+                    y: y_new,
+                    z,
+                    zd,
+                    zk: k_step.map(|(zk, _, _)| zk),
+                });
             }
             y = widen(&y, &y_new);
             w = std::array::from_fn(|i| widen(&w[i], &w_new[i]));
+            if let (Some(wk), Some((_, wk_new, _))) = (wk.as_mut(), k_step.as_ref()) {
+                *wk = widen(wk, wk_new);
+            }
         }
         None
     }
@@ -554,12 +693,30 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         x0: &IVec,
         embedding: &[[f64; 2]; 6],
         c1: bool,
+        progress: impl FnMut(f64),
+    ) -> Result<MapEnclosure, EncloseError> {
+        self.enclose_set(LohnerSet::from_box(x0), embedding, c1, progress)
+    }
+
+    /// [`Self::enclose_section`] from any initial [`LohnerSet`]; with a parameter direction, the
+    /// set `c + B r + b_κ (κ − κ0)` pairs each initial state with its parameter value.
+    ///
+    /// # Soundness
+    /// As [`Self::enclose_section`], for every point of the set (with its own `κ`); `DH` is the
+    /// derivative with respect to the unknowns at fixed `κ`.
+    pub fn enclose_set(
+        &self,
+        initial: LohnerSet,
+        embedding: &[[f64; 2]; 6],
+        c1: bool,
         mut progress: impl FnMut(f64),
     ) -> Result<MapEnclosure, EncloseError> {
         let p = self.settings.order;
-        let x0 = *x0;
-        let energy_initial = self.ws.energy(self.params, &x0).unwrap_or_else(I::entire);
-        let mut set = LohnerSet::from_box(&x0);
+        let energy_initial = self
+            .ws
+            .energy(self.params, &initial.hull())
+            .unwrap_or_else(I::entire);
+        let mut set = initial;
         // R_V with DΦ E = B R_V: the state's Jacobian with respect to the unknowns, in the
         // coordinates of the set's basis B (the identity at the start).
         let mut ve: IJac = std::array::from_fn(|i| embedding[i].map(I::point));
@@ -578,7 +735,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 });
             }
             progress(t.mid());
-            let hull = set.hull();
+            let hull = set.hull_with_centre();
             if !finite(&hull) {
                 return Err(EncloseError::BlowUp { t: t.mid() });
             }
@@ -694,7 +851,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         ap: &APriori,
         s: f64,
     ) -> (LohnerSet, IMat, IMat) {
-        let (y, a, js) = self.affine_at(set, over_set, ap, s);
+        let Affine { y, a, ak, js } = self.affine_at(set, over_set, ap, s);
         let a_finite = a
             .iter()
             .flatten()
@@ -702,9 +859,8 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         if !finite(&y) || !a_finite {
             // An unbounded set: the next step reports the blow-up.
             let blown = LohnerSet {
-                c: set.c,
-                b: Matrix6::identity(),
                 r: [I::entire(); 6],
+                ..LohnerSet::from_box(&std::array::from_fn(|i| I::point(set.c[i])))
             };
             return (blown, js, identity_imat());
         }
@@ -712,33 +868,55 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let a_mid = imat_mid(&a);
         let (b_new, qinv) = self.new_basis(&a_mid, &set.r);
         let qa = imat_mul(&qinv, &a);
+        // The parameter generator follows mid(J b_κ + ∂φ/∂κ); the rest of that column joins r.
+        let bk_new = if self.param.is_some() {
+            Vector6::from_fn(|i, _| ak[i].mid())
+        } else {
+            Vector6::zeros()
+        };
         // (c − c') is exact for nearby doubles (Sterbenz), so only y's width enters.
-        let shift: IVec = std::array::from_fn(|i| (I::point(set.c[i]) - I::point(c_new[i])) + y[i]);
+        let shift: IVec = std::array::from_fn(|i| {
+            (I::point(set.c[i]) - I::point(c_new[i]))
+                + y[i]
+                + (ak[i] - I::point(bk_new[i])) * set.dk
+        });
         let r_new = ivec_add(&imat_ivec(&qa, &set.r), &imat_ivec(&qinv, &shift));
         (
             LohnerSet {
                 c: c_new,
                 b: b_new,
                 r: r_new,
+                bk: bk_new,
+                dk: set.dk,
             },
             js,
             qinv,
         )
     }
 
-    /// The affine enclosure at time `s`: `x(s) ∈ c + y + A r` with
-    /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)` and `A = J_s B`. Also returns `J_s`.
+    /// The affine enclosure at time `s`: `x(s) ∈ c + y + A r + a_κ Δ` with
+    /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)`, `A = J_s B` and `a_κ = J_s b_κ + ∂φ_s/∂κ` (zero
+    /// without a parameter direction). The Taylor polynomial is taken at `(c, κ0)`.
+    ///
+    /// # Soundness
+    /// The mean-value form needs `J_s` and `∂φ_s/∂κ` over the segment from `(c, κ0)` to each
+    /// `(x, κ)` of the set: the hull (which contains `c`, see [`LohnerSet::hull_with_centre`])
+    /// times the whole parameter enclosure, which is where `over_set` and `ap` enclose them.
     pub(crate) fn affine_at(
         &self,
         set: &LohnerSet,
         over_set: &HullSeries,
         ap: &APriori,
         s: f64,
-    ) -> (IVec, IMat, IMat) {
+    ) -> Affine {
         let p = self.settings.order;
         let si = I::point(s);
         let centre: IVec = std::array::from_fn(|i| I::point(set.c[i]));
-        let mut increment = self.ws.series(self.params, &centre, p);
+        let centre_params = self
+            .param
+            .as_ref()
+            .map_or(self.params, |d| &d.params_centre);
+        let mut increment = self.ws.series(centre_params, &centre, p);
         // T_s(c) − c = Σ_{k≥1} x_[k] s^k: evaluated without the constant term, its rounding
         // errors are relative to the (small) increment, not to the state.
         increment.coef[0] = std::array::from_fn(|_| I::zero());
@@ -746,7 +924,23 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let y = ivec_add(&tc, &scale(&ap.z, pow_interval(si, p + 1)));
         let js = self.jacobian_at(over_set, ap, si);
         let a = imat_fmat(&js, &set.b);
-        (y, a, js)
+        let ak = match (&over_set.kjac, &ap.zk) {
+            (Some(kj), Some(zk)) => {
+                let kcol = ivec_add(
+                    &Self::kcol_poly(kj, si, p),
+                    &scale(zk, pow_interval(si, p + 1)),
+                );
+                std::array::from_fn(|i| {
+                    let mut acc = kcol[i];
+                    for k in 0..6 {
+                        acc += js[i][k] * I::point(set.bk[k]);
+                    }
+                    acc
+                })
+            }
+            _ => [I::zero(); 6],
+        };
+        Affine { y, a, ak, js }
     }
 
     /// `c + y` for the affine enclosure's centre `c` and increment `y`.
@@ -769,7 +963,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         theta1_min_before: f64,
     ) -> Result<MapEnclosure, CrossingFallback> {
         let p = self.settings.order;
-        let hull = set.hull();
+        let hull = set.hull_with_centre();
         if !hull[0].is_certainly_positive() {
             return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
                 t: t.mid(),
@@ -804,9 +998,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             }));
         }
         // θ1 < 0 at the end of [0, h_y] over the whole set: a crossing exists.
-        let (y_end, a_end, _) = self.affine_at(set, &over_set, &ap, h_y);
-        let y_end = Self::absolute(set, &y_end);
-        let theta1_end = affine_row(&y_end, &a_end, &set.r, 0);
+        let end = self.affine_at(set, &over_set, &ap, h_y);
+        let y_end = Self::absolute(set, &end.y);
+        let theta1_end = affine_row(&y_end, &end.a, &set.r, 0) + end.ak[0] * set.dk;
         if !theta1_end.is_certainly_negative() {
             return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
                 t: t.mid() + h_y,
@@ -817,33 +1011,56 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         }
         steps.push(self.record(t, h_y, &hull, &ap.y));
         // The affine enclosure at the predicted crossing.
-        let (ys, a_s, _) = self.affine_at(set, &over_set, &ap, s_cross);
-        let ys = Self::absolute(set, &ys);
-        let theta1_s = affine_row(&ys, &a_s, &set.r, 0);
-        let rho2 = f_y[1] / u1;
-        let rho3 = f_y[2] / u1;
+        let at = self.affine_at(set, &over_set, &ap, s_cross);
+        let (a_s, ak_s) = (at.a, at.ak);
+        let ys = Self::absolute(set, &at.y);
+        let theta1_s = affine_row(&ys, &a_s, &set.r, 0) + ak_s[0] * set.dk;
         let h_of = |j: usize, rho: I| -> I {
             let mut acc = ys[j] - rho * ys[0];
             for k in 0..6 {
                 acc += (a_s[j][k] - rho * a_s[0][k]) * set.r[k];
             }
-            acc
+            acc + (ak_s[j] - rho * ak_s[0]) * set.dk
         };
-        let h1 = h_of(1, rho2);
-        let h2 = h_of(2, rho3);
-        // τ − t_k = s̃ − θ1(s̃)/θ̇1(ξ), within [0, h_y].
-        let offset = (I::point(s_cross) - theta1_s / u1)
-            .intersect(I::new(0.0, h_y).expect("h_y > 0"))
-            .ok_or(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
+        let empty = || {
+            CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
                 t: t.mid() + s_cross,
                 reason: "the crossing-time enclosure is empty".into(),
-            }))?;
+            })
+        };
+        // x_j(τ) = x_j(s̃) − θ1(s̃) ẋ_j(ξ_j)/θ̇1(ξ_1) and τ − t_k = s̃ − θ1(s̃)/θ̇1(ξ_1), with the
+        // ξ's between s̃ and τ. First with ẋ over the whole a-priori box Y; then, twice, with ẋ
+        // over Z, the states between s̃ and the crossing times just proved: Z is as narrow as
+        // the set, so the quotients ρ_j = ẋ_j/θ̇1 lose their first-order width.
+        let xs_hull: IVec =
+            std::array::from_fn(|i| affine_row(&ys, &a_s, &set.r, i) + ak_s[i] * set.dk);
+        let mut h1 = h_of(1, f_y[1] / u1);
+        let mut h2 = h_of(2, f_y[2] / u1);
+        let mut offset = (I::point(s_cross) - theta1_s / u1)
+            .intersect(I::new(0.0, h_y).expect("h_y > 0"))
+            .ok_or_else(empty)?;
+        let mut f_between = f_y;
+        for _refinement in 0..2 {
+            let dt_hull = (offset - I::point(s_cross)).hull(I::zero());
+            let z: IVec = std::array::from_fn(|i| {
+                let zi = xs_hull[i] + dt_hull * f_between[i];
+                zi.intersect(ap.y[i]).unwrap_or(zi)
+            });
+            let f_z = self.ws.vector_field(self.params, &z);
+            if !f_z[0].is_certainly_negative() {
+                break;
+            }
+            h1 = h1.intersect(h_of(1, f_z[1] / f_z[0])).ok_or_else(empty)?;
+            h2 = h2.intersect(h_of(2, f_z[2] / f_z[0])).ok_or_else(empty)?;
+            offset = offset
+                .intersect(I::point(s_cross) - theta1_s / f_z[0])
+                .ok_or_else(empty)?;
+            f_between = std::array::from_fn(|i| f_z[i].intersect(f_between[i]).unwrap_or(f_z[i]));
+        }
         let crossing_time = t + offset;
-        // The state over the crossing times: x(τ) ∈ x(s̃) + (τ − s̃) f(Y).
-        let xs_hull: IVec = std::array::from_fn(|i| affine_row(&ys, &a_s, &set.r, i));
-        let fy = f_y;
+        // The state over the crossing times: x(τ) ∈ x(s̃) + (τ − s̃) ẋ(Z).
         let dt = offset - I::point(s_cross);
-        let mut x_tau: IVec = std::array::from_fn(|i| xs_hull[i] + dt * fy[i]);
+        let mut x_tau: IVec = std::array::from_fn(|i| xs_hull[i] + dt * f_between[i]);
         x_tau[0] = I::zero();
         x_tau[1] = x_tau[1].intersect(h1).unwrap_or(h1);
         x_tau[2] = x_tau[2].intersect(h2).unwrap_or(h2);
@@ -883,6 +1100,14 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
 thread_local! {
     /// Number of a-priori iterations, for diagnostics.
     pub static APRIORI_ITERATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// The affine enclosure `c + y + A r + a_κ Δ` of the set at one time, and `J_s`.
+pub(crate) struct Affine {
+    pub(crate) y: IVec,
+    pub(crate) a: IMat,
+    pub(crate) ak: IVec,
+    pub(crate) js: IMat,
 }
 
 /// Why a crossing step was not taken.

@@ -7,6 +7,7 @@
 pub mod animate;
 pub mod certificate;
 pub mod certify;
+pub mod continuation;
 pub mod convergence;
 pub mod dual;
 pub mod dynamics;

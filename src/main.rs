@@ -4,6 +4,7 @@
 
 mod cli;
 mod cli_beyond;
+mod cli_continue;
 mod cli_proof;
 
 fn main() -> std::process::ExitCode {

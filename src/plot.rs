@@ -766,3 +766,234 @@ fn draw_widths(runs: &[WidthSeries], path: &Path) -> DrawResult {
     root.present()?;
     Ok(())
 }
+
+/// `x` rounded to the decade of `span`, for an axis reference, with its decimal text.
+fn round_for_axis(x: f64, span: f64) -> (f64, String) {
+    if span.is_nan() || span <= 0.0 || !x.is_finite() {
+        return (x, format!("{x}"));
+    }
+    let decade = span.log10().floor();
+    let unit = 10f64.powf(decade);
+    let r = (x / unit).round() * unit;
+    let digits = (-decade).max(0.0) as usize;
+    (r, format!("{r:.digits$}"))
+}
+
+/// The certified branch of a continuation: half_phi and torso_rate against the parameter over
+/// the stretch that was worked on, with the certified tubes coloured by the unilateral-contact
+/// verdict; the segment widths and the proved offset boxes `|Y|` (log10); and a strip over the
+/// whole range showing what is certified, not certified, or not attempted.
+pub fn branch_figure(
+    doc: &crate::continuation::ContinuationDoc,
+    path: &Path,
+) -> Result<(), PlotError> {
+    finish(path, draw_branch(doc, path))
+}
+
+fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawResult {
+    use crate::certify::Unilateral;
+    use crate::continuation::SegmentOutcome;
+    const HOLDS: RGBColor = RGBColor(30, 150, 70);
+    const UNDECIDED: RGBColor = RGBColor(240, 170, 30);
+    const NOT_ADMISSIBLE: RGBColor = RGBColor(140, 60, 170);
+    let root = SVGBackend::new(path, (1200, 1150)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let title = format!(
+        "Certified continuation in {} over [{}, {}]: {} segments, certified and admissible {:.3e} of the range",
+        doc.parameter, doc.range[0], doc.range[1], doc.segments_total, doc.certified_fraction
+    );
+    let root = root.titled(&title, (FONT, 17))?;
+    let (top, strip) = root.split_vertically(1000);
+    let panels = top.split_evenly((3, 1));
+    let tried: Vec<_> = doc
+        .segments
+        .iter()
+        .filter(|s| s.outcome != SegmentOutcome::NotAttempted)
+        .collect();
+    let (k_lo, k_hi) = if tried.is_empty() {
+        (doc.range[0], doc.range[1])
+    } else {
+        (
+            tried.iter().map(|s| s.lo).fold(f64::INFINITY, f64::min),
+            tried.iter().map(|s| s.hi).fold(f64::NEG_INFINITY, f64::max),
+        )
+    };
+    let k_pad = 0.02 * (k_hi - k_lo).max(1e-300);
+    // Offsets from a reference keep the tick labels readable on narrow ranges.
+    let (k_ref, k_text) = round_for_axis(0.5 * (k_lo + k_hi), k_hi - k_lo);
+    let k_desc = format!("{} − {k_text}", doc.parameter);
+    let k_fmt = move |x: &f64| format!("{:.3e}", x - k_ref);
+    let colour = |s: &crate::continuation::Segment| match (s.admissible, s.unilateral) {
+        (Some(false), _) => NOT_ADMISSIBLE,
+        (_, Some(Unilateral::Holds)) => HOLDS,
+        (_, Some(Unilateral::Violated)) => PULL,
+        _ => UNDECIDED,
+    };
+    let certified: Vec<_> = tried
+        .iter()
+        .filter(|s| s.outcome == SegmentOutcome::Certified)
+        .collect();
+    for (k, (area, (label, pick))) in panels
+        .iter()
+        .take(2)
+        .zip([
+            (
+                "half_phi",
+                (|s: &crate::continuation::Segment| s.half_phi)
+                    as fn(&crate::continuation::Segment) -> Option<[f64; 2]>,
+            ),
+            ("torso_rate", |s: &crate::continuation::Segment| {
+                s.torso_rate
+            }),
+        ])
+        .enumerate()
+    {
+        let root_of = |s: &crate::continuation::Segment| s.root[k];
+        let mut lo = tried
+            .iter()
+            .map(|s| root_of(s))
+            .fold(f64::INFINITY, f64::min);
+        let mut hi = tried
+            .iter()
+            .map(|s| root_of(s))
+            .fold(f64::NEG_INFINITY, f64::max);
+        for s in &certified {
+            if let Some([a, b]) = pick(s) {
+                lo = lo.min(a);
+                hi = hi.max(b);
+            }
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (0.0, 1.0);
+        }
+        let pad = 0.08 * (hi - lo).max(1e-12 * lo.abs().max(1.0));
+        let (y_ref, y_text) = round_for_axis(0.5 * (lo + hi), hi - lo);
+        let mut chart = ChartBuilder::on(area)
+            .margin(12)
+            .x_label_area_size(35)
+            .y_label_area_size(110)
+            .build_cartesian_2d((k_lo - k_pad)..(k_hi + k_pad), (lo - pad)..(hi + pad))?;
+        chart
+            .configure_mesh()
+            .y_desc(format!("{label} − {y_text}"))
+            .x_desc(k_desc.as_str())
+            .x_label_formatter(&k_fmt)
+            .y_label_formatter(&|y| format!("{:.3e}", y - y_ref))
+            .label_style((FONT, 13))
+            .draw()?;
+        chart
+            .draw_series(LineSeries::new(
+                tried.iter().map(|s| (s.centre, root_of(s))),
+                GREY.stroke_width(1),
+            ))?
+            .label("f64 branch (segment centres)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], GREY));
+        // The tube itself: x0 + x′(κ − κ0) ± |Y| over the segment.
+        chart
+            .draw_series(certified.iter().filter_map(|s| {
+                let y = s.y?[k][1];
+                let at = |kappa: f64| s.root[k] + s.tangent[k] * (kappa - s.centre);
+                pick(s)?;
+                Some(Polygon::new(
+                    vec![
+                        (s.lo, at(s.lo) - y),
+                        (s.hi, at(s.hi) - y),
+                        (s.hi, at(s.hi) + y),
+                        (s.lo, at(s.lo) + y),
+                    ],
+                    colour(s).mix(0.8).filled(),
+                ))
+            }))?
+            .label("certified tube (red: the ground must pull; green: contact holds)")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], PULL.filled()));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(GREY)
+            .label_font((FONT, 13))
+            .draw()?;
+    }
+    // Widths: segment widths and the offset boxes.
+    let log = |v: f64| v.max(1e-300).log10();
+    let mut ys: Vec<f64> = certified.iter().map(|s| log(s.width())).collect();
+    ys.extend(
+        certified
+            .iter()
+            .filter_map(|s| s.y.map(|y| log(y[1][1].max(y[0][1])))),
+    );
+    let (w_lo, w_hi) = if ys.is_empty() {
+        (-12.0, 0.0)
+    } else {
+        (
+            ys.iter().cloned().fold(f64::INFINITY, f64::min) - 0.5,
+            ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max) + 1.0,
+        )
+    };
+    let mut chart = ChartBuilder::on(&panels[2])
+        .margin(12)
+        .x_label_area_size(35)
+        .y_label_area_size(110)
+        .build_cartesian_2d((k_lo - k_pad)..(k_hi + k_pad), w_lo..w_hi)?;
+    chart
+        .configure_mesh()
+        .y_desc("log10 width")
+        .x_desc(k_desc.as_str())
+        .x_label_formatter(&k_fmt)
+        .label_style((FONT, 13))
+        .draw()?;
+    chart
+        .draw_series(
+            certified
+                .iter()
+                .map(|s| Circle::new((s.centre, log(s.width())), 3, STANCE.filled())),
+        )?
+        .label("segment width (κ_hi − κ_lo)")
+        .legend(|(x, y)| Circle::new((x + 9, y), 3, STANCE.filled()));
+    chart
+        .draw_series(certified.iter().filter_map(|s| {
+            s.y.map(|y| Circle::new((s.centre, log(y[1][1].max(y[0][1]))), 3, SWING.filled()))
+        }))?
+        .label("proved offset box |Y| (the tube's radius around the tangent line)")
+        .legend(|(x, y)| Circle::new((x + 9, y), 3, SWING.filled()));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.9))
+        .border_style(GREY)
+        .label_font((FONT, 13))
+        .draw()?;
+    // The coverage strip over the whole range.
+    let [r_lo, r_hi] = doc.range;
+    let (s_ref, s_text) = round_for_axis(0.5 * (r_lo + r_hi), r_hi - r_lo);
+    let mut chart = ChartBuilder::on(&strip)
+        .margin(12)
+        .margin_top(0)
+        .x_label_area_size(30)
+        .y_label_area_size(110)
+        .build_cartesian_2d(r_lo..r_hi, 0.0..1.0)?;
+    chart
+        .configure_mesh()
+        .disable_y_mesh()
+        .disable_y_axis()
+        .x_desc(format!(
+            "{} − {s_text} over the whole range: certified (coloured), not certified (black), not attempted (grey); bars at least 2 px wide",
+            doc.parameter
+        ))
+        .x_label_formatter(&|x| format!("{:.3e}", x - s_ref))
+        .label_style((FONT, 12))
+        .draw()?;
+    let min_w = 2.0 * (r_hi - r_lo) / 1100.0;
+    chart.draw_series(doc.segments.iter().map(|s| {
+        let c = match s.outcome {
+            SegmentOutcome::Certified => colour(s),
+            SegmentOutcome::NotCertified => BLACK,
+            SegmentOutcome::NotAttempted => RGBColor(210, 210, 210),
+        };
+        let w = (s.hi - s.lo).max(min_w);
+        let x0 = (s.lo + s.hi) / 2.0 - w / 2.0;
+        Rectangle::new([(x0, 0.1), (x0 + w, 0.9)], c.filled())
+    }))?;
+    root.present()?;
+    Ok(())
+}
