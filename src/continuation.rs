@@ -31,7 +31,7 @@
 //! every number of a claim is computed in outward-rounded interval arithmetic.
 
 use crate::certify::{self, Unilateral};
-use crate::enclose::{EncloseError, EncloseSettings, FlowEncloser, LohnerSet, ParameterDirection};
+use crate::enclose::{EncloseSettings, FlowEncloser, LohnerSet, ParameterDirection};
 use crate::interval::Interval as I;
 use crate::krawczyk::{self, inverse2, KrawczykOutcome};
 use crate::model::{self, Params, PARAM_NAMES};
@@ -243,7 +243,7 @@ fn segment_params(params: &Params<I>, index: usize, lo: f64, hi: f64) -> Option<
     Some(Params::from_array(a))
 }
 
-/// The enclosures of one tube: `G(0, [κ])` from the thin tube and the C¹ run over `Y`.
+/// What the C¹ run over a tube proved.
 struct TubeProof {
     krawczyk: KrawczykOutcome,
     contraction: f64,
@@ -251,69 +251,81 @@ struct TubeProof {
     tube: [I; 2],
 }
 
-/// Run the two enclosures and Krawczyk on the tube of `(lo, hi, centre, root, tangent)` with
-/// offset box `y`.
-#[allow(clippy::too_many_arguments)]
-fn prove_tube(
-    params: &Params<I>,
-    index: usize,
-    lo: f64,
-    hi: f64,
-    centre: f64,
+/// The encloser of a segment's tube, and its parameter offset `Δ ∋ κ − κ0`.
+struct Tube<'a> {
+    enc: FlowEncloser<'a>,
+    offset: I,
+    /// The generator `E x′` in state space.
+    bk: [f64; 6],
     root: [f64; 2],
     tangent: [f64; 2],
-    g0: Option<[I; 2]>,
-    y: [I; 2],
-    c: [[f64; 2]; 2],
-    settings: &EncloseSettings,
-) -> Result<(TubeProof, [I; 2]), String> {
-    let sp = segment_params(params, index, lo, hi).ok_or("empty parameter interval")?;
-    let dir = ParameterDirection::new(&sp, index, centre)
-        .ok_or("the centre is outside the parameter interval")?;
-    let offset = dir.offset;
-    let enc = FlowEncloser::new(&sp, settings.clone()).with_parameter(dir);
-    let bk = [tangent[0], -tangent[0], 0.0, 0.0, 0.0, tangent[1]];
-    let describe = |what: &str, e: EncloseError| format!("{what}: {e}");
-    let g0 = match g0 {
-        Some(g) => g,
-        None => {
-            let x = model::symmetric_initial_state(I::point(root[0]), I::point(root[1]));
-            enc.enclose_set(
-                LohnerSet::from_box_along(&x, bk, offset),
-                &EMBEDDING,
-                false,
-                |_| {},
-            )
-            .map_err(|e| describe("G(0, κ) over the thin tube", e))?
-            .h
-        }
-    };
-    let x = model::symmetric_initial_state(I::point(root[0]) + y[0], I::point(root[1]) + y[1]);
-    let e = enc
-        .enclose_set(
-            LohnerSet::from_box_along(&x, bk, offset),
-            &EMBEDDING,
-            true,
-            |_| {},
-        )
-        .map_err(|e| describe("the C¹ enclosure over the tube", e))?;
-    let dh = e.dh.ok_or("no DH from the C¹ run")?;
-    let k = krawczyk::krawczyk([0.0, 0.0], g0, c, dh, y);
-    let contraction = krawczyk::contraction(&c, &dh);
-    let tube = [
-        I::point(root[0]) + I::point(tangent[0]) * offset + y[0],
-        I::point(root[1]) + I::point(tangent[1]) * offset + y[1],
-    ];
-    let conditions = k.is_unique().then(|| certify::conditions(&sp, tube, &e));
-    Ok((
-        TubeProof {
+}
+
+impl<'a> Tube<'a> {
+    fn new(
+        sp: &'a Params<I>,
+        index: usize,
+        centre: f64,
+        root: [f64; 2],
+        tangent: [f64; 2],
+        settings: &EncloseSettings,
+    ) -> Result<Self, String> {
+        let dir = ParameterDirection::new(sp, index, centre)
+            .ok_or("the centre is outside the parameter interval")?;
+        let offset = dir.offset;
+        Ok(Tube {
+            enc: FlowEncloser::new(sp, settings.clone()).with_parameter(dir),
+            offset,
+            bk: [tangent[0], -tangent[0], 0.0, 0.0, 0.0, tangent[1]],
+            root,
+            tangent,
+        })
+    }
+
+    fn set(&self, y: [I; 2]) -> LohnerSet {
+        let x = model::symmetric_initial_state(
+            I::point(self.root[0]) + y[0],
+            I::point(self.root[1]) + y[1],
+        );
+        LohnerSet::from_box_along(&x, self.bk, self.offset)
+    }
+
+    /// `G(0, κ)` for every `κ` of the segment, from the thin tube `{x0 + x′(κ − κ0)}`.
+    fn g0(&self) -> Result<[I; 2], String> {
+        let zero = [I::point(0.0), I::point(0.0)];
+        self.enc
+            .enclose_set(self.set(zero), &EMBEDDING, false, |_| {})
+            .map(|e| e.h)
+            .map_err(|e| format!("G(0, κ) over the thin tube: {e}"))
+    }
+
+    /// The C¹ run over the tube with offset box `y`, Krawczyk, and (if unique) the conditions.
+    fn prove(
+        &self,
+        sp: &Params<I>,
+        g0: [I; 2],
+        y: [I; 2],
+        c: [[f64; 2]; 2],
+    ) -> Result<TubeProof, String> {
+        let e = self
+            .enc
+            .enclose_set(self.set(y), &EMBEDDING, true, |_| {})
+            .map_err(|e| format!("the C¹ enclosure over the tube: {e}"))?;
+        let dh = e.dh.ok_or("no DH from the C¹ run")?;
+        let k = krawczyk::krawczyk([0.0, 0.0], g0, c, dh, y);
+        let contraction = krawczyk::contraction(&c, &dh);
+        let tube = [
+            I::point(self.root[0]) + I::point(self.tangent[0]) * self.offset + y[0],
+            I::point(self.root[1]) + I::point(self.tangent[1]) * self.offset + y[1],
+        ];
+        let conditions = k.is_unique().then(|| certify::conditions(sp, tube, &e));
+        Ok(TubeProof {
             krawczyk: k,
             contraction,
             conditions,
             tube,
-        },
-        g0,
-    ))
+        })
+    }
 }
 
 /// Try to certify the segment `[lo, hi]` around the branch point `bp` (at its centre).
@@ -336,82 +348,73 @@ pub fn certify_segment(
     let Some(c) = inverse2(bp.dh) else {
         return fail("DH is singular at the f64 branch point (a fold?)".into());
     };
-    let mut g0 = None;
-    let mut radius = [0.0f64; 2];
+    let Some(sp) = segment_params(params, index, lo, hi) else {
+        return fail("empty parameter interval".into());
+    };
+    let tube = match Tube::new(&sp, index, bp.kappa, bp.root, bp.tangent, settings) {
+        Ok(t) => t,
+        Err(e) => return fail(e),
+    };
+    let g0 = match tube.g0() {
+        Ok(g) => g,
+        Err(e) => return fail(e),
+    };
+    // Y from 2 |C·G(0, [κ])|, then inflated from K at most twice (ε-inflation).
+    let cg = |i: usize| {
+        (I::point(c[i][0].abs()) * I::point(g0[0].mag())
+            + I::point(c[i][1].abs()) * I::point(g0[1].mag()))
+        .sup()
+    };
+    let mut radius = [
+        2.0 * cg(0) + 1e-15 * (1.0 + bp.root[0].abs()),
+        2.0 * cg(1) + 1e-15 * (1.0 + bp.root[1].abs()),
+    ];
     let mut last = String::new();
-    for attempt in 0..3 {
-        let y = [I::new(-radius[0], radius[0]), I::new(-radius[1], radius[1])];
-        let y = match y {
-            [Some(a), Some(b)] => [a, b],
-            _ => return fail("non-finite offset box".into()),
+    for _attempt in 0..3 {
+        let (Some(y0), Some(y1)) = (I::new(-radius[0], radius[0]), I::new(-radius[1], radius[1]))
+        else {
+            return fail("non-finite offset box".into());
         };
-        if attempt == 0 {
-            // First the thin tube alone, to size Y.
-            match prove_tube(
-                params, index, lo, hi, bp.kappa, bp.root, bp.tangent, None, y, c, settings,
-            ) {
-                Ok((_, g)) => {
-                    let cg = |i: usize| {
-                        (I::point(c[i][0].abs()) * I::point(g[0].mag())
-                            + I::point(c[i][1].abs()) * I::point(g[1].mag()))
-                        .sup()
-                    };
-                    radius = [
-                        2.0 * cg(0) + 1e-15 * (1.0 + bp.root[0].abs()),
-                        2.0 * cg(1) + 1e-15 * (1.0 + bp.root[1].abs()),
-                    ];
-                    g0 = Some(g);
-                    continue;
-                }
-                Err(e) => return fail(e),
-            }
-        }
-        match prove_tube(
-            params, index, lo, hi, bp.kappa, bp.root, bp.tangent, g0, y, c, settings,
-        ) {
-            Ok((proof, _)) => {
-                if proof.krawczyk.is_unique() {
-                    let cond = proof.conditions.expect("computed when unique");
-                    return Segment {
-                        lo,
-                        hi,
-                        centre: bp.kappa,
-                        root: bp.root,
-                        tangent: bp.tangent,
-                        outcome: SegmentOutcome::Certified,
-                        reason: (!cond.admissible()).then(|| {
-                            "certified, but the paper's conditions are not proved over the tube"
-                                .to_string()
-                        }),
-                        y: Some([pair(y[0]), pair(y[1])]),
-                        contraction: Some(proof.contraction),
-                        admissible: Some(cond.admissible()),
-                        unilateral: Some(cond.unilateral),
-                        lift_off_acceleration: Some(pair(cond.lift_off_acceleration)),
-                        normal_force_min: Some(cond.stance_normal_force_min),
-                        half_phi: Some(pair(proof.tube[0])),
-                        torso_rate: Some(pair(proof.tube[1])),
-                        seconds: start.elapsed().as_secs_f64(),
-                    };
-                }
-                last = match &proof.krawczyk {
-                    KrawczykOutcome::Inconclusive { reason, .. } => reason.clone(),
-                    KrawczykOutcome::NoZero { .. } => {
-                        "K(Y) ∩ Y is empty: no gait in the tube".into()
-                    }
-                    KrawczykOutcome::Unique { .. } => unreachable!(),
-                };
-                if proof.contraction >= 1.0 {
-                    break;
-                }
-                let k = proof.krawczyk.k();
-                radius = [
-                    radius[0].max(1.5 * k[0].mag()),
-                    radius[1].max(1.5 * k[1].mag()),
-                ];
-            }
+        let y = [y0, y1];
+        let proof = match tube.prove(&sp, g0, y, c) {
+            Ok(p) => p,
             Err(e) => return fail(e),
+        };
+        if let (true, Some(cond)) = (proof.krawczyk.is_unique(), &proof.conditions) {
+            return Segment {
+                lo,
+                hi,
+                centre: bp.kappa,
+                root: bp.root,
+                tangent: bp.tangent,
+                outcome: SegmentOutcome::Certified,
+                reason: (!cond.admissible()).then(|| {
+                    "certified, but the paper's conditions are not proved over the tube".to_string()
+                }),
+                y: Some([pair(y[0]), pair(y[1])]),
+                contraction: Some(proof.contraction),
+                admissible: Some(cond.admissible()),
+                unilateral: Some(cond.unilateral),
+                lift_off_acceleration: Some(pair(cond.lift_off_acceleration)),
+                normal_force_min: Some(cond.stance_normal_force_min),
+                half_phi: Some(pair(proof.tube[0])),
+                torso_rate: Some(pair(proof.tube[1])),
+                seconds: start.elapsed().as_secs_f64(),
+            };
         }
+        last = match &proof.krawczyk {
+            KrawczykOutcome::Inconclusive { reason, .. } => reason.clone(),
+            KrawczykOutcome::NoZero { .. } => "K(Y) ∩ Y is empty: no gait in the tube".into(),
+            KrawczykOutcome::Unique { .. } => "unique, but the conditions are missing".into(),
+        };
+        if proof.contraction >= 1.0 {
+            break;
+        }
+        let k = proof.krawczyk.k();
+        radius = [
+            radius[0].max(1.5 * k[0].mag()),
+            radius[1].max(1.5 * k[1].mag()),
+        ];
     }
     fail(last)
 }
@@ -608,9 +611,9 @@ pub fn verify_segment(
         .dh
         .expect("Jacobian");
     let c = inverse2(dh).ok_or("DH is singular at the stored root")?;
-    let (proof, _) = prove_tube(
-        params, index, seg.lo, seg.hi, bp.kappa, bp.root, bp.tangent, None, y, c, settings,
-    )?;
+    let sp = segment_params(params, index, seg.lo, seg.hi).ok_or("empty parameter interval")?;
+    let tube = Tube::new(&sp, index, bp.kappa, bp.root, bp.tangent, settings)?;
+    let proof = tube.prove(&sp, tube.g0()?, y, c)?;
     if !proof.krawczyk.is_unique() {
         return Err(format!(
             "K(Y) ⊄ int Y on [{}, {}] (‖I − C·DH‖∞ = {:.3e})",

@@ -164,11 +164,15 @@ impl LohnerSet {
         }
     }
 
-    /// The hull joined with the centre `c`: the Taylor polynomial is taken at `c`, so the
-    /// a-priori enclosure must cover the solution from `c` too (rounding may leave `0 ∉ r`).
+    /// The hull joined with the centre line `c + b_κ Δ`: the Taylor polynomial is taken at `c`
+    /// and the mean-value form passes through `c + b_κ Δ`, so the a-priori enclosure and the
+    /// Jacobians must cover those points too (rounding may leave `0 ∉ r`).
     pub fn hull_with_centre(&self) -> IVec {
         let h = self.hull();
-        std::array::from_fn(|i| h[i].hull(I::point(self.c[i])))
+        std::array::from_fn(|i| {
+            h[i].hull(I::point(self.c[i]) + I::point(self.bk[i]) * self.dk)
+                .hull(I::point(self.c[i]))
+        })
     }
 
     /// The interval hull `c + B r + b_κ Δ`.
@@ -549,9 +553,15 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     /// Jacobian only multiplies the set's radius in the mean-value form, and
     /// [`EncloseSettings::point_jacobian_order`] serves.
     pub(crate) fn hull_series(&self, hull: &IVec, c1: bool) -> HullSeries {
-        // With a parameter direction, J also multiplies the generator b_κ over the whole
-        // parameter interval (not only the set's radius): a thin set then needs the C¹ order.
-        let q = if c1 || self.param.is_some() {
+        self.hull_series_along(hull, c1, &Vector6::zeros())
+    }
+
+    /// [`Self::hull_series`], with the parameter column taken along the set's generator: with a
+    /// parameter direction, `kjac` holds the Taylor coefficients of the directional derivative
+    /// `D_{(b_κ, 1)} x_[i] = ∂x_[i]/∂x · b_κ + ∂x_[i]/∂κ` over the hull and the parameter
+    /// interval (one dual direction, so it can afford the full order).
+    pub(crate) fn hull_series_along(&self, hull: &IVec, c1: bool, bk: &Vector6<f64>) -> HullSeries {
+        let q = if c1 {
             self.settings.jacobian_order
         } else {
             self.settings.point_jacobian_order
@@ -562,10 +572,13 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             jac: self
                 .ws
                 .series(&self.params_dual, &dual_seed(hull, &identity_imat()), q),
-            // The parameter column multiplies the whole parameter interval (not the set's small
-            // radius), so it takes the full Taylor order; with one direction it is cheap.
+            // The generator's column multiplies the whole parameter interval (not the set's
+            // small radius), so it takes the full Taylor order; one direction keeps it cheap.
             kjac: self.param.as_ref().map(|d| {
-                let x: [Dual<I, 1>; 6] = std::array::from_fn(|i| Dual::constant(hull[i]));
+                let x: [Dual<I, 1>; 6] = std::array::from_fn(|i| Dual {
+                    v: hull[i],
+                    d: [I::point(bk[i])],
+                });
                 self.ws.series(&d.params_kdual, &x, self.settings.order)
             }),
             q,
@@ -769,7 +782,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                     Err(CrossingFallback::Fail(e)) => return Err(e),
                 }
             }
-            let over_set = self.hull_series(&hull, c1);
+            let over_set = self.hull_series_along(&hull, c1, &set.bk);
             let mut attempt = 0;
             // Halve the step until θ1 > 0 is proved over its a-priori box (12 halvings at most);
             // the error reports the last step actually tried.
@@ -895,13 +908,15 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     }
 
     /// The affine enclosure at time `s`: `x(s) ∈ c + y + A r + a_κ Δ` with
-    /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)`, `A = J_s B` and `a_κ = J_s b_κ + ∂φ_s/∂κ` (zero
+    /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)`, `A = J_s B` and `a_κ = D_{(b_κ,1)} φ_s` (zero
     /// without a parameter direction). The Taylor polynomial is taken at `(c, κ0)`.
     ///
     /// # Soundness
-    /// The mean-value form needs `J_s` and `∂φ_s/∂κ` over the segment from `(c, κ0)` to each
-    /// `(x, κ)` of the set: the hull (which contains `c`, see [`LohnerSet::hull_with_centre`])
-    /// times the whole parameter enclosure, which is where `over_set` and `ap` enclose them.
+    /// `φ_s(c + B r + b_κ Δ, κ0 + Δ) − φ_s(c, κ0)` splits into `J_s(ξ₁) B r` (ξ₁ between
+    /// `c + b_κ Δ` and the point, at the point's `κ`) and `D_{(b_κ,1)} φ_s(ξ₂) Δ` (ξ₂ between
+    /// `(c, κ0)` and `(c + b_κ Δ, κ0 + Δ)`). Both segments lie in the hull of
+    /// [`LohnerSet::hull_with_centre`] times the parameter enclosure, where `over_set` and `ap`
+    /// enclose `J_s` and the directional derivative.
     pub(crate) fn affine_at(
         &self,
         set: &LohnerSet,
@@ -924,20 +939,13 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let y = ivec_add(&tc, &scale(&ap.z, pow_interval(si, p + 1)));
         let js = self.jacobian_at(over_set, ap, si);
         let a = imat_fmat(&js, &set.b);
+        // a_κ = D_{(b_κ,1)} φ_s over the hull and the parameter interval: the directional
+        // derivative along the generator, carried by its own series and a-priori bound.
         let ak = match (&over_set.kjac, &ap.zk) {
-            (Some(kj), Some(zk)) => {
-                let kcol = ivec_add(
-                    &Self::kcol_poly(kj, si, p),
-                    &scale(zk, pow_interval(si, p + 1)),
-                );
-                std::array::from_fn(|i| {
-                    let mut acc = kcol[i];
-                    for k in 0..6 {
-                        acc += js[i][k] * I::point(set.bk[k]);
-                    }
-                    acc
-                })
-            }
+            (Some(kj), Some(zk)) => ivec_add(
+                &Self::kcol_poly(kj, si, p),
+                &scale(zk, pow_interval(si, p + 1)),
+            ),
             _ => [I::zero(); 6],
         };
         Affine { y, a, ak, js }
@@ -973,7 +981,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 ),
             }));
         }
-        let over_set = self.hull_series(&hull, c1);
+        let over_set = self.hull_series_along(&hull, c1, &set.bk);
         // Margin past the predicted crossing: enough for θ1 to be certainly negative at the end.
         let rate = self.ws.vector_field(self.params, &hull)[0]
             .mid()
