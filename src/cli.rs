@@ -136,6 +136,8 @@ enum PlotWhat {
     Widths,
     /// walk.svg: an animated SVG (SMIL) of the walker walking several steps.
     Animate,
+    /// branch.svg from a continuation document (FILE is the JSON `continue` wrote).
+    Branch,
 }
 
 /// Run the command line; never panics on bad input.
@@ -182,6 +184,7 @@ pub fn run() -> ExitCode {
             PlotWhat::Gait => cmd_plot_gait(&file, &out, None),
             PlotWhat::Animate => cmd_plot_gait(&file, &out, Some(steps as usize)),
             PlotWhat::Widths => cmd_plot_widths(&file, &out),
+            PlotWhat::Branch => cmd_plot_branch(&file, &out),
         },
     }
 }
@@ -429,6 +432,31 @@ fn cmd_convergence(file: &str, out: &str, log10_h_max: f64, log10_h_min: f64) ->
     }
     println!("wrote {} and {}", svg.display(), csv.display());
     ExitCode::SUCCESS
+}
+
+/// `plot branch`: the figure of a continuation document.
+fn cmd_plot_branch(file: &str, out: &str) -> ExitCode {
+    let doc = match crate::cli_continue::read_doc(file) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    if let Err(c) = create_dir(out) {
+        return c;
+    }
+    let path = std::path::Path::new(out).join("branch.svg");
+    match plot::branch_figure(&doc, &path) {
+        Ok(()) => {
+            println!("wrote {}", path.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(BAD_INPUT)
+        }
+    }
 }
 
 /// `plot gait` (the two still figures) or, with `walk_steps`, `plot animate` (walk.svg).

@@ -767,6 +767,15 @@ fn draw_widths(runs: &[WidthSeries], path: &Path) -> DrawResult {
     Ok(())
 }
 
+/// A tick label for the offset `v` on an axis spanning `span` (rounding noise shown as 0).
+fn tick(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        "0".into()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 /// `x` rounded to the decade of `span`, for an axis reference, with its decimal text.
 fn round_for_axis(x: f64, span: f64) -> (f64, String) {
     if span.is_nan() || span <= 0.0 || !x.is_finite() {
@@ -822,7 +831,8 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
     // Offsets from a reference keep the tick labels readable on narrow ranges.
     let (k_ref, k_text) = round_for_axis(0.5 * (k_lo + k_hi), k_hi - k_lo);
     let k_desc = format!("{} − {k_text}", doc.parameter);
-    let k_fmt = move |x: &f64| format!("{:.3e}", x - k_ref);
+    let k_span = k_hi - k_lo;
+    let k_fmt = move |x: &f64| tick(x - k_ref, k_span);
     let colour = |s: &crate::continuation::Segment| match (s.admissible, s.unilateral) {
         (Some(false), _) => NOT_ADMISSIBLE,
         (_, Some(Unilateral::Holds)) => HOLDS,
@@ -878,7 +888,7 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
             .y_desc(format!("{label} − {y_text}"))
             .x_desc(k_desc.as_str())
             .x_label_formatter(&k_fmt)
-            .y_label_formatter(&|y| format!("{:.3e}", y - y_ref))
+            .y_label_formatter(&|y| tick(y - y_ref, hi - lo))
             .label_style((FONT, 13))
             .draw()?;
         chart
@@ -980,7 +990,7 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
             "{} − {s_text} over the whole range: certified (coloured), not certified (black), not attempted (grey); bars at least 2 px wide",
             doc.parameter
         ))
-        .x_label_formatter(&|x| format!("{:.3e}", x - s_ref))
+        .x_label_formatter(&|x| tick(x - s_ref, r_hi - r_lo))
         .label_style((FONT, 12))
         .draw()?;
     let min_w = 2.0 * (r_hi - r_lo) / 1100.0;

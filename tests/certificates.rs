@@ -11,11 +11,16 @@
 //!   `walker-prove certify proofs/NAME/params.toml -o proofs/NAME/certificate.json`.
 //! * A theorem certificate (`walker-prove theorem certificate`) sits beside its `region.toml`,
 //!   and its `region_text` is that file verbatim.
+//! * A continuation document (`walker-prove continuation`, e.g.
+//!   `certificate-continuation-spring.json`) sits beside the `params.toml` it was made from; every
+//!   certified segment is re-proved, and a shipped one must cover its whole range.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use walker_prove::certificate::{self, Certificate};
+use walker_prove::continuation;
 use walker_prove::interval::Interval as I;
+use walker_prove::params::ParamFile;
 use walker_prove::theorem;
 
 fn proofs_dir() -> PathBuf {
@@ -101,6 +106,30 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
             return Err("verify checked nothing".into());
         }
         Ok(v.checks
+            .iter()
+            .filter(|k| !k.holds)
+            .map(|k| format!("{}: {}", k.claim, k.detail))
+            .collect())
+    } else if format == continuation::FORMAT {
+        let params = sibling(path, "params.toml");
+        let doc: continuation::ContinuationDoc =
+            serde_json::from_value(json).map_err(|e| e.to_string())?;
+        if doc.params_toml != params {
+            return Err(format!(
+                "made from another parameter file than {}",
+                path.with_file_name("params.toml").display()
+            ));
+        }
+        if !doc.complete() {
+            return Err("a shipped continuation must certify its whole range".into());
+        }
+        let index = continuation::parameter_index(&doc.parameter).ok_or("unknown parameter")?;
+        let pf = ParamFile::parse("params.toml", &params).map_err(|e| e.to_string())?;
+        let checks = continuation::verify_doc(&doc, &pf.params_interval(), index, || {})?;
+        if checks.len() < 2 {
+            return Err("verify checked nothing".into());
+        }
+        Ok(checks
             .iter()
             .filter(|k| !k.holds)
             .map(|k| format!("{}: {}", k.claim, k.detail))
