@@ -259,13 +259,12 @@ fn independent_f64_roots_lie_in_the_certified_tube() {
         let kappa = lo + (hi - lo) * k as f64 / 8.0;
         let guess = [bp.root[0] + 1e-4, bp.root[1] - 1e-3];
         let r = continuation::branch_point(&ws, &p64, index, kappa, guess, 1e-13).unwrap();
-        for i in 0..2 {
+        for (i, yi) in y.iter().enumerate() {
             let off = r.root[i] - (seg.root[i] + seg.tangent[i] * (kappa - seg.centre));
             // The f64 root is accurate to about 1e-13; Y is far wider than that.
             assert!(
-                off >= y[i][0] - 1e-12 && off <= y[i][1] + 1e-12,
-                "κ = {kappa}: offset {off:e} ∉ {:?}",
-                y[i]
+                off >= yi[0] - 1e-12 && off <= yi[1] + 1e-12,
+                "κ = {kappa}: offset {off:e} ∉ {yi:?}"
             );
         }
     }
