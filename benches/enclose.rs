@@ -3,13 +3,15 @@
 //! * the point enclosure `H(m)` at the f64 root `m` (CAPD 6.1: about 0.25 s);
 //! * the C¹ enclosure of `H` and `DH` over the box of radius 1e-10 around `m` (CAPD: 0.61 s);
 //! * the whole certification, as a library call: search, both enclosures (in parallel), the
-//!   Krawczyk tests and the conditions (CAPD's whole proof: 0.86 s).
+//!   Krawczyk tests and the conditions (CAPD's whole proof: 0.86 s);
+//! * one certified continuation segment (the thin tube, the C¹ tube, Krawczyk, the conditions).
 //!
 //! Run with `cargo bench --bench enclose -- --warm-up-time 1 --measurement-time 5
 //! --sample-size 10`. The Taylor order and step counts are printed once.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use walker_prove::certify::{self, BoxPolicy};
+use walker_prove::continuation;
 use walker_prove::enclose::FlowEncloser;
 use walker_prove::interval::Interval as I;
 use walker_prove::params::ParamFile;
@@ -89,6 +91,25 @@ fn enclosures(c: &mut Criterion) {
             .expect("certifies");
             assert!(run.certified());
             black_box(run)
+        })
+    });
+    // One continuation segment of width 1e-6 in the spring at the published gait: the thin tube,
+    // the C¹ tube and Krawczyk (issue 6); the f64 branch point is computed outside the loop.
+    let index = continuation::parameter_index("spring").expect("a parameter");
+    let bp = continuation::branch_point(&ws, &pmid, index, 1.5, m, pf.search.tolerance)
+        .expect("the branch point");
+    g.bench_function("continuation segment, width 1e-6", |b| {
+        b.iter(|| {
+            let s = continuation::certify_segment(
+                black_box(&params),
+                index,
+                1.5 - 5e-7,
+                1.5 + 5e-7,
+                &bp,
+                &settings,
+            );
+            assert_eq!(s.outcome, continuation::SegmentOutcome::Certified);
+            black_box(s)
         })
     });
     g.finish();

@@ -392,8 +392,20 @@ pub fn verify(
         format!("recomputed [{}, {}]", point.h[0], point.h[1]),
     );
     progress("C¹ box enclosure", 0.3);
+    // DH over dh_box serves the tight box only if the box lies inside it: a failed claim.
     if !(x[0].subset(dh_box[0]) && x[1].subset(dh_box[1])) {
-        return Err("the tight box is not inside dh_box".into());
+        check(
+            "the tight box lies inside dh_box",
+            false,
+            format!(
+                "box [{}, {}] is not inside dh_box [{}, {}]",
+                x[0], x[1], dh_box[0], dh_box[1]
+            ),
+        );
+        return Ok(Verification {
+            checks,
+            tool_version_matches: cert.tool_version == env!("CARGO_PKG_VERSION"),
+        });
     }
     let over_box = match enc.enclose_map(dh_box[0], dh_box[1], true, |_| {}) {
         Ok(b) => b,

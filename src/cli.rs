@@ -189,6 +189,21 @@ pub fn run() -> ExitCode {
     }
 }
 
+/// A progress bar of `len` steps with `template` on a terminal's stderr; nothing otherwise.
+pub(crate) fn progress_bar(len: u64, template: &str) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let pb = indicatif::ProgressBar::new(len);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template(template)
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    Some(pb)
+}
+
 pub(crate) fn read_params(file: &str) -> Result<ParamFile, ExitCode> {
     ParamFile::read(file).map_err(|e| {
         eprintln!("error: {e}");

@@ -349,42 +349,16 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
 }
 
 fn lost(lo: f64, hi: f64, bp: &BranchPoint, why: &str) -> cont::Segment {
-    let mut s = cont::Segment {
-        lo,
-        hi,
-        centre: bp.kappa,
-        root: bp.root,
-        tangent: bp.tangent,
-        outcome: SegmentOutcome::NotAttempted,
-        reason: Some(why.to_string()),
-        y: None,
-        contraction: None,
-        admissible: None,
-        unilateral: None,
-        lift_off_acceleration: None,
-        normal_force_min: None,
-        half_phi: None,
-        torso_rate: None,
-        seconds: 0.0,
-    };
+    let mut s = cont::Segment::unproved(lo, hi, bp, SegmentOutcome::NotAttempted, why.into());
     s.centre = s.centre.clamp(lo, hi);
     s
 }
 
 fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let pb = indicatif::ProgressBar::new(len as u64);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} segments {pos} (budget {len}) [{bar:40}] {elapsed_precise}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    Some(pb)
+    crate::cli::progress_bar(
+        len as u64,
+        "{spinner} segments {pos} (budget {len}) [{bar:40}] {elapsed_precise}",
+    )
 }
 
 pub(crate) fn read_doc(path: &str) -> Result<ContinuationDoc, String> {

@@ -423,19 +423,9 @@ fn cmd_enclose_mp(
     ExitCode::SUCCESS
 }
 
-/// A progress bar on a terminal; nothing otherwise.
+/// A progress bar (0 to 1000) on a terminal; nothing otherwise.
 fn progress_bar() -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let pb = indicatif::ProgressBar::new(1000);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} {msg:20} [{bar:40}] {elapsed_precise}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    Some(pb)
+    crate::cli::progress_bar(1000, "{spinner} {msg:20} [{bar:40}] {elapsed_precise}")
 }
 
 fn ijson(x: I) -> serde_json::Value {

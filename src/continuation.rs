@@ -201,7 +201,14 @@ pub struct Segment {
 }
 
 impl Segment {
-    fn unproved(lo: f64, hi: f64, bp: &BranchPoint, outcome: SegmentOutcome, why: String) -> Self {
+    /// A segment that was not certified (or not tried), with the reason.
+    pub fn unproved(
+        lo: f64,
+        hi: f64,
+        bp: &BranchPoint,
+        outcome: SegmentOutcome,
+        why: String,
+    ) -> Self {
         Segment {
             lo,
             hi,

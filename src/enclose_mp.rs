@@ -246,9 +246,14 @@ impl MpSet {
     }
 
     /// The f64 interval hull of the set.
+    /// The set's hull, joined with its centre: the Taylor polynomial is taken at the centre, so
+    /// the a-priori enclosure must cover the solution from it even if rounding left `0 ∉ r`.
     fn hull(&self) -> IVec {
         let d = self.spread();
-        std::array::from_fn(|i| mp_to_interval(&self.c[i]) + d[i])
+        std::array::from_fn(|i| {
+            let c = mp_to_interval(&self.c[i]);
+            (c + d[i]).hull(c)
+        })
     }
 
     fn centre_f64(&self) -> [f64; 6] {

@@ -314,13 +314,7 @@ fn draw_gait_figure(g: &GaitSamples, snapshots: usize, path: &Path) -> DrawResul
         )])?
         .label("bold: t = 0, t* (midstance), 2t*")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], STANCE.stroke_width(3)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.9))
-        .border_style(GREY)
-        .label_font((FONT, 14))
-        .draw()?;
+    series_labels(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
     root.present()?;
     Ok(())
 }
@@ -336,6 +330,22 @@ enum Mark {
     Line(RGBColor),
     Dashed(RGBColor),
     Patch(RGBColor),
+}
+
+/// The series labels of `chart` in a framed, lightly shaded box at `position`.
+fn series_labels<'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    position: SeriesLabelPosition,
+    font_size: u32,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.9))
+        .border_style(GREY)
+        .label_font((FONT, font_size))
+        .draw()?;
+    Ok(())
 }
 
 /// Draw a legend with its top-left corner at pixel `(x, y)` of `area`.
@@ -656,13 +666,7 @@ fn draw_convergence(s: &ConvergenceStudy, path: &Path) -> DrawResult {
                 });
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.9))
-        .border_style(GREY)
-        .label_font((FONT, 14))
-        .draw()?;
+    series_labels(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
     root.present()?;
     Ok(())
 }
@@ -755,13 +759,7 @@ fn draw_widths(runs: &[WidthSeries], path: &Path) -> DrawResult {
                 .label(names[i])
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(GREY)
-            .label_font((FONT, 13))
-            .draw()?;
+        series_labels(&mut chart, SeriesLabelPosition::LowerRight, 13)?;
     }
     root.present()?;
     Ok(())
@@ -916,13 +914,7 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
             }))?
             .label("certified tube (red: the ground must pull; green: contact holds)")
             .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], PULL.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .label_font((FONT, 13))
-            .draw()?;
+        series_labels(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
     }
     // Widths: segment widths and the offset boxes.
     let log = |v: f64| v.max(1e-300).log10();
@@ -966,13 +958,7 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
         }))?
         .label("proved offset box |Y| (the tube's radius around the tangent line)")
         .legend(|(x, y)| Circle::new((x + 9, y), 3, SWING.filled()));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.9))
-        .border_style(GREY)
-        .label_font((FONT, 13))
-        .draw()?;
+    series_labels(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
     // The coverage strip over the whole range.
     let [r_lo, r_hi] = doc.range;
     let (s_ref, s_text) = round_for_axis(0.5 * (r_lo + r_hi), r_hi - r_lo);

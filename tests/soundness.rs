@@ -287,6 +287,20 @@ fn shifted_box_fails() {
     assert_fails_on(&c, &["K(X)"]);
 }
 
+#[test]
+fn box_outside_dh_box_is_a_failed_claim() {
+    // A box moved far outside the box over which DH is recomputed: DH cannot serve it, and the
+    // verifier says so as a failed claim (exit 1), not as a malformed certificate.
+    let mut c = paper_certificate().clone();
+    weaken(&mut c);
+    let w = &c.claims.box_[1];
+    let d = 1e-3;
+    c.claims.box_[1] = itext(num(&w[0]) + d, num(&w[1]) + d);
+    c.m[1] = text(num(&c.m[1]) + d);
+    let v = assert_fails_on(&c, &["inside dh_box", "H(m)"]);
+    assert_each_fails(&v, &["inside dh_box"]);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Narrowed claims and flipped verdicts
 // ---------------------------------------------------------------------------------------------
