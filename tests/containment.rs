@@ -838,3 +838,83 @@ fn walker_energy_at_the_section_contains_the_initial_energy() {
         "the root's H = 0 is in H(box)"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// Sets correlated with a parameter (issue 6)
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn parameter_correlated_set_encloses_the_closed_form_family_tightly() {
+    // Three oscillators of frequency ω = √κ, κ = `spring` ∈ [1, 1.01] (κ0 = 1.005), from
+    // x(0) = (1, 0, 0.2), v(0) = (0, 0.7 + 0.5 (κ − κ0), 0.3): the initial state moves with κ
+    // along the generator b_κ = 0.5 e_4. The first crosses x_0 = 0 at t* = π/(2ω), where
+    // H = (x_1, x_2) = ((0.7 + 0.5 (κ − κ0))/ω, 0.3/ω), for every κ. The enclosures must contain
+    // these for every sampled κ and, since the set keeps each state with its own κ, be nearly as
+    // narrow as the family's true spread.
+    let sys = Explicit::new(|p, x| {
+        [
+            x[3],
+            x[4],
+            x[5],
+            -(p.spring.clone() * x[0].clone()),
+            -(p.spring.clone() * x[1].clone()),
+            -(p.spring.clone() * x[2].clone()),
+        ]
+    });
+    let (k_lo, k_hi, k0) = (1.0, 1.01, 1.005);
+    let mut a = any_params().to_array();
+    let spring = walker_prove::model::PARAM_NAMES
+        .iter()
+        .position(|n| *n == "spring")
+        .unwrap();
+    a[spring] = I::new(k_lo, k_hi).unwrap();
+    let params = Params::from_array(a);
+    let dir = walker_prove::enclose::ParameterDirection::new(&params, spring, k0).unwrap();
+    let offset = dir.offset;
+    let enc = FlowEncloser::with_dynamics(sys, &params, settings(5.0)).with_parameter(dir);
+    let x0 = [pt(1.0), pt(0.0), pt(0.2), pt(0.0), pt(0.7), pt(0.3)];
+    let bk = [0.0, 0.0, 0.0, 0.0, 0.5, 0.0];
+    let m = enc
+        .enclose_set(
+            walker_prove::enclose::LohnerSet::from_box_along(&x0, bk, offset),
+            &oscillator_embedding(),
+            false,
+            |_| {},
+        )
+        .expect("encloses");
+    let exact = |k: f64| {
+        let kk = pt(k);
+        let w = kk.sqrt();
+        let d = kk - pt(k0);
+        (
+            I::pi() / (pt(2.0) * w),
+            (pt(0.7) + pt(0.5) * d) / w,
+            pt(0.3) / w,
+        )
+    };
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for i in 0..=20 {
+        let k = k_lo + (k_hi - k_lo) * i as f64 / 20.0;
+        let (t, h1, h2) = exact(k);
+        assert_in("t*", t, m.crossing_time);
+        assert_in("x_1(t*)", h1, m.h[0]);
+        assert_in("x_2(t*)", h2, m.h[1]);
+        for (j, v) in [t, h1, h2].iter().enumerate() {
+            lo[j] = lo[j].min(v.inf());
+            hi[j] = hi[j].max(v.sup());
+        }
+    }
+    // Tight: within a few per cent of the family's spread (an uncorrelated box of initial states
+    // and an independent κ would give H_1 about twice as wide).
+    for (j, e) in [m.crossing_time, m.h[0], m.h[1]].iter().enumerate() {
+        let spread = hi[j] - lo[j];
+        assert!(
+            e.wid() <= 1.05 * spread + 1e-12,
+            "component {j}: width {:e} against the spread {spread:e}",
+            e.wid()
+        );
+    }
+    // A parameter centre outside the interval is refused.
+    assert!(walker_prove::enclose::ParameterDirection::new(&params, spring, 1.02).is_none());
+}
