@@ -230,10 +230,7 @@ fn cmd_enclose(
     };
     let elapsed = start.elapsed().as_secs_f64();
     if trace {
-        println!(
-            "a-priori iterations: {}",
-            walker_prove::enclose::APRIORI_ITERATIONS.with(|c| c.get())
-        );
+        println!("a-priori iterations: {}", m.apriori_iterations);
     }
     // Krawczyk contraction ‖I − C·DH(X)‖∞ with C the f64 inverse of DH at the centre.
     let contraction = m.dh.and_then(|dh| {

@@ -46,6 +46,7 @@ use crate::search::jorba_zou_step;
 use crate::taylor::StateSeries;
 use nalgebra::{Matrix6, Vector6};
 use num_traits::{One, Zero};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use thiserror::Error;
 
 /// An interval vector of the state.
@@ -231,6 +232,8 @@ pub struct MapEnclosure {
     pub energy_initial: I,
     pub steps: Vec<StepRecord>,
     pub order: usize,
+    /// Inclusion tests tried by the a-priori enclosures of this run (a diagnostic).
+    pub apriori_iterations: usize,
 }
 
 impl MapEnclosure {
@@ -492,6 +495,8 @@ pub struct FlowEncloser<'a, D: Dynamics = Walker> {
     pub(crate) settings: EncloseSettings,
     /// The parameter the sets are correlated with, if any.
     pub(crate) param: Option<ParameterDirection>,
+    /// A-priori inclusion tests tried so far (a diagnostic, reported in [`MapEnclosure`]).
+    pub(crate) apriori_iterations: AtomicUsize,
 }
 
 impl<'a> FlowEncloser<'a, Walker> {
@@ -536,6 +541,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             ws: dynamics,
             settings,
             param: None,
+            apriori_iterations: AtomicUsize::new(0),
         }
     }
 
@@ -636,7 +642,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             slack(kp, &zk0, tp1)
         });
         for _iteration in 0..10 {
-            APRIORI_ITERATIONS.with(|c| c.set(c.get() + 1));
+            self.apriori_iterations.fetch_add(1, Ordering::Relaxed);
             if !finite(&y) || !w.iter().all(finite) || !wk.as_ref().is_none_or(finite) {
                 return None;
             }
@@ -729,6 +735,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             .ws
             .energy(self.params, &initial.hull())
             .unwrap_or_else(I::entire);
+        self.apriori_iterations.store(0, Ordering::Relaxed);
         let mut set = initial;
         // R_V with DΦ E = B R_V: the state's Jacobian with respect to the unknowns, in the
         // coordinates of the set's basis B (the identity at the start).
@@ -1101,13 +1108,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             energy_initial,
             steps: std::mem::take(steps),
             order: p,
+            apriori_iterations: self.apriori_iterations.load(Ordering::Relaxed),
         })
     }
-}
-
-thread_local! {
-    /// Number of a-priori iterations, for diagnostics.
-    pub static APRIORI_ITERATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 /// The affine enclosure `c + y + A r + a_κ Δ` of the set at one time, and `J_s`.

@@ -459,3 +459,33 @@ fn convergence_and_plot_write_svg_and_csv() {
     assert_eq!(o.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    // `walker-prove simulate ... | head -1`: the reader goes away; no panic message follows.
+    use std::io::Read;
+    use std::process::Stdio;
+    let d = scratch("pipe");
+    let file = write(&d, "p.toml", PAPER);
+    let mut child = bin()
+        .args(["simulate", &file, "--samples", "20000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let mut first = [0u8; 16];
+    let mut out = child.stdout.take().unwrap();
+    let _ = out.read(&mut first);
+    drop(out);
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(status.code(), Some(101), "a panic exit");
+    let _ = std::fs::remove_dir_all(&d);
+}
