@@ -856,9 +856,9 @@ fn parameter_correlated_set_encloses_the_closed_form_family_tightly() {
             x[3],
             x[4],
             x[5],
-            -(p.spring.clone() * x[0].clone()),
-            -(p.spring.clone() * x[1].clone()),
-            -(p.spring.clone() * x[2].clone()),
+            -(p.spring * x[0]),
+            -(p.spring * x[1]),
+            -(p.spring * x[2]),
         ]
     });
     let (k_lo, k_hi, k0) = (1.0, 1.01, 1.005);
