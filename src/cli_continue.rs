@@ -54,6 +54,10 @@ pub enum ContinueCommand {
         /// outputs with `continue-merge`.
         #[arg(long)]
         shard: Option<String>,
+        /// Instead of covering the range, certify N spot segments of `--width` at evenly spaced
+        /// parameter values (a certified survey of where the gait exists and is admissible).
+        #[arg(long, default_value_t = 0)]
+        survey: usize,
         /// Write the continuation document (JSON) here.
         #[arg(short = 'o', long = "out")]
         out: Option<String>,
@@ -97,12 +101,14 @@ pub fn run(c: ContinueCommand) -> ExitCode {
             max_segments,
             threads,
             shard,
+            survey,
             out,
             csv,
             plot,
             json,
         } => {
             let request = Request {
+                survey,
                 file,
                 param,
                 from,
@@ -158,6 +164,7 @@ struct Request {
     max_segments: usize,
     threads: Option<usize>,
     shard: Option<String>,
+    survey: usize,
 }
 
 fn bad(msg: String) -> ExitCode {
@@ -279,6 +286,44 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
         );
         ExitCode::from(NEGATIVE)
     })?;
+    let params = pf.params_interval();
+    if r.survey > 0 {
+        let spots = cont::survey_spots(range[0], range[1], r.survey, r.width);
+        eprintln!(
+            "continue: survey of {} ∈ [{}, {}] at {} spots of width {:e} on {threads} threads",
+            r.param, range[0], range[1], r.survey, r.width
+        );
+        let pb = progress_bar(spots.len());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| bad(format!("cannot start {threads} threads: {e}")))?;
+        let found: Vec<cont::Segment> = pool.install(|| {
+            spots
+                .par_iter()
+                .map(|&(a, b, c)| {
+                    let ws = WalkerSeries::new();
+                    let seg = match cont::track_branch(&ws, &p64, index, &start, c, settings.tolerance) {
+                        Ok(bp) => cont::certify_segment(&params, index, a, b, &bp, &settings.enclose),
+                        Err(e) => lost(a, b, &start, &format!(
+                            "the f64 branch from the file's value could not be followed to {c} (a fold, or the end of the branch?): {e}"
+                        )),
+                    };
+                    if let Some(pb) = &pb {
+                        pb.inc(1);
+                    }
+                    seg
+                })
+                .collect()
+        });
+        if let Some(pb) = &pb {
+            pb.finish_and_clear();
+        }
+        let segments = cont::fill_gaps(found, range[0], range[1], &start, "between survey points");
+        return Ok(document(
+            r, &pf, full, range, shard, &settings, threads, started, segments,
+        ));
+    }
     let pieces = cont::pieces(range[0], range[1], file_value, threads);
     eprintln!(
         "continue: {} ∈ [{}, {}]{}, {} pieces on {threads} threads, from the gait at {} = {file_value}",
@@ -293,7 +338,6 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
     );
     let pb = progress_bar(pieces.len() * r.max_segments);
     let done = AtomicUsize::new(0);
-    let params = pf.params_interval();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -324,6 +368,25 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
     if let Some(pb) = &pb {
         pb.finish_and_clear();
     }
+    let segments = results.into_iter().flatten().collect();
+    Ok(document(
+        r, &pf, full, range, shard, &settings, threads, started, segments,
+    ))
+}
+
+/// The continuation document of a run.
+#[allow(clippy::too_many_arguments)]
+fn document(
+    r: &Request,
+    pf: &ParamFile,
+    full: [f64; 2],
+    range: [f64; 2],
+    shard: Option<[usize; 2]>,
+    settings: &ContinuationSettings,
+    threads: usize,
+    started: Instant,
+    segments: Vec<cont::Segment>,
+) -> ContinuationDoc {
     let mut doc = ContinuationDoc {
         format: cont::FORMAT.into(),
         format_version: cont::FORMAT_VERSION,
@@ -334,6 +397,7 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
         full_range: full,
         range,
         shard,
+        survey: (r.survey > 0).then_some(r.survey),
         params_toml: pf.source.clone(),
         settings: SettingsRecord::of(&settings.enclose),
         threads,
@@ -342,10 +406,10 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
         certified_length: 0.0,
         segments_total: 0,
         segments_certified: 0,
-        segments: results.into_iter().flatten().collect(),
+        segments,
     };
     doc.summarise();
-    Ok(doc)
+    doc
 }
 
 fn lost(lo: f64, hi: f64, bp: &BranchPoint, why: &str) -> cont::Segment {
@@ -456,6 +520,47 @@ fn print_summary(doc: &ContinuationDoc) {
         println!(
             "  certified segment widths {min:.3e} to {max:.3e}; {secs:.2} s of CPU per certified segment"
         );
+    }
+    if doc.survey.is_some() {
+        println!(
+            "  {:>14}  {:<14} {:<10} {:<10} {:>24}  {:>22}",
+            doc.parameter,
+            "outcome",
+            "admissible",
+            "unilateral",
+            "lift-off acceleration",
+            "min normal force"
+        );
+        for s in doc.segments.iter().filter(|s| {
+            s.outcome != SegmentOutcome::NotAttempted
+                || !s
+                    .reason
+                    .as_deref()
+                    .unwrap_or("")
+                    .contains("between survey points")
+        }) {
+            let iv = |v: Option<[f64; 2]>| {
+                v.map(|[a, b]| format!("[{a:.6}, {b:.6}]"))
+                    .unwrap_or_else(|| "—".into())
+            };
+            println!(
+                "  {:>14.8}  {:<14} {:<10} {:<10} {:>24}  {:>22}",
+                s.centre,
+                format!("{:?}", s.outcome),
+                s.admissible
+                    .map(|a| a.to_string())
+                    .unwrap_or_else(|| "—".into()),
+                s.unilateral
+                    .map(|u| format!("{u:?}").to_lowercase())
+                    .unwrap_or_else(|| "—".into()),
+                iv(s.lift_off_acceleration),
+                iv(s.normal_force_min),
+            );
+            if s.outcome != SegmentOutcome::Certified {
+                println!("      {}", s.reason.as_deref().unwrap_or(""));
+            }
+        }
+        return;
     }
     // The stretches not covered, merged, with their reasons.
     for (shown, s) in doc.segments.iter().filter(|s| !s.counts()).enumerate() {

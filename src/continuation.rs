@@ -573,6 +573,51 @@ pub fn pieces(from: f64, to: f64, start: f64, n: usize) -> Vec<(f64, f64, f64)> 
     out
 }
 
+/// The spots of a survey: `n` parameter values at the centres of `n` equal cells of
+/// `[lo, hi]`, each with a segment of `width` around it (inside its cell). Returns
+/// `(κ_lo, κ_hi, centre)`.
+pub fn survey_spots(lo: f64, hi: f64, n: usize, width: f64) -> Vec<(f64, f64, f64)> {
+    let n = n.max(1);
+    let cell = (hi - lo) / n as f64;
+    let half = 0.5 * width.min(cell);
+    (0..n)
+        .map(|i| {
+            let centre = lo + cell * (i as f64 + 0.5);
+            ((centre - half).max(lo), (centre + half).min(hi), centre)
+        })
+        .collect()
+}
+
+/// Fill the gaps of `[lo, hi]` between `segments` with not-attempted segments giving `why`, so
+/// that the document accounts for the whole range.
+pub fn fill_gaps(
+    mut segments: Vec<Segment>,
+    lo: f64,
+    hi: f64,
+    anchor: &BranchPoint,
+    why: &str,
+) -> Vec<Segment> {
+    segments.sort_by(|a, b| a.lo.partial_cmp(&b.lo).unwrap_or(std::cmp::Ordering::Equal));
+    let mut out = Vec::with_capacity(2 * segments.len() + 1);
+    let mut at = lo;
+    let gap = |a: f64, b: f64| {
+        let mut g = Segment::unproved(a, b, anchor, SegmentOutcome::NotAttempted, why.into());
+        g.centre = g.centre.clamp(a, b);
+        g
+    };
+    for s in segments {
+        if s.lo > at {
+            out.push(gap(at, s.lo));
+        }
+        at = at.max(s.hi);
+        out.push(s);
+    }
+    if at < hi {
+        out.push(gap(at, hi));
+    }
+    out
+}
+
 /// The fraction of `[from, to]` covered by segments that are certified and admissible.
 pub fn certified_fraction(segments: &[Segment], from: f64, to: f64) -> f64 {
     let covered: f64 = segments
@@ -662,6 +707,40 @@ mod tests {
     }
 
     #[test]
+    fn survey_spots_sit_in_their_cells_and_gaps_fill_the_range() {
+        let spots = survey_spots(1.0, 2.0, 4, 0.01);
+        assert_eq!(spots.len(), 4);
+        for (i, &(a, b, c)) in spots.iter().enumerate() {
+            let cell = (1.0 + 0.25 * i as f64, 1.0 + 0.25 * (i + 1) as f64);
+            assert!(cell.0 <= a && a < c && c < b && b <= cell.1);
+        }
+        let bp = BranchPoint {
+            kappa: 1.5,
+            root: [0.0; 2],
+            tangent: [0.0; 2],
+            dh: [[1.0, 0.0], [0.0, 1.0]],
+        };
+        let segs: Vec<Segment> = spots
+            .iter()
+            .map(|&(a, b, c)| {
+                let at = BranchPoint {
+                    kappa: c,
+                    ..bp.clone()
+                };
+                Segment::unproved(a, b, &at, SegmentOutcome::NotCertified, "x".into())
+            })
+            .collect();
+        let all = fill_gaps(segs, 1.0, 2.0, &bp, "between survey points");
+        assert_eq!(all.len(), 9);
+        assert_eq!(all.first().unwrap().lo, 1.0);
+        assert_eq!(all.last().unwrap().hi, 2.0);
+        for w in all.windows(2) {
+            assert_eq!(w[0].hi, w[1].lo);
+        }
+        assert!(all.iter().all(|s| s.lo <= s.centre && s.centre <= s.hi));
+    }
+
+    #[test]
     fn the_fraction_counts_only_certified_admissible_segments() {
         let bp = BranchPoint {
             kappa: 0.0,
@@ -737,6 +816,9 @@ pub struct ContinuationDoc {
     /// `[i, n]` for shard `i` of `n`; absent for a whole run or a merge.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<[usize; 2]>,
+    /// With `--survey N`: the number of spot segments (the rest is not attempted by design).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub survey: Option<usize>,
     /// The parameter file's text (the continued parameter's own value is only the start).
     pub params_toml: String,
     pub settings: SettingsRecord,

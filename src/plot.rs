@@ -805,9 +805,17 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
     const NOT_ADMISSIBLE: RGBColor = RGBColor(140, 60, 170);
     let root = SVGBackend::new(path, (1200, 1150)).into_drawing_area();
     root.fill(&WHITE)?;
+    let (from, to) = if doc.range == doc.full_range {
+        (doc.from.clone(), doc.to.clone())
+    } else {
+        (doc.range[0].to_string(), doc.range[1].to_string())
+    };
     let title = format!(
-        "Certified continuation in {} over [{}, {}]: {} segments, certified and admissible {:.3e} of the range",
-        doc.parameter, doc.range[0], doc.range[1], doc.segments_total, doc.certified_fraction
+        "Certified {} in {} over [{from}, {to}]: {} segments, certified and admissible {:.3e} of the range",
+        if doc.survey.is_some() { "survey" } else { "continuation" },
+        doc.parameter,
+        doc.segments_total,
+        doc.certified_fraction
     );
     let root = root.titled(&title, (FONT, 17))?;
     let (top, strip) = root.split_vertically(1000);
@@ -912,8 +920,14 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
                     colour(s).mix(0.8).filled(),
                 ))
             }))?
-            .label("certified tube (red: the ground must pull; green: contact holds)")
+            .label("certified tube (red: the ground must pull; green: contact holds; purple: not admissible)")
             .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], PULL.filled()));
+        // Markers at the certified segments' centres, visible however narrow the tubes are.
+        chart.draw_series(
+            certified
+                .iter()
+                .map(|s| Circle::new((s.centre, s.root[k]), 4, colour(s).filled())),
+        )?;
         series_labels(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
     }
     // Widths: segment widths and the offset boxes.
@@ -973,7 +987,7 @@ fn draw_branch(doc: &crate::continuation::ContinuationDoc, path: &Path) -> DrawR
         .disable_y_mesh()
         .disable_y_axis()
         .x_desc(format!(
-            "{} − {s_text} over the whole range: certified (coloured), not certified (black), not attempted (grey); bars at least 2 px wide",
+            "{} − {s_text} over the whole range. Certified: red (the ground must pull), green (contact holds), purple (not admissible); black: not certified; grey: not attempted",
             doc.parameter
         ))
         .x_label_formatter(&|x| tick(x - s_ref, r_hi - r_lo))

@@ -13,7 +13,8 @@
 //!   and its `region_text` is that file verbatim.
 //! * A continuation document (`walker-prove continuation`, e.g.
 //!   `certificate-continuation-spring.json`) sits beside the `params.toml` it was made from; every
-//!   certified segment is re-proved, and a shipped one must cover its whole range.
+//!   certified segment is re-proved, and a shipped one must cover its whole range (a survey,
+//!   `--survey N`, certifies spots by design).
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -120,8 +121,18 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
                 path.with_file_name("params.toml").display()
             ));
         }
-        if !doc.complete() {
+        // A continuation must cover its range; a survey (spot segments by design) must certify
+        // at least one spot.
+        let certified = doc
+            .segments
+            .iter()
+            .filter(|s| s.outcome == continuation::SegmentOutcome::Certified)
+            .count();
+        if doc.survey.is_none() && !doc.complete() {
             return Err("a shipped continuation must certify its whole range".into());
+        }
+        if certified == 0 {
+            return Err("a shipped continuation document must certify something".into());
         }
         let index = continuation::parameter_index(&doc.parameter).ok_or("unknown parameter")?;
         let pf = ParamFile::parse("params.toml", &params).map_err(|e| e.to_string())?;

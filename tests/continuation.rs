@@ -281,3 +281,39 @@ fn independent_f64_roots_lie_in_the_certified_tube() {
     );
     assert_ne!(refused.outcome, SegmentOutcome::Certified);
 }
+
+#[test]
+fn a_survey_certifies_spots_and_accounts_for_the_gaps() {
+    let d = scratch("survey");
+    let p = d.join("s.json");
+    let o = continue_spring(
+        "1.4",
+        "1.6",
+        &p,
+        &["--survey", "3", "--width", "1e-7", "--json"],
+    );
+    // Spots only: the range is not covered, so the answer is negative (exit 1), not an error.
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let doc: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["survey"].as_u64(), Some(3));
+    let segs = doc["segments"].as_array().unwrap();
+    let spots: Vec<&Value> = segs
+        .iter()
+        .filter(|s| s["outcome"] == "certified")
+        .collect();
+    assert_eq!(spots.len(), 3);
+    for s in &spots {
+        assert_eq!(s["admissible"], true);
+        assert_eq!(s["unilateral"], "violated");
+    }
+    // The gaps tile the rest of the range.
+    assert_eq!(segs.len(), 7);
+    for w in segs.windows(2) {
+        assert_eq!(w[0]["hi"], w[1]["lo"]);
+    }
+    let fraction = doc["certified_fraction"].as_f64().unwrap();
+    assert!((fraction - 3.0 * 1e-7 / 0.2).abs() < 1e-9, "{fraction}");
+    let o = run(&["verify", &p.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}
