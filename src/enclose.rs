@@ -1143,7 +1143,9 @@ pub(crate) fn affine_row(y: &IVec, a: &IMat, r: &IVec, i: usize) -> I {
 
 /// The first root in `(0, h_max]` of the centre's θ1 polynomial, in f64 (steering only).
 pub(crate) fn first_root_theta1(s: &StateSeries<f64>, p: usize, h_max: f64) -> Option<f64> {
-    let n = 16;
+    // 64 samples: a dip of θ1 below zero shorter than h/64 could still be missed, which makes a
+    // later proof fail (an error), never an unsound enclosure.
+    let n = 64;
     let mut prev = s.coef[0][0];
     let mut t_prev = 0.0;
     for k in 1..=n {
