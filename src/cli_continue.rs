@@ -36,7 +36,7 @@ pub enum ContinueCommand {
         #[arg(long, allow_hyphen_values = true)]
         to: String,
         /// First segment width.
-        #[arg(long, default_value_t = 2e-7)]
+        #[arg(long, default_value_t = 1e-5)]
         width: f64,
         /// Smallest segment width tried before a stretch is reported as not certified.
         #[arg(long, default_value_t = 1e-9)]

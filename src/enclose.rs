@@ -137,6 +137,8 @@ pub struct LohnerSet {
     pub r: IVec,
     /// The parameter generator `b_κ`.
     pub bk: Vector6<f64>,
+    /// The second-order generator `b_κκ` (of `Δ²`).
+    pub bk2: Vector6<f64>,
     /// `Δ ∋ κ − κ0`.
     pub dk: I,
 }
@@ -151,6 +153,7 @@ impl LohnerSet {
             b: Matrix6::identity(),
             r,
             bk: Vector6::zeros(),
+            bk2: Vector6::zeros(),
             dk: I::zero(),
         }
     }
@@ -170,9 +173,18 @@ impl LohnerSet {
     /// Jacobians must cover those points too (rounding may leave `0 ∉ r`).
     pub fn hull_with_centre(&self) -> IVec {
         let h = self.hull();
+        let curve = self.curve();
+        std::array::from_fn(|i| h[i].hull(curve[i]).hull(I::point(self.c[i])))
+    }
+
+    /// The hull of `c + B r` (without the generator), joined with `c`.
+    pub fn hull_without_generator(&self) -> IVec {
         std::array::from_fn(|i| {
-            h[i].hull(I::point(self.c[i]) + I::point(self.bk[i]) * self.dk)
-                .hull(I::point(self.c[i]))
+            let mut s = I::point(self.c[i]);
+            for j in 0..6 {
+                s += I::point(self.b[(i, j)]) * self.r[j];
+            }
+            s.hull(I::point(self.c[i]))
         })
     }
 
@@ -183,8 +195,22 @@ impl LohnerSet {
             for j in 0..6 {
                 s += I::point(self.b[(i, j)]) * self.r[j];
             }
-            s + I::point(self.bk[i]) * self.dk
+            s + I::point(self.bk[i]) * self.dk + I::point(self.bk2[i]) * self.dk.sqr()
         })
+    }
+
+    /// The centre curve `c + b_κ Δ + b_κκ Δ²` over `Δ ∈ dk`, as a box.
+    pub fn curve(&self) -> IVec {
+        std::array::from_fn(|i| {
+            I::point(self.c[i])
+                + I::point(self.bk[i]) * self.dk
+                + I::point(self.bk2[i]) * self.dk.sqr()
+        })
+    }
+
+    /// The curve's tangent `b_κ + 2 b_κκ Δ` over `Δ ∈ dk`.
+    pub fn curve_tangent(&self) -> IVec {
+        std::array::from_fn(|i| I::point(self.bk[i]) + I::point(2.0 * self.bk2[i]) * self.dk)
     }
 }
 
@@ -342,6 +368,14 @@ pub(crate) fn imat_ivec(a: &IMat, v: &IVec) -> IVec {
     })
 }
 
+pub(crate) fn ijac_add(a: &IJac, b: &IJac) -> IJac {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + b[i][j]))
+}
+
+pub(crate) fn ijac_scale(a: &IJac, s: I) -> IJac {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] * s))
+}
+
 pub(crate) fn imat_ijac(a: &IMat, v: &IJac) -> IJac {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {
@@ -415,8 +449,20 @@ pub(crate) fn lohner_basis(a_mid: &Matrix6<f64>, r: &IVec) -> Matrix6<f64> {
 pub(crate) struct HullSeries {
     pub(crate) values: StateSeries<I>,
     pub(crate) jac: StateSeries<Dual<I, 6>>,
-    /// With a parameter direction: `∂x_[i]/∂κ` at fixed state, to the Taylor order `p`.
+    /// With a parameter direction: the generator's column along the curve's tangent over the
+    /// hull, to the Taylor order `p` (for the a-priori bound `W_κ`).
     pub(crate) kjac: Option<StateSeries<Dual<I, 1>>>,
+    /// With a parameter direction: the generator's column `D_(b,1) x_[i]` at the thin centre
+    /// `(c, κ0)`, to the order `p`.
+    pub(crate) kcentre: Option<StateSeries<Dual<I, 1>>>,
+    /// With a parameter direction: `d²/dΔ² x_[i]` along the centre curve, over the curve and the
+    /// parameter interval (hyper-duals), to the order `q`.
+    pub(crate) ksecond: Option<StateSeries<Dual<Dual<I, 1>, 1>>>,
+    /// With a parameter direction and C¹: the Jacobian coefficients over the set without its
+    /// generator (`c + B r`) at `κ = κ0`, and their derivative along the generator `(b, 1)` over
+    /// the hull and the parameter interval: `J(x, κ) ∈ J0 + J1 (κ − κ0)`.
+    pub(crate) jac0: Option<StateSeries<Dual<I, 6>>>,
+    pub(crate) jac1: Option<StateSeries<Dual<Dual<I, 1>, 6>>>,
     /// The Jacobian order of `jac`.
     pub(crate) q: usize,
 }
@@ -436,6 +482,9 @@ pub(crate) struct APriori {
     /// With a parameter direction: the remainder coefficient (order `p + 1`) of `∂φ/∂κ`, over
     /// `(Y, W_κ)`.
     pub(crate) zk: Option<IVec>,
+    /// With a parameter direction: the remainder coefficient (order `q + 1`) of the second
+    /// derivative along the curve, over `(Y, W_κ, W_κκ)`.
+    pub(crate) zk2: Option<IVec>,
 }
 
 /// A parameter `κ` the flow is differentiated in, and the centre `κ0` of its interval.
@@ -452,6 +501,15 @@ pub struct ParameterDirection {
     pub(crate) params_centre: Params<I>,
     /// The parameter enclosures with `κ` seeded as the dual direction.
     pub(crate) params_kdual: Params<Dual<I, 1>>,
+    /// `κ = κ0` exactly, as constants of the state-Jacobian duals.
+    pub(crate) params_centre_dual: Params<Dual<I, 6>>,
+    /// `κ = κ0` exactly, seeded as the dual direction (the generator's column at the centre).
+    pub(crate) params_centre_kdual: Params<Dual<I, 1>>,
+    /// `κ` seeded in both directions of a hyper-dual (second derivatives along the curve).
+    pub(crate) params_kdual2: Params<Dual<Dual<I, 1>, 1>>,
+    /// The parameter enclosures for the Jacobian's derivative along the generator: state duals
+    /// outside, `κ` seeded inside.
+    pub(crate) params_jac_kdual: Params<Dual<Dual<I, 1>, 6>>,
 }
 
 impl ParameterDirection {
@@ -476,12 +534,38 @@ impl ParameterDirection {
                 }
             })
             .collect::<Vec<_>>();
+        let params_kdual: Params<Dual<I, 1>> =
+            Params::from_array(std::array::from_fn(|i| kdual[i].clone()));
+        let v = params.to_array();
+        let params_kdual2 = Params::from_array(std::array::from_fn(|i| {
+            if i == index {
+                Dual {
+                    v: Dual::variable(v[i], 0),
+                    d: [Dual::constant(I::one())],
+                }
+            } else {
+                Dual::constant(Dual::constant(v[i]))
+            }
+        }));
         a[index] = I::point(centre);
+        let params_centre = Params::from_array(a);
+        let c = params_centre.to_array();
+        let params_centre_kdual = Params::from_array(std::array::from_fn(|i| {
+            if i == index {
+                Dual::variable(c[i], 0)
+            } else {
+                Dual::constant(c[i])
+            }
+        }));
         Some(ParameterDirection {
             index,
             offset,
-            params_centre: Params::from_array(a),
-            params_kdual: Params::from_array(std::array::from_fn(|i| kdual[i].clone())),
+            params_centre_kdual,
+            params_kdual2,
+            params_centre_dual: params_centre.map(Dual::constant),
+            params_centre,
+            params_jac_kdual: params_kdual.map(Dual::constant),
+            params_kdual,
         })
     }
 }
@@ -559,14 +643,15 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     /// Jacobian only multiplies the set's radius in the mean-value form, and
     /// [`EncloseSettings::point_jacobian_order`] serves.
     pub(crate) fn hull_series(&self, hull: &IVec, c1: bool) -> HullSeries {
-        self.hull_series_along(hull, c1, &Vector6::zeros())
+        self.hull_series_along(hull, c1, &LohnerSet::from_box(hull))
     }
 
     /// [`Self::hull_series`], with the parameter column taken along the set's generator: with a
     /// parameter direction, `kjac` holds the Taylor coefficients of the directional derivative
     /// `D_{(b_κ, 1)} x_[i] = ∂x_[i]/∂x · b_κ + ∂x_[i]/∂κ` over the hull and the parameter
     /// interval (one dual direction, so it can afford the full order).
-    pub(crate) fn hull_series_along(&self, hull: &IVec, c1: bool, bk: &Vector6<f64>) -> HullSeries {
+    pub(crate) fn hull_series_along(&self, hull: &IVec, c1: bool, set: &LohnerSet) -> HullSeries {
+        let bk = &set.bk;
         let q = if c1 {
             self.settings.jacobian_order
         } else {
@@ -581,14 +666,90 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             // The generator's column multiplies the whole parameter interval (not the set's
             // small radius), so it takes the full Taylor order; one direction keeps it cheap.
             kjac: self.param.as_ref().map(|d| {
+                let tangent = set.curve_tangent();
                 let x: [Dual<I, 1>; 6] = std::array::from_fn(|i| Dual {
                     v: hull[i],
-                    d: [I::point(bk[i])],
+                    d: [tangent[i]],
                 });
                 self.ws.series(&d.params_kdual, &x, self.settings.order)
             }),
+            kcentre: self.param.as_ref().map(|d| {
+                let x: [Dual<I, 1>; 6] = std::array::from_fn(|i| Dual {
+                    v: I::point(set.c[i]),
+                    d: [I::point(bk[i])],
+                });
+                self.ws
+                    .series(&d.params_centre_kdual, &x, self.settings.order)
+            }),
+            ksecond: self.param.as_ref().map(|d| {
+                let (curve, tangent) = (set.curve(), set.curve_tangent());
+                let x: [Dual<Dual<I, 1>, 1>; 6] = std::array::from_fn(|i| Dual {
+                    v: Dual {
+                        v: curve[i],
+                        d: [tangent[i]],
+                    },
+                    d: [Dual {
+                        v: tangent[i],
+                        d: [I::point(2.0 * set.bk2[i])],
+                    }],
+                });
+                self.ws
+                    .series(&d.params_kdual2, &x, self.settings.jacobian_order)
+            }),
+            jac0: self.param.as_ref().filter(|_| c1).map(|d| {
+                let r_hull = set.hull_without_generator();
+                self.ws.series(
+                    &d.params_centre_dual,
+                    &dual_seed(&r_hull, &identity_imat()),
+                    q,
+                )
+            }),
+            jac1: self.param.as_ref().filter(|_| c1).map(|d| {
+                let tangent = set.curve_tangent();
+                let x: [Dual<Dual<I, 1>, 6>; 6] = std::array::from_fn(|i| Dual {
+                    v: Dual {
+                        v: hull[i],
+                        d: [tangent[i]],
+                    },
+                    d: std::array::from_fn(|j| {
+                        Dual::constant(if i == j { I::one() } else { I::zero() })
+                    }),
+                });
+                self.ws.series(&d.params_jac_kdual, &x, q)
+            }),
             q,
         }
+    }
+
+    /// `J0(s) + J1(s) Δ`'s two parts at `s` (with the variational remainder in `J0`).
+    fn split_jacobian_at(&self, hs: &HullSeries, ap: &APriori, s: I) -> Option<(IMat, IMat)> {
+        let (j0, j1) = (hs.jac0.as_ref()?, hs.jac1.as_ref()?);
+        let q = hs.q;
+        let m0 = imat_add(
+            &jacobian_poly(j0, s, q),
+            &imat_scale(&ap.zd, pow_interval(s, q + 1)),
+        );
+        let mut m1: IMat =
+            std::array::from_fn(|i| std::array::from_fn(|j| j1.coef[q][i].d[j].d[0]));
+        for k in (0..q).rev() {
+            for (i, row) in m1.iter_mut().enumerate() {
+                for (j, e) in row.iter_mut().enumerate() {
+                    *e = *e * s + j1.coef[k][i].d[j].d[0];
+                }
+            }
+        }
+        Some((m0, m1))
+    }
+
+    /// `Σ_{i≤q} (d²/dΔ² x_[i]) t^i` from the hyper-dual series.
+    fn ksecond_poly(k2: &StateSeries<Dual<Dual<I, 1>, 1>>, t: I, q: usize) -> IVec {
+        let mut v: IVec = std::array::from_fn(|i| k2.coef[q][i].d[0].d[0]);
+        for k in (0..q).rev() {
+            for (i, e) in v.iter_mut().enumerate() {
+                *e = *e * t + k2.coef[k][i].d[0].d[0];
+            }
+        }
+        v
     }
 
     /// `Σ_{i≤q} ∂x_[i]/∂κ t^i`: the parameter derivative of the Taylor polynomial at fixed state.
@@ -641,6 +802,14 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             let zk0: IVec = std::array::from_fn(|i| kj.coef[p + 1][i].d[0]);
             slack(kp, &zk0, tp1)
         });
+        // The second derivative w along the curve (ẇ = Df w + D²f[(v,1),(v,1)]), likewise.
+        let q2 = self.settings.jacobian_order.clamp(1, p);
+        let tq21 = pow_interval(t, q2 + 1);
+        let k2poly = hs.ksecond.as_ref().map(|k2| Self::ksecond_poly(k2, t, q2));
+        let mut wk2: Option<IVec> = hs.ksecond.as_ref().zip(k2poly.as_ref()).map(|(k2, k2p)| {
+            let z0: IVec = std::array::from_fn(|i| k2.coef[q2 + 1][i].d[0].d[0]);
+            slack(k2p, &z0, tq21)
+        });
         for _iteration in 0..10 {
             self.apriori_iterations.fetch_add(1, Ordering::Relaxed);
             if !finite(&y) || !w.iter().all(finite) || !wk.as_ref().is_none_or(finite) {
@@ -669,13 +838,38 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 _ => None,
             };
             let ok_k = k_step.as_ref().is_none_or(|(_, _, ok)| *ok);
-            if ok_y && ok_w && ok_k {
+            let k2_step = match (&self.param, &wk, &wk2, &k2poly) {
+                (Some(dir), Some(wk), Some(wk2), Some(k2p)) => {
+                    let x: [Dual<Dual<I, 1>, 1>; 6] = std::array::from_fn(|i| Dual {
+                        v: Dual {
+                            v: y[i],
+                            d: [wk[i]],
+                        },
+                        d: [Dual {
+                            v: wk[i],
+                            d: [wk2[i]],
+                        }],
+                    });
+                    let s2 = self.ws.series(&dir.params_kdual2, &x, q2);
+                    let z2: IVec = std::array::from_fn(|i| s2.coef[q2 + 1][i].d[0].d[0]);
+                    let wk2_new = ivec_add(k2p, &scale(&z2, tq21));
+                    let ok = interior(&wk2_new, wk2);
+                    Some((z2, wk2_new, ok))
+                }
+                _ => None,
+            };
+            let ok_k2 = k2_step.as_ref().is_none_or(|(_, _, ok)| *ok);
+            if ok_y && ok_w && ok_k && ok_k2 {
                 return Some(APriori {
                     y: y_new,
                     z,
                     zd,
                     zk: k_step.map(|(zk, _, _)| zk),
+                    zk2: k2_step.map(|(z2, _, _)| z2),
                 });
+            }
+            if let (Some(wk2), Some((_, wk2_new, _))) = (wk2.as_mut(), k2_step.as_ref()) {
+                *wk2 = widen(wk2, wk2_new);
             }
             y = widen(&y, &y_new);
             w = std::array::from_fn(|i| widen(&w[i], &w_new[i]));
@@ -740,6 +934,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         // R_V with DΦ E = B R_V: the state's Jacobian with respect to the unknowns, in the
         // coordinates of the set's basis B (the identity at the start).
         let mut ve: IJac = std::array::from_fn(|i| embedding[i].map(I::point));
+        // With a parameter direction, DΦ E = B (ve + ve1 Δ) + O(Δ²), the O(Δ²) kept in ve: the
+        // Jacobian's dependence on the parameter along the generator stays correlated.
+        let mut ve1: Option<IJac> = (c1 && self.param.is_some()).then(|| [[I::zero(); 2]; 6]);
         let mut t = I::zero();
         let mut steps: Vec<StepRecord> = Vec::new();
         let mut theta1_min_before = f64::INFINITY;
@@ -769,6 +966,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 match self.crossing_step(
                     &set,
                     &ve,
+                    ve1.as_ref(),
                     t,
                     s_cross,
                     c1,
@@ -789,7 +987,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                     Err(CrossingFallback::Fail(e)) => return Err(e),
                 }
             }
-            let over_set = self.hull_series_along(&hull, c1, &set.bk);
+            let over_set = self.hull_series_along(&hull, c1, &set);
             let mut attempt = 0;
             // Halve the step until θ1 > 0 is proved over its a-priori box (12 halvings at most);
             // the error reports the last step actually tried.
@@ -813,7 +1011,18 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             theta1_min_before = theta1_min_before.min(ap.y[0].inf());
             steps.push(self.record(t, h, &hull, &ap.y));
             let (next, jstep, binv) = self.advance(&set, &over_set, &ap, h);
-            if c1 {
+            let split = ve1
+                .as_ref()
+                .and_then(|_| self.split_jacobian_at(&over_set, &ap, I::point(h)));
+            if let (Some(v1), Some((j0, j1))) = (ve1.as_mut(), split) {
+                let m0 = imat_mul(&binv, &imat_fmat(&j0, &set.b));
+                let m1 = imat_mul(&binv, &imat_fmat(&j1, &set.b));
+                let d2 = set.dk.sqr();
+                let new0 = ijac_add(&imat_ijac(&m0, &ve), &ijac_scale(&imat_ijac(&m1, v1), d2));
+                let new1 = ijac_add(&imat_ijac(&m0, v1), &imat_ijac(&m1, &ve));
+                ve = new0;
+                *v1 = new1;
+            } else if c1 {
                 // DΦ E = B R_V: carried in the state's own basis, so that the interval product
                 // B'⁻¹ J_step B ≈ I wraps little (the same idea as Lohner's method for the state).
                 let m = imat_mul(&binv, &imat_fmat(&jstep, &set.b));
@@ -871,7 +1080,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         ap: &APriori,
         s: f64,
     ) -> (LohnerSet, IMat, IMat) {
-        let Affine { y, a, ak, js } = self.affine_at(set, over_set, ap, s);
+        let Affine { y, a, ak, ak2, js } = self.affine_at(set, over_set, ap, s);
         let a_finite = a
             .iter()
             .flatten()
@@ -889,16 +1098,20 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let (b_new, qinv) = self.new_basis(&a_mid, &set.r);
         let qa = imat_mul(&qinv, &a);
         // The parameter generator follows mid(J b_κ + ∂φ/∂κ); the rest of that column joins r.
-        let bk_new = if self.param.is_some() {
-            Vector6::from_fn(|i, _| ak[i].mid())
+        let (bk_new, bk2_new) = if self.param.is_some() {
+            (
+                Vector6::from_fn(|i, _| ak[i].mid()),
+                Vector6::from_fn(|i, _| ak2[i].mid()),
+            )
         } else {
-            Vector6::zeros()
+            (Vector6::zeros(), Vector6::zeros())
         };
         // (c − c') is exact for nearby doubles (Sterbenz), so only y's width enters.
         let shift: IVec = std::array::from_fn(|i| {
             (I::point(set.c[i]) - I::point(c_new[i]))
                 + y[i]
                 + (ak[i] - I::point(bk_new[i])) * set.dk
+                + (ak2[i] - I::point(bk2_new[i])) * set.dk.sqr()
         });
         let r_new = ivec_add(&imat_ivec(&qa, &set.r), &imat_ivec(&qinv, &shift));
         (
@@ -907,6 +1120,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 b: b_new,
                 r: r_new,
                 bk: bk_new,
+                bk2: bk2_new,
                 dk: set.dk,
             },
             js,
@@ -946,16 +1160,25 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let y = ivec_add(&tc, &scale(&ap.z, pow_interval(si, p + 1)));
         let js = self.jacobian_at(over_set, ap, si);
         let a = imat_fmat(&js, &set.b);
-        // a_κ = D_{(b_κ,1)} φ_s over the hull and the parameter interval: the directional
-        // derivative along the generator, carried by its own series and a-priori bound.
-        let ak = match (&over_set.kjac, &ap.zk) {
-            (Some(kj), Some(zk)) => ivec_add(
-                &Self::kcol_poly(kj, si, p),
-                &scale(zk, pow_interval(si, p + 1)),
-            ),
-            _ => [I::zero(); 6],
+        // Along the centre curve γ(Δ) = c + b Δ + b₂ Δ², κ = κ0 + Δ:
+        // φ_s(γ(Δ), κ) = φ_s(c, κ0) + a_κ Δ + a_κκ Δ², with a_κ = D_(b,1) φ_s at the thin centre
+        // and a_κκ = ½ d²/dΔ² φ_s over the curve (Taylor with the Lagrange remainder).
+        let (ak, ak2) = match (&over_set.kcentre, &over_set.ksecond, &ap.zk, &ap.zk2) {
+            (Some(kc), Some(k2), Some(zk), Some(zk2)) => {
+                let q2 = self.settings.jacobian_order.clamp(1, p);
+                let ak = ivec_add(
+                    &Self::kcol_poly(kc, si, p),
+                    &scale(zk, pow_interval(si, p + 1)),
+                );
+                let second = ivec_add(
+                    &Self::ksecond_poly(k2, si, q2),
+                    &scale(zk2, pow_interval(si, q2 + 1)),
+                );
+                (ak, scale(&second, I::point(0.5)))
+            }
+            _ => ([I::zero(); 6], [I::zero(); 6]),
         };
-        Affine { y, a, ak, js }
+        Affine { y, a, ak, ak2, js }
     }
 
     /// `c + y` for the affine enclosure's centre `c` and increment `y`.
@@ -970,6 +1193,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         &self,
         set: &LohnerSet,
         ve: &IJac,
+        ve1: Option<&IJac>,
         t: I,
         s_cross: f64,
         c1: bool,
@@ -988,7 +1212,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 ),
             }));
         }
-        let over_set = self.hull_series_along(&hull, c1, &set.bk);
+        let over_set = self.hull_series_along(&hull, c1, set);
         // Margin past the predicted crossing: enough for θ1 to be certainly negative at the end.
         let rate = self.ws.vector_field(self.params, &hull)[0]
             .mid()
@@ -1015,7 +1239,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         // θ1 < 0 at the end of [0, h_y] over the whole set: a crossing exists.
         let end = self.affine_at(set, &over_set, &ap, h_y);
         let y_end = Self::absolute(set, &end.y);
-        let theta1_end = affine_row(&y_end, &end.a, &set.r, 0) + end.ak[0] * set.dk;
+        let d2 = set.dk.sqr();
+        let theta1_end =
+            affine_row(&y_end, &end.a, &set.r, 0) + end.ak[0] * set.dk + end.ak2[0] * d2;
         if !theta1_end.is_certainly_negative() {
             return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
                 t: t.mid() + h_y,
@@ -1027,15 +1253,15 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         steps.push(self.record(t, h_y, &hull, &ap.y));
         // The affine enclosure at the predicted crossing.
         let at = self.affine_at(set, &over_set, &ap, s_cross);
-        let (a_s, ak_s) = (at.a, at.ak);
+        let (a_s, ak_s, ak2_s) = (at.a, at.ak, at.ak2);
         let ys = Self::absolute(set, &at.y);
-        let theta1_s = affine_row(&ys, &a_s, &set.r, 0) + ak_s[0] * set.dk;
+        let theta1_s = affine_row(&ys, &a_s, &set.r, 0) + ak_s[0] * set.dk + ak2_s[0] * d2;
         let h_of = |j: usize, rho: I| -> I {
             let mut acc = ys[j] - rho * ys[0];
             for k in 0..6 {
                 acc += (a_s[j][k] - rho * a_s[0][k]) * set.r[k];
             }
-            acc + (ak_s[j] - rho * ak_s[0]) * set.dk
+            acc + (ak_s[j] - rho * ak_s[0]) * set.dk + (ak2_s[j] - rho * ak2_s[0]) * d2
         };
         let empty = || {
             CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
@@ -1047,8 +1273,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         // ξ's between s̃ and τ. First with ẋ over the whole a-priori box Y; then, twice, with ẋ
         // over Z, the states between s̃ and the crossing times just proved: Z is as narrow as
         // the set, so the quotients ρ_j = ẋ_j/θ̇1 lose their first-order width.
-        let xs_hull: IVec =
-            std::array::from_fn(|i| affine_row(&ys, &a_s, &set.r, i) + ak_s[i] * set.dk);
+        let xs_hull: IVec = std::array::from_fn(|i| {
+            affine_row(&ys, &a_s, &set.r, i) + ak_s[i] * set.dk + ak2_s[i] * d2
+        });
         let mut h1 = h_of(1, f_y[1] / u1);
         let mut h2 = h_of(2, f_y[2] / u1);
         let mut offset = (I::point(s_cross) - theta1_s / u1)
@@ -1080,7 +1307,29 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         x_tau[1] = x_tau[1].intersect(h1).unwrap_or(h1);
         x_tau[2] = x_tau[2].intersect(h2).unwrap_or(h2);
         let mut grad = None;
-        let dh = if c1 {
+        let split = ve1.and_then(|v1| {
+            self.split_jacobian_at(&over_set, &ap, offset)
+                .map(|j| (v1, j))
+        });
+        let dh = if let Some((v1, (j0, j1))) = split {
+            // DΦ E at τ = d0 + d1 Δ + O(Δ²) (in d0), and DH = P (DΦ E + f ∇τ) kept affine in Δ:
+            // DH_ij = (d0 − ρ_i d0_θ1) + (d1 − ρ_i d1_θ1) Δ with ρ_i = ẋ_{1+i}/θ̇1 at the crossing.
+            let b0 = imat_fmat(&j0, &set.b);
+            let b1 = imat_fmat(&j1, &set.b);
+            let d2 = set.dk.sqr();
+            let d0 = ijac_add(&imat_ijac(&b0, ve), &ijac_scale(&imat_ijac(&b1, v1), d2));
+            let d1 = ijac_add(&imat_ijac(&b0, v1), &imat_ijac(&b1, ve));
+            let f = self.ws.vector_field(self.params, &x_tau);
+            let grad_tau: [I; 2] =
+                std::array::from_fn(|j| -((d0[0][j] + d1[0][j] * set.dk) / f[0]));
+            grad = Some(grad_tau);
+            Some(std::array::from_fn(|i| {
+                let rho = f[1 + i] / f[0];
+                std::array::from_fn(|j| {
+                    (d0[1 + i][j] - rho * d0[0][j]) + (d1[1 + i][j] - rho * d1[0][j]) * set.dk
+                })
+            }))
+        } else if c1 {
             // DΦ at τ: J_S V_k with J_S = Σ V_[i](hull) S^i + S^{q+1} V_[q+1](Y, W).
             let j_step = self.jacobian_at(&over_set, &ap, offset);
             let dphi_e = imat_ijac(&imat_fmat(&j_step, &set.b), ve);
@@ -1113,11 +1362,13 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
     }
 }
 
-/// The affine enclosure `c + y + A r + a_κ Δ` of the set at one time, and `J_s`.
+/// The affine enclosure `c + y + A r + a_κ Δ + a_κκ Δ²` of the set at one time, and `J_s`.
 pub(crate) struct Affine {
     pub(crate) y: IVec,
     pub(crate) a: IMat,
     pub(crate) ak: IVec,
+    /// The coefficient of `Δ²`.
+    pub(crate) ak2: IVec,
     pub(crate) js: IMat,
 }
 
