@@ -93,18 +93,18 @@ fn enclosures(c: &mut Criterion) {
             black_box(run)
         })
     });
-    // One continuation segment of width 1e-6 in the spring at the published gait: the thin tube,
+    // One continuation segment of width 1e-4 in the spring at the published gait: the thin tube,
     // the C¹ tube and Krawczyk (issue 6); the f64 branch point is computed outside the loop.
     let index = continuation::parameter_index("spring").expect("a parameter");
     let bp = continuation::branch_point(&ws, &pmid, index, 1.5, m, pf.search.tolerance)
         .expect("the branch point");
-    g.bench_function("continuation segment, width 1e-6", |b| {
+    g.bench_function("continuation segment, width 1e-4", |b| {
         b.iter(|| {
             let s = continuation::certify_segment(
                 black_box(&params),
                 index,
-                1.5 - 5e-7,
-                1.5 + 5e-7,
+                1.5 - 5e-5,
+                1.5 + 5e-5,
                 &bp,
                 &settings,
             );

@@ -18,13 +18,21 @@
 //!
 //! The branch is steep (`|dw/dκ| ≈ 3.7` at the published gait), so a box fixed over the segment
 //! is wide in `w`, and with `κ` an independent interval `H` over it is about 10³ times wider than
-//! the tube's. Both enclosures here keep the correlation between the initial state and `κ`: the
-//! validated integrator carries the set `c + B r + b_κ (κ − κ0)` ([`crate::enclose::LohnerSet`]),
-//! with the Taylor polynomial at `(c, κ0)` and `∂φ/∂κ` enclosed over the set and the whole
-//! parameter interval ([`crate::enclose::ParameterDirection`]). `G(0, [κ])` comes from the thin
-//! tube `{x0 + x′(κ − κ0)}`, where the tangent absorbs the first order; `D_yG` from the C¹
-//! enclosure over the tube with `Y`.
+//! the tube's. Both enclosures here keep the correlation between the initial state and `κ`, to
+//! second order in `Δ = κ − κ0` ([`crate::enclose::LohnerSet`], [`crate::enclose::ParameterDirection`]):
 //!
+//! * the set is `c + B r + b Δ + b₂ Δ²`. Each step expands the flow along the centre curve
+//!   `γ(Δ) = c + b Δ + b₂ Δ²`: the first-order column is the directional derivative `D_(b,1) φ`
+//!   at the thin centre `(c, κ0)`, and the second-order one is `½ d²/dΔ² φ(γ(Δ), κ0 + Δ)` over
+//!   the curve (hyper-dual series with their own a-priori bound). So `G(0, [κ])` from the thin
+//!   tube is close to its true size `|G_ΔΔ| δ²/2`, not to the first-order overestimation;
+//! * `DH` over the tube is kept affine in `Δ`: each step's Jacobian is split as
+//!   `J(c + B r, κ0) + D_(b,1) J · Δ` and the variational matrix is carried as `V0 + V1 Δ`, so the
+//!   Jacobian's dependence on the parameter stays correlated from step to step.
+//!
+//! With both, segments of width about 1e-4 certify at the published gait (about 2e-6 with a
+//! first-order tube); the limit is then the C¹ overestimation over the offset box `Y`.
+
 //! # Soundness
 //! `κ0`, `x0`, `x′`, `C` and the segment sizes only steer. The parameter interval has double
 //! endpoints (exact), every other parameter is the exact enclosure of the decimal written, and

@@ -124,12 +124,13 @@ impl Default for EncloseSettings {
     }
 }
 
-/// The set `c + B r + b_κ Δ` of Lohner's method.
+/// The set `c + B r + b_κ Δ + b_κκ Δ²` of Lohner's method.
 ///
 /// `Δ` is the exact enclosure of `κ − κ0` for the parameter direction of a
 /// [`ParameterDirection`] (zero without one): every state of the set belongs to one parameter
-/// value, and the generator `b_κ` keeps that correlation from step to step, so that a family of
-/// solutions over a parameter interval is carried as a thin set rather than as a box.
+/// value, and the generators `b_κ`, `b_κκ` keep that correlation from step to step, to second
+/// order, so that a family of solutions over a parameter interval is carried as a thin set
+/// rather than as a box.
 #[derive(Clone, Debug)]
 pub struct LohnerSet {
     pub c: Vector6<f64>,
@@ -1128,16 +1129,16 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         )
     }
 
-    /// The affine enclosure at time `s`: `x(s) ∈ c + y + A r + a_κ Δ` with
-    /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)`, `A = J_s B` and `a_κ = D_{(b_κ,1)} φ_s` (zero
-    /// without a parameter direction). The Taylor polynomial is taken at `(c, κ0)`.
+    /// The affine enclosure at time `s`: `x(s) ∈ c + y + A r + a_κ Δ + a_κκ Δ²` with
+    /// `y = T_s(c) − c + s^{p+1} x_[p+1](Y)`, `A = J_s B`, `a_κ = D_(b,1) φ_s(c, κ0)` and
+    /// `a_κκ = ½ d²/dΔ² φ_s(γ(Δ'), κ0 + Δ')` over `Δ' ∈ [Δ]` (both zero without a parameter
+    /// direction). The Taylor polynomial is taken at `(c, κ0)`.
     ///
     /// # Soundness
-    /// `φ_s(c + B r + b_κ Δ, κ0 + Δ) − φ_s(c, κ0)` splits into `J_s(ξ₁) B r` (ξ₁ between
-    /// `c + b_κ Δ` and the point, at the point's `κ`) and `D_{(b_κ,1)} φ_s(ξ₂) Δ` (ξ₂ between
-    /// `(c, κ0)` and `(c + b_κ Δ, κ0 + Δ)`). Both segments lie in the hull of
-    /// [`LohnerSet::hull_with_centre`] times the parameter enclosure, where `over_set` and `ap`
-    /// enclose `J_s` and the directional derivative.
+    /// With `γ(Δ) = c + b Δ + b₂ Δ²`, `φ_s(γ(Δ) + B r, κ0 + Δ) − φ_s(c, κ0)` splits into
+    /// `J_s(ξ) B r` (ξ between `γ(Δ)` and the point, at the point's `κ`, inside the hull of
+    /// [`LohnerSet::hull_with_centre`]) and the Taylor expansion of `Δ ↦ φ_s(γ(Δ), κ0 + Δ)` at 0
+    /// with its Lagrange remainder, whose second derivative is enclosed over the whole curve.
     pub(crate) fn affine_at(
         &self,
         set: &LohnerSet,
