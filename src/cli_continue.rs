@@ -58,34 +58,34 @@ pub enum ContinueCommand {
         /// parameter values (a certified survey of where the gait exists and is admissible).
         #[arg(long, default_value_t = 0)]
         survey: usize,
-        /// Write the continuation document (JSON) here.
-        #[arg(short = 'o', long = "out")]
-        out: Option<String>,
-        /// Write the segment table as CSV here.
-        #[arg(long)]
-        csv: Option<String>,
-        /// Draw the branch (SVG) here.
-        #[arg(long)]
-        plot: Option<String>,
-        /// Print the document as one JSON object on stdout.
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        outputs: Outputs,
     },
     /// Join the documents of shards 0..n of one `continue` run into one.
     ContinueMerge {
         /// The shards' documents.
         #[arg(required = true)]
         inputs: Vec<String>,
-        /// Write the merged document here.
-        #[arg(short = 'o', long = "out")]
-        out: Option<String>,
-        #[arg(long)]
-        csv: Option<String>,
-        #[arg(long)]
-        plot: Option<String>,
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        outputs: Outputs,
     },
+}
+
+/// Where a continuation document goes.
+#[derive(clap::Args)]
+pub struct Outputs {
+    /// Write the continuation document (JSON) here.
+    #[arg(short = 'o', long = "out")]
+    out: Option<String>,
+    /// Write the segment table as CSV here.
+    #[arg(long)]
+    csv: Option<String>,
+    /// Draw the branch (SVG) here.
+    #[arg(long)]
+    plot: Option<String>,
+    /// Print the document as one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
 }
 
 pub fn run(c: ContinueCommand) -> ExitCode {
@@ -102,10 +102,7 @@ pub fn run(c: ContinueCommand) -> ExitCode {
             threads,
             shard,
             survey,
-            out,
-            csv,
-            plot,
-            json,
+            outputs,
         } => {
             let request = Request {
                 survey,
@@ -121,17 +118,11 @@ pub fn run(c: ContinueCommand) -> ExitCode {
                 shard,
             };
             match cmd_continue(&request) {
-                Ok(doc) => finish(&doc, out, csv, plot, json),
+                Ok(doc) => finish(&doc, outputs),
                 Err(code) => code,
             }
         }
-        ContinueCommand::ContinueMerge {
-            inputs,
-            out,
-            csv,
-            plot,
-            json,
-        } => {
+        ContinueCommand::ContinueMerge { inputs, outputs } => {
             let mut docs = Vec::new();
             for path in &inputs {
                 match read_doc(path) {
@@ -143,7 +134,7 @@ pub fn run(c: ContinueCommand) -> ExitCode {
                 }
             }
             match cont::merge(&docs) {
-                Ok(doc) => finish(&doc, out, csv, plot, json),
+                Ok(doc) => finish(&doc, outputs),
                 Err(e) => {
                     eprintln!("error: cannot merge: {e}");
                     ExitCode::from(BAD_INPUT)
@@ -431,13 +422,13 @@ pub(crate) fn read_doc(path: &str) -> Result<ContinuationDoc, String> {
 }
 
 /// Write the outputs, print the summary, and choose the exit code.
-fn finish(
-    doc: &ContinuationDoc,
-    out: Option<String>,
-    csv: Option<String>,
-    plot_path: Option<String>,
-    json: bool,
-) -> ExitCode {
+fn finish(doc: &ContinuationDoc, outputs: Outputs) -> ExitCode {
+    let Outputs {
+        out,
+        csv,
+        plot: plot_path,
+        json,
+    } = outputs;
     let text = match serde_json::to_string_pretty(doc) {
         Ok(t) => t,
         Err(e) => return bad(format!("cannot serialise the result: {e}")),

@@ -694,6 +694,22 @@ pub fn verify_segment(
             seg.unilateral, cond.unilateral
         ));
     }
+    // The claimed enclosures must hold the recomputed ones.
+    let inside = |name: &str, got: I, claimed: Option<[f64; 2]>| -> Result<(), String> {
+        match claimed {
+            Some([a, b]) if a <= got.inf() && got.sup() <= b => Ok(()),
+            _ => Err(format!(
+                "{name}: the recomputed {got} is not inside the claimed {claimed:?}"
+            )),
+        }
+    };
+    inside("half_phi over the tube", proof.tube[0], seg.half_phi)?;
+    inside("torso_rate over the tube", proof.tube[1], seg.torso_rate)?;
+    inside(
+        "lift-off acceleration",
+        cond.lift_off_acceleration,
+        seg.lift_off_acceleration,
+    )?;
     Ok(())
 }
 
@@ -959,6 +975,25 @@ pub fn verify_doc(
     let settings = doc.settings.settings();
     let [lo, hi] = doc.range;
     let mut checks = Vec::new();
+    // The range the document speaks of is the one asked for: the doubles enclosing the decimals
+    // `from` and `to` (or this shard's part of them), not a narrower one.
+    let full = match (I::from_decimal(&doc.from), I::from_decimal(&doc.to)) {
+        (Ok(a), Ok(b)) => [a.inf(), b.sup()],
+        _ => return Err("`from` and `to` must be decimals".into()),
+    };
+    let expected = match doc.shard {
+        Some([i, n]) if i < n => shard_range(full[0], full[1], i, n),
+        Some(_) => return Err("a malformed shard".into()),
+        None => full,
+    };
+    checks.push(Check {
+        claim: format!("the range is [{}, {}]", doc.from, doc.to),
+        holds: doc.full_range == full && doc.range == expected,
+        detail: format!(
+            "document range {:?} (whole {:?}); the decimals give {expected:?} (whole {full:?})",
+            doc.range, doc.full_range
+        ),
+    });
     let mut sorted = doc.segments.clone();
     sorted.sort_by(|a, b| a.lo.partial_cmp(&b.lo).unwrap_or(std::cmp::Ordering::Equal));
     let disjoint = sorted.windows(2).all(|w| w[0].hi <= w[1].lo);

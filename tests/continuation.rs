@@ -138,6 +138,21 @@ fn a_short_range_is_certified_verified_and_tampering_is_refused() {
         t["certified_fraction"] = Value::from(1.0);
     });
     assert_eq!(inflated, 1, "a claimed fraction beyond the segments");
+    // A narrower range than the one asked for, with the fraction still 1.
+    let narrowed = tamper("narrowed", &|t| {
+        let s = t["segments"].as_array_mut().unwrap();
+        let last = s.pop().unwrap();
+        t["range"][1] = last["lo"].clone();
+        t["full_range"][1] = last["lo"].clone();
+    });
+    assert_eq!(narrowed, 1, "a narrowed range");
+    // A claimed lift-off enclosure that the recomputation does not fit in.
+    let lift = tamper("lift", &|t| {
+        let l = &mut t["segments"][0]["lift_off_acceleration"];
+        let (a, b) = (l[0].as_f64().unwrap(), l[1].as_f64().unwrap());
+        l[0] = Value::from(a + 0.25 * (b - a));
+    });
+    assert_eq!(lift, 1, "a narrowed lift-off claim");
     // Malformed: a segment without its outcome.
     let malformed = tamper("malformed", &|t| {
         t["segments"][0].as_object_mut().unwrap().remove("outcome");
