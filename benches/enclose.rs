@@ -10,13 +10,13 @@
 //! --sample-size 10`. The Taylor order and step counts are printed once.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use walker_prove::certify::{self, BoxPolicy};
-use walker_prove::continuation;
-use walker_prove::enclose::FlowEncloser;
-use walker_prove::interval::Interval as I;
-use walker_prove::params::ParamFile;
-use walker_prove::search::{self, TaylorControl};
-use walker_prove::taylor::WalkerSeries;
+use walker_prove::arith::interval::Interval as I;
+use walker_prove::flow::enclose::FlowEncloser;
+use walker_prove::flow::taylor::WalkerSeries;
+use walker_prove::models::gomes_ruina::params::ParamFile;
+use walker_prove::prove::certify::{self, BoxPolicy};
+use walker_prove::prove::continuation;
+use walker_prove::studies::search::{self, TaylorControl};
 
 fn paper() -> ParamFile {
     ParamFile::read(concat!(

@@ -2,9 +2,9 @@
 //! from the guess) and the paper's RK4 + Hénon search at h = 10^-4.5.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use walker_prove::params::ParamFile;
-use walker_prove::search::{self, TaylorControl};
-use walker_prove::taylor::WalkerSeries;
+use walker_prove::flow::taylor::WalkerSeries;
+use walker_prove::models::gomes_ruina::params::ParamFile;
+use walker_prove::studies::search::{self, TaylorControl};
 
 fn paper() -> ParamFile {
     ParamFile::read(concat!(

@@ -3,9 +3,6 @@
 #![allow(clippy::needless_range_loop)]
 
 mod cli;
-mod cli_beyond;
-mod cli_continue;
-mod cli_proof;
 
 fn main() -> std::process::ExitCode {
     // A closed pipe (`walker-prove ... | head`) ends the process quietly, as for other Unix

@@ -1,0 +1,1978 @@
+//! Multiprecision interval arithmetic in pure Rust, for extended-precision enclosures of a single
+//! trajectory.
+//!
+//! [`MpInterval`] is a closed interval `[lo, hi]` whose endpoints are binary floating-point
+//! numbers [`MpFloat`] (an inline significand of at most [`MAX_LIMBS`] 64-bit limbs and an `i64`
+//! exponent). Every operation rounds its lower endpoint toward −∞ and its upper endpoint toward
+//! +∞ at the *working precision* of the current thread, set with [`with_precision`] (default
+//! [`DEFAULT_PRECISION`] = 128 bits, at most [`MAX_PRECISION`] = 512). No C library is involved.
+//!
+//! # Design
+//!
+//! * The endpoint type is a compact soft float: significand limbs held inline (no heap
+//!   allocation in `+ − × ÷` and `sin_cos`), a sign and an `i64` exponent. All rounding goes
+//!   through one routine (`round_mag`) that truncates an exact integer plus a "sticky" flag to
+//!   `p` bits and increments the last kept bit when rounding away from zero. Addition computes
+//!   the exact sum in a fixed buffer; a summand lying entirely below the rounding position is
+//!   replaced by a single sticky bit (Brent & Zimmermann, *Modern Computer Arithmetic*, CUP 2010,
+//!   §3.1–3.2; Muller et al., *Handbook of Floating-Point Arithmetic*). Multiplication is an exact
+//!   schoolbook product; division computes the exact integer quotient and remainder by Knuth's
+//!   Algorithm D (TAOCP vol. 2, §4.3.1; MCA §1.4.1) with enough quotient bits that the remainder
+//!   only acts as sticky bit.
+//! * `sin_cos` follows the usual multiple-precision recipe (MCA §4.3 argument reduction, §4.4
+//!   power series): a rigorous enclosure of π from Machin's formula
+//!   `π = 16 atan(1/5) − 4 atan(1/239)`, evaluated in interval arithmetic with a Leibniz bound on
+//!   the alternating tail and cached per precision; argument reduction `r = x − kπ/2` in interval
+//!   arithmetic with guard bits growing with `log₂|x|`; Taylor series evaluated by Horner's rule
+//!   in interval arithmetic with the Lagrange remainder `|R| ≤ |r|ⁿ/n!`.
+//!
+//! # Soundness
+//!
+//! For every operation `∘` and all reals `x ∈ X`, `y ∈ Y`, the true real `x ∘ y` lies in
+//! `X ∘ Y` (inclusion isotonicity, see `crate::arith::scalar`). This holds because each endpoint is
+//! obtained from an exact intermediate (or an exact intermediate plus a sticky bit that provably
+//! does not change the directed rounding) rounded in the direction away from the interval's
+//! interior. Situations that cannot be enclosed by finite endpoints (division by an interval
+//! containing 0, a binary exponent leaving `±2⁶⁰` — overflow, and also underflow below
+//! `2^(−2⁶⁰)`) yield the *entire* real line, which is always a valid enclosure; callers detect it
+//! with [`MpInterval::is_entire`]. No operation panics.
+
+use num_bigint::{BigInt, BigUint, Sign};
+use num_traits::{One, Zero};
+use std::cell::{Cell, RefCell};
+use std::cmp::Ordering;
+use std::fmt;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::rc::Rc;
+
+/// Maximum number of 64-bit limbs of an endpoint's significand.
+pub const MAX_LIMBS: usize = 10;
+/// Largest supported working precision in bits.
+pub const MAX_PRECISION: u32 = 512;
+/// Largest precision used internally (working precision plus guard bits), `64 · MAX_LIMBS`.
+const INTERNAL_MAX: u32 = 64 * MAX_LIMBS as u32;
+/// Smallest supported working precision in bits.
+pub const MIN_PRECISION: u32 = 2;
+/// Working precision of a thread that never called [`with_precision`].
+pub const DEFAULT_PRECISION: u32 = 128;
+
+/// Results whose binary exponent leaves `[-2⁶⁰, 2⁶⁰]` are treated as overflow (entire line).
+const EXP_LIMIT: i64 = 1 << 60;
+/// Scratch buffer size (limbs) for exact sums: enough for two aligned operands (see `add_r`).
+const BUF: usize = 2 * MAX_LIMBS + 4;
+/// Largest decimal exponent accepted by [`MpInterval::from_decimal`].
+const MAX_DECIMAL_EXPONENT: i64 = 100_000;
+
+thread_local! {
+    static PRECISION: Cell<u32> = const { Cell::new(DEFAULT_PRECISION) };
+    static TRIG_CACHE: RefCell<Vec<(u32, Rc<TrigConsts>)>> = const { RefCell::new(Vec::new()) };
+}
+
+fn clamp_precision(bits: u32) -> u32 {
+    bits.clamp(MIN_PRECISION, MAX_PRECISION)
+}
+
+/// Working precision `p` plus `extra` guard bits, capped at what an endpoint can hold.
+fn guarded(p: u32, extra: u32) -> u32 {
+    p.saturating_add(extra).min(INTERNAL_MAX)
+}
+
+/// The working precision (bits) of the current thread.
+pub fn precision() -> u32 {
+    PRECISION.with(|p| p.get())
+}
+
+/// Sets the working precision of the current thread and returns the previous one.
+///
+/// `bits` is clamped to `[MIN_PRECISION, MAX_PRECISION]`. Prefer [`with_precision`], which
+/// restores the previous setting.
+pub fn set_precision(bits: u32) -> u32 {
+    PRECISION.with(|p| p.replace(clamp_precision(bits)))
+}
+
+/// Runs `f` with the working precision of the current thread set to `bits` (clamped to
+/// `[MIN_PRECISION, MAX_PRECISION]`), restoring the previous precision afterwards, also when `f`
+/// unwinds. The setting is per thread: other threads (e.g. workers spawned inside `f`) keep
+/// their own setting, [`DEFAULT_PRECISION`] unless they set one.
+///
+/// # Soundness
+///
+/// The precision only affects tightness: values created at another precision remain valid
+/// enclosures and may be mixed freely; every result is rounded outward to the precision in force
+/// when it is computed.
+pub fn with_precision<R>(bits: u32, f: impl FnOnce() -> R) -> R {
+    struct Restore(u32);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            PRECISION.with(|p| p.set(self.0));
+        }
+    }
+    let _restore = Restore(set_precision(bits));
+    f()
+}
+
+/// Rounding direction of one endpoint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Round {
+    /// Toward −∞ (lower endpoints).
+    Down,
+    /// Toward +∞ (upper endpoints).
+    Up,
+}
+
+impl Round {
+    /// Whether a result of sign `neg` must have its magnitude rounded up (away from zero).
+    #[inline]
+    fn mag_up(self, neg: bool) -> bool {
+        (self == Round::Up) != neg
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Endpoint type
+// ---------------------------------------------------------------------------------------------
+
+/// A binary floating-point number `(-1)^neg · m · 2^exp` with an inline significand of at most
+/// [`MAX_LIMBS`] limbs, or ±∞ (only used for the endpoints of the entire line).
+///
+/// Invariants: `m = Σ_{i<len} limbs[i]·2^(64 i)`; for a nonzero finite value the top limb
+/// `limbs[len-1]` has its most significant bit set and `limbs[0] ≠ 0` (normalized, no zero low
+/// limbs); zero has `len = 0`, `neg = false`, `exp = 0`; unused limbs are zero.
+#[derive(Clone, Copy)]
+pub struct MpFloat {
+    limbs: [u64; MAX_LIMBS],
+    exp: i64,
+    len: u8,
+    neg: bool,
+    inf: bool,
+}
+
+impl MpFloat {
+    const ZERO: MpFloat = MpFloat {
+        limbs: [0; MAX_LIMBS],
+        exp: 0,
+        len: 0,
+        neg: false,
+        inf: false,
+    };
+
+    const fn infinity(neg: bool) -> MpFloat {
+        MpFloat {
+            limbs: [0; MAX_LIMBS],
+            exp: 0,
+            len: 0,
+            neg,
+            inf: true,
+        }
+    }
+
+    /// `±2^e`.
+    fn pow2(neg: bool, e: i64) -> MpFloat {
+        let mut limbs = [0; MAX_LIMBS];
+        limbs[0] = 1 << 63;
+        MpFloat::checked(limbs, 1, e - 63, neg)
+    }
+
+    /// Builds a normalized value, mapping an out-of-range exponent to ±∞.
+    fn checked(limbs: [u64; MAX_LIMBS], len: usize, exp: i64, neg: bool) -> MpFloat {
+        let top = exp.saturating_add(64 * len as i64);
+        if !(-EXP_LIMIT..=EXP_LIMIT).contains(&exp) || top > EXP_LIMIT {
+            return MpFloat::infinity(neg);
+        }
+        MpFloat {
+            limbs,
+            exp,
+            len: len as u8,
+            neg,
+            inf: false,
+        }
+    }
+
+    /// Exact conversion of a finite double (±∞ for infinities, ∞ for NaN).
+    pub fn from_f64(x: f64) -> MpFloat {
+        if x.is_nan() {
+            return MpFloat::infinity(false);
+        }
+        if x.is_infinite() {
+            return MpFloat::infinity(x < 0.0);
+        }
+        if x == 0.0 {
+            return MpFloat::ZERO;
+        }
+        let bits = x.to_bits();
+        let neg = bits >> 63 == 1;
+        let biased = ((bits >> 52) & 0x7ff) as i64;
+        let frac = bits & ((1 << 52) - 1);
+        let (m, e) = if biased == 0 {
+            (frac, -1074)
+        } else {
+            (frac | (1 << 52), biased - 1075)
+        };
+        MpFloat::from_u64_exp(neg, m, e)
+    }
+
+    /// Exact `±m·2^e` for a nonzero `m` (zero for `m = 0`).
+    fn from_u64_exp(neg: bool, m: u64, e: i64) -> MpFloat {
+        if m == 0 {
+            return MpFloat::ZERO;
+        }
+        let lz = m.leading_zeros();
+        let mut limbs = [0; MAX_LIMBS];
+        limbs[0] = m << lz;
+        MpFloat::checked(limbs, 1, e - lz as i64, neg)
+    }
+
+    /// Exact conversion of an `i64`.
+    pub fn from_i64(k: i64) -> MpFloat {
+        MpFloat::from_u64_exp(k < 0, k.unsigned_abs(), 0)
+    }
+
+    #[inline]
+    fn mag(&self) -> &[u64] {
+        &self.limbs[..self.len as usize]
+    }
+
+    /// `|x| < 2^top()` and `|x| ≥ 2^(top()-1)` for finite nonzero `x`.
+    #[inline]
+    fn top(&self) -> i64 {
+        self.exp + 64 * self.len as i64
+    }
+
+    /// Whether this is exactly zero.
+    #[inline]
+    pub fn is_zero(&self) -> bool {
+        !self.inf && self.len == 0
+    }
+
+    /// Whether this is finite (not ±∞).
+    #[inline]
+    pub fn is_finite(&self) -> bool {
+        !self.inf
+    }
+
+    /// Whether this is strictly negative (including −∞).
+    #[inline]
+    pub fn is_sign_negative(&self) -> bool {
+        self.neg && (self.inf || self.len > 0)
+    }
+
+    fn negate(&self) -> MpFloat {
+        let mut r = *self;
+        if r.inf || r.len > 0 {
+            r.neg = !r.neg;
+        }
+        r
+    }
+
+    fn abs(&self) -> MpFloat {
+        let mut r = *self;
+        r.neg = false;
+        r
+    }
+
+    /// Exact multiplication by `2^k`.
+    fn scale2(&self, k: i64) -> MpFloat {
+        if self.inf || self.len == 0 {
+            return *self;
+        }
+        MpFloat::checked(self.limbs, self.len as usize, self.exp + k, self.neg)
+    }
+
+    /// Exact value as `(m, e)` with value `m·2^e`; `None` for ±∞.
+    pub fn to_bigint_exp(&self) -> Option<(BigInt, i64)> {
+        if self.inf {
+            return None;
+        }
+        let digits: Vec<u32> = self
+            .mag()
+            .iter()
+            .flat_map(|&w| [w as u32, (w >> 32) as u32])
+            .collect();
+        let m = BigUint::new(digits);
+        let sign = if self.neg { Sign::Minus } else { Sign::Plus };
+        Some((BigInt::from_biguint(sign, m), self.exp))
+    }
+
+    /// Number of significant bits of the significand (0 for zero and ±∞).
+    pub fn significant_bits(&self) -> u32 {
+        if self.inf || self.len == 0 {
+            return 0;
+        }
+        64 * self.len as u32 - self.limbs[0].trailing_zeros()
+    }
+
+    /// Conversion to a double rounded in direction `rnd` (overflow gives ±∞ or ±`f64::MAX`
+    /// according to the direction; subnormals are rounded correctly).
+    ///
+    /// # Soundness
+    ///
+    /// `to_f64(Round::Down) ≤ x ≤ to_f64(Round::Up)` for every value `x`.
+    pub fn to_f64(&self, rnd: Round) -> f64 {
+        if self.inf {
+            return if self.neg {
+                f64::NEG_INFINITY
+            } else {
+                f64::INFINITY
+            };
+        }
+        if self.len == 0 {
+            return 0.0;
+        }
+        let up = rnd.mag_up(self.neg);
+        let t = self.top();
+        let m = if t > 1024 {
+            if up {
+                f64::INFINITY
+            } else {
+                f64::MAX
+            }
+        } else if t <= -1074 {
+            // |x| < 2^-1074, the smallest subnormal.
+            if up {
+                f64::from_bits(1)
+            } else {
+                0.0
+            }
+        } else {
+            let bits = (t + 1074).min(53) as u32;
+            let mut buf = [0u64; MAX_LIMBS];
+            buf[..self.len as usize].copy_from_slice(self.mag());
+            let r = round_mag(
+                &mut buf[..self.len as usize],
+                self.exp,
+                false,
+                up,
+                bits,
+                false,
+            );
+            if r.inf || r.top() > 1024 {
+                if up {
+                    f64::INFINITY
+                } else {
+                    f64::MAX
+                }
+            } else {
+                // r has one limb with at most 53 significant bits at the top.
+                ldexp_exact(r.limbs[0] >> 11, r.exp + 11)
+            }
+        };
+        if self.neg {
+            -m
+        } else {
+            m
+        }
+    }
+
+    /// The largest `i64` not above `self`, if `|self| < 2^62`.
+    fn floor_i64(&self) -> Option<i64> {
+        if self.inf {
+            return None;
+        }
+        if self.len == 0 {
+            return Some(0);
+        }
+        if self.top() > 62 {
+            return None;
+        }
+        // exp < 0 here since top ≤ 62 and len ≥ 1.
+        let shift = (-self.exp) as u64;
+        let m = self.mag();
+        let wi = (shift / 64) as usize;
+        let bi = (shift % 64) as u32;
+        let int = if wi >= m.len() {
+            0
+        } else {
+            let mut v = m[wi] >> bi;
+            if bi > 0 && wi + 1 < m.len() {
+                v |= m[wi + 1] << (64 - bi);
+            }
+            v
+        };
+        let frac = m[..wi.min(m.len())].iter().any(|&w| w != 0)
+            || (wi < m.len() && bi > 0 && m[wi] & ((1u64 << bi) - 1) != 0);
+        let int = int as i64;
+        Some(if self.neg {
+            -int - i64::from(frac)
+        } else {
+            int
+        })
+    }
+
+    /// Decimal string with `digits` significant digits, rounded in direction `rnd`.
+    pub fn to_decimal_string(&self, digits: usize, rnd: Round) -> String {
+        if self.inf {
+            return if self.neg {
+                "-inf".into()
+            } else {
+                "inf".into()
+            };
+        }
+        if self.len == 0 {
+            return "0".into();
+        }
+        let digits = digits.max(1);
+        let up = rnd.mag_up(self.neg);
+        let (m, e) = self.to_bigint_exp().expect("finite");
+        let m = m.magnitude().clone();
+        // Decimal exponent estimate d ≈ floor(log10 |x|), corrected below so that exactly
+        // `digits` digits are printed.
+        let d = ((self.top() as f64 - 0.5) * std::f64::consts::LOG10_2).floor() as i64;
+        let mut j = digits as i64 - 1 - d; // print round(|x|·10^j)·10^-j
+        let mut s = String::new();
+        let mut s_j = j;
+        for _ in 0..4 {
+            let mut num = m.clone();
+            let mut den = BigUint::one();
+            if e >= 0 {
+                num <<= e as u64;
+            } else {
+                den <<= (-e) as u64;
+            }
+            if j >= 0 {
+                num *= BigUint::from(10u32).pow(j as u32);
+            } else {
+                den *= BigUint::from(10u32).pow((-j) as u32);
+            }
+            let q = &num / &den;
+            let exact = &q * &den == num;
+            let q = if up && !exact { q + 1u32 } else { q };
+            s = q.to_str_radix(10);
+            s_j = j;
+            match s.len().cmp(&digits) {
+                Ordering::Greater => j -= 1,
+                Ordering::Less => j += 1,
+                Ordering::Equal => break,
+            }
+        }
+        let exp10 = s.len() as i64 - 1 - s_j;
+        let mut out = String::new();
+        if self.neg {
+            out.push('-');
+        }
+        out.push_str(&s[..1]);
+        if s.len() > 1 {
+            out.push('.');
+            out.push_str(&s[1..]);
+        }
+        out.push('e');
+        out.push_str(&exp10.to_string());
+        out
+    }
+}
+
+/// `m·2^e` as a double, exact when the result is representable (as arranged by the caller).
+fn ldexp_exact(m: u64, mut e: i64) -> f64 {
+    let mut v = m as f64;
+    let p = |k: i64| f64::from_bits(((k + 1023) as u64) << 52);
+    while e > 1000 {
+        v *= p(1000);
+        e -= 1000;
+    }
+    while e < -1000 {
+        v *= p(-1000);
+        e += 1000;
+    }
+    v * p(e)
+}
+
+impl PartialEq for MpFloat {
+    fn eq(&self, other: &Self) -> bool {
+        cmp_float(self, other) == Ordering::Equal
+    }
+}
+
+impl PartialOrd for MpFloat {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(cmp_float(self, other))
+    }
+}
+
+impl fmt::Debug for MpFloat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let digits = (self.significant_bits() as f64 * std::f64::consts::LOG10_2) as usize + 2;
+        write!(f, "{}", self.to_decimal_string(digits, Round::Down))
+    }
+}
+
+/// Exact comparison, with −∞ < finite < +∞.
+fn cmp_float(a: &MpFloat, b: &MpFloat) -> Ordering {
+    fn class(x: &MpFloat) -> i8 {
+        match (x.inf, x.len == 0, x.neg) {
+            (true, _, true) => -2,
+            (true, _, false) => 2,
+            (false, true, _) => 0,
+            (false, false, true) => -1,
+            (false, false, false) => 1,
+        }
+    }
+    let (ca, cb) = (class(a), class(b));
+    if ca != cb {
+        return ca.cmp(&cb);
+    }
+    match ca {
+        1 => cmp_mag(a, b),
+        -1 => cmp_mag(b, a),
+        _ => Ordering::Equal,
+    }
+}
+
+/// Compares magnitudes of finite nonzero values.
+fn cmp_mag(a: &MpFloat, b: &MpFloat) -> Ordering {
+    match a.top().cmp(&b.top()) {
+        Ordering::Equal => {}
+        o => return o,
+    }
+    let (la, lb) = (a.len as usize, b.len as usize);
+    for i in 0..la.max(lb) {
+        let x = if i < la { a.limbs[la - 1 - i] } else { 0 };
+        let y = if i < lb { b.limbs[lb - 1 - i] } else { 0 };
+        match x.cmp(&y) {
+            Ordering::Equal => {}
+            o => return o,
+        }
+    }
+    Ordering::Equal
+}
+
+fn min_f<'a>(a: &'a MpFloat, b: &'a MpFloat) -> &'a MpFloat {
+    if cmp_float(a, b) == Ordering::Greater {
+        b
+    } else {
+        a
+    }
+}
+
+fn max_f<'a>(a: &'a MpFloat, b: &'a MpFloat) -> &'a MpFloat {
+    if cmp_float(a, b) == Ordering::Less {
+        b
+    } else {
+        a
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rounding and the basic operations on endpoints
+// ---------------------------------------------------------------------------------------------
+
+/// Rounds the magnitude `(n + δ)·2^exp` to `prec` bits and attaches the sign `neg`.
+///
+/// `n` is the unsigned integer held little-endian in `buf` (any length, leading zero limbs
+/// allowed; the buffer is used as scratch), and `δ ∈ [0, 1)` is an unknown remainder, `δ > 0`
+/// exactly when `sticky`. The magnitude is truncated when `!up` and rounded away from zero when
+/// `up`.
+///
+/// # Soundness
+///
+/// * `!up`: the result is `n'·2^exp ≤ n·2^exp ≤ (n+δ)·2^exp`, obtained by clearing low bits.
+/// * `up`: if any cleared bit or `δ` is nonzero the last kept bit is incremented, giving a value
+///   `≥ (n+δ)·2^exp` since `δ < 1 ≤` the weight of the last kept bit. When `n` already has at most
+///   `prec` bits and `δ > 0` the result is `(n+1)·2^exp`, an upper bound that has at most `prec`
+///   bits or is a power of two. (Tightness then relies on callers supplying at least `prec + 1`
+///   bits when `sticky`, which they do.)
+fn round_mag(
+    buf: &mut [u64],
+    exp: i64,
+    mut sticky: bool,
+    up: bool,
+    prec: u32,
+    neg: bool,
+) -> MpFloat {
+    debug_assert!((1..=INTERNAL_MAX).contains(&prec));
+    let prec = prec.clamp(1, INTERNAL_MAX);
+    let mut top = buf.len();
+    while top > 0 && buf[top - 1] == 0 {
+        top -= 1;
+    }
+    if top == 0 {
+        return if sticky && up {
+            MpFloat::pow2(neg, exp)
+        } else {
+            MpFloat::ZERO
+        };
+    }
+    let nbits = 64 * top as i64 - buf[top - 1].leading_zeros() as i64;
+    let cut = nbits - prec as i64; // number of low bits to drop
+    let (cl, cb) = if cut > 0 {
+        let cl = (cut / 64) as usize;
+        let cb = (cut % 64) as u32;
+        for w in &mut buf[..cl] {
+            if *w != 0 {
+                sticky = true;
+                *w = 0;
+            }
+        }
+        if cb > 0 {
+            let mask = (1u64 << cb) - 1;
+            if buf[cl] & mask != 0 {
+                sticky = true;
+                buf[cl] &= !mask;
+            }
+        }
+        (cl, cb)
+    } else {
+        (0, 0)
+    };
+    if sticky && up {
+        // add 2^cut (or 1 when cut ≤ 0)
+        let mut carry = 1u64 << cb;
+        let mut i = cl;
+        while carry != 0 && i < top {
+            let (s, c) = buf[i].overflowing_add(carry);
+            buf[i] = s;
+            carry = u64::from(c);
+            i += 1;
+        }
+        if carry != 0 {
+            // n' = 2^(64·top): a power of two
+            return MpFloat::pow2(neg, exp + 64 * top as i64);
+        }
+    }
+    // Normalize: shift left so that the top limb's top bit is set, strip zero low limbs.
+    let s = buf[top - 1].leading_zeros();
+    let mut j = 0;
+    while buf[j] == 0 {
+        j += 1;
+    }
+    if s > 0 {
+        for i in (j + 1..top).rev() {
+            buf[i] = (buf[i] << s) | (buf[i - 1] >> (64 - s));
+        }
+        buf[j] <<= s;
+        while buf[j] == 0 {
+            j += 1;
+        }
+    }
+    let len = top - j;
+    debug_assert!(len <= MAX_LIMBS);
+    let new_exp = exp + 64 * j as i64 - s as i64;
+    if !(-EXP_LIMIT..=EXP_LIMIT).contains(&new_exp) || new_exp + 64 * len as i64 > EXP_LIMIT {
+        return MpFloat::infinity(neg);
+    }
+    // built in place (avoids a store-forwarding stall of copying a temporary array)
+    let mut out = MpFloat {
+        limbs: [0u64; MAX_LIMBS],
+        exp: new_exp,
+        len: len as u8,
+        neg,
+        inf: false,
+    };
+    for (d, &w) in out.limbs.iter_mut().zip(&buf[j..top]) {
+        *d = w;
+    }
+    out
+}
+
+/// `a` rounded to `p` bits in direction `rnd`.
+fn round_float(a: &MpFloat, rnd: Round, p: u32) -> MpFloat {
+    if a.inf || a.len == 0 || a.len as u32 * 64 <= p {
+        return *a;
+    }
+    let mut buf = [0u64; MAX_LIMBS];
+    buf[..a.len as usize].copy_from_slice(a.mag());
+    round_mag(
+        &mut buf[..a.len as usize],
+        a.exp,
+        false,
+        rnd.mag_up(a.neg),
+        p,
+        a.neg,
+    )
+}
+
+/// `dst = src << shift` (`dst` zeroed beforehand); returns the number of limbs touched.
+fn shl_into(dst: &mut [u64], src: &[u64], shift: u64) -> usize {
+    let ls = (shift / 64) as usize;
+    let bs = (shift % 64) as u32;
+    if bs == 0 {
+        dst[ls..ls + src.len()].copy_from_slice(src);
+        return ls + src.len();
+    }
+    let mut carry = 0u64;
+    for (d, &w) in dst[ls..].iter_mut().zip(src) {
+        *d = (w << bs) | carry;
+        carry = w >> (64 - bs);
+    }
+    dst[ls + src.len()] = carry;
+    ls + src.len() + 1
+}
+
+/// `a += b` (equal lengths); returns the carry out.
+fn add_in_place(a: &mut [u64], b: &[u64]) -> bool {
+    let mut carry = false;
+    for (x, &y) in a.iter_mut().zip(b) {
+        let (s1, c1) = x.overflowing_add(y);
+        let (s2, c2) = s1.overflowing_add(u64::from(carry));
+        *x = s2;
+        carry = c1 || c2;
+    }
+    carry
+}
+
+/// `a -= b` (equal lengths, `a ≥ b`).
+fn sub_in_place(a: &mut [u64], b: &[u64]) {
+    let mut borrow = false;
+    for (x, &y) in a.iter_mut().zip(b) {
+        let (d1, b1) = x.overflowing_sub(y);
+        let (d2, b2) = d1.overflowing_sub(u64::from(borrow));
+        *x = d2;
+        borrow = b1 || b2;
+    }
+    debug_assert!(!borrow);
+}
+
+fn cmp_limbs(a: &[u64], b: &[u64]) -> Ordering {
+    for (x, y) in a.iter().rev().zip(b.iter().rev()) {
+        match x.cmp(y) {
+            Ordering::Equal => {}
+            o => return o,
+        }
+    }
+    Ordering::Equal
+}
+
+/// `a + b` rounded to `p` bits in direction `rnd` (finite operands).
+///
+/// # Soundness
+///
+/// Let `|x| ≥ |y|` by top exponent `tx ≥ ty`, and `k = min(exp(x), tx − p − 2)`. If `|y| < 2^ty ≤
+/// 2^k`, `y` is replaced by `±2^(k−1)`. Both the true sum and the replaced one lie strictly
+/// inside the same open interval `(|x|, |x| + 2^k)` or `(|x| − 2^k, |x|)` between consecutive
+/// multiples of `2^k` (`x` is such a multiple because `k ≤ exp(x)`), while every `p`-bit float
+/// near the sum (which exceeds `2^(tx−2)`) is a multiple of `2^(tx−1−p) ≥ 2^(k+1)`; so no
+/// rounding boundary separates the two and both round identically in either direction
+/// (the "sticky bit" argument, Brent & Zimmermann, MCA §3.1–3.2). Otherwise the exact sum is formed in a buffer
+/// of `BUF` limbs (the aligned span is below `tx − exp(y) < 1026` bits) and rounded once.
+fn add_r(a: &MpFloat, b: &MpFloat, rnd: Round, p: u32) -> MpFloat {
+    let p = p.clamp(1, INTERNAL_MAX); // the buffer bound below assumes p ≤ INTERNAL_MAX
+    if b.len == 0 {
+        return round_float(a, rnd, p);
+    }
+    if a.len == 0 {
+        return round_float(b, rnd, p);
+    }
+    let (x, y) = if a.top() >= b.top() { (a, b) } else { (b, a) };
+    let tx = x.top();
+    let k = x.exp.min(tx - p as i64 - 2);
+    let one = [1u64];
+    let (ymag, yexp): (&[u64], i64) = if y.top() <= k {
+        (&one, k - 1)
+    } else {
+        (y.mag(), y.exp)
+    };
+    let low = x.exp.min(yexp);
+    let mut bx = [0u64; BUF];
+    let mut by = [0u64; BUF];
+    let nx = shl_into(&mut bx, x.mag(), (x.exp - low) as u64);
+    let ny = shl_into(&mut by, ymag, (yexp - low) as u64);
+    let n = nx.max(ny) + 1;
+    if x.neg == y.neg {
+        add_in_place(&mut bx[..n], &by[..n]);
+        round_mag(&mut bx[..n], low, false, rnd.mag_up(x.neg), p, x.neg)
+    } else {
+        match cmp_limbs(&bx[..n], &by[..n]) {
+            Ordering::Equal => MpFloat::ZERO,
+            Ordering::Greater => {
+                sub_in_place(&mut bx[..n], &by[..n]);
+                round_mag(&mut bx[..n], low, false, rnd.mag_up(x.neg), p, x.neg)
+            }
+            Ordering::Less => {
+                sub_in_place(&mut by[..n], &bx[..n]);
+                round_mag(&mut by[..n], low, false, rnd.mag_up(y.neg), p, y.neg)
+            }
+        }
+    }
+}
+
+fn sub_r(a: &MpFloat, b: &MpFloat, rnd: Round, p: u32) -> MpFloat {
+    add_r(a, &b.negate(), rnd, p)
+}
+
+/// `a · b` rounded to `p` bits in direction `rnd` (finite operands): exact schoolbook product,
+/// rounded once.
+fn mul_r(a: &MpFloat, b: &MpFloat, rnd: Round, p: u32) -> MpFloat {
+    if a.len == 0 || b.len == 0 {
+        return MpFloat::ZERO;
+    }
+    let neg = a.neg != b.neg;
+    let (la, lb) = (a.len as usize, b.len as usize);
+    let mut buf = [0u64; 2 * MAX_LIMBS];
+    for (i, &ai) in a.mag().iter().enumerate() {
+        let ai = ai as u128;
+        let mut carry = 0u64;
+        for (j, &bj) in b.mag().iter().enumerate() {
+            let t = ai * bj as u128 + buf[i + j] as u128 + carry as u128;
+            buf[i + j] = t as u64;
+            carry = (t >> 64) as u64;
+        }
+        buf[i + lb] = carry;
+    }
+    round_mag(
+        &mut buf[..la + lb],
+        a.exp + b.exp,
+        false,
+        rnd.mag_up(neg),
+        p,
+        neg,
+    )
+}
+
+/// `a / d` for an integer `d ≥ 1`, rounded to `p` bits in direction `rnd`: long division by one
+/// word with `p + 2` or more quotient bits; the remainder sets the sticky flag.
+fn div_u64_r(a: &MpFloat, d: u64, rnd: Round, p: u32) -> MpFloat {
+    let p = p.clamp(1, INTERNAL_MAX);
+    debug_assert!(d > 0);
+    if a.len == 0 || a.inf {
+        return *a;
+    }
+    let la = a.len as usize;
+    let extra = (p as usize + 66).div_ceil(64); // quotient has ≥ 64(la+extra) − 64 ≥ p+2 bits
+    let n = la + extra;
+    let mut q = [0u64; BUF];
+    let mut rem: u128 = 0;
+    for i in (0..n).rev() {
+        let w = if i >= extra { a.limbs[i - extra] } else { 0 };
+        let cur = (rem << 64) | w as u128;
+        q[i] = (cur / d as u128) as u64;
+        rem = cur % d as u128;
+    }
+    round_mag(
+        &mut q[..n],
+        a.exp - 64 * extra as i64,
+        rem != 0,
+        rnd.mag_up(a.neg),
+        p,
+        a.neg,
+    )
+}
+
+/// `a / b` (`b ≠ 0`, finite) rounded to `p` bits in direction `rnd`.
+///
+/// # Soundness
+///
+/// With significands `A`, `B` of `la`, `lb` limbs (top bits set), the integer quotient
+/// `q = ⌊A·2^(64e) / B⌋` has at least `64(la + e − lb) ≥ p + 2` bits for
+/// `e = max(0, ⌈(p+2)/64⌉ + lb − la)`, and `A·2^(64e)/B = q + δ` with `δ ∈ [0,1)`, `δ > 0` iff the
+/// remainder is nonzero; `round_mag` then rounds `q + δ` correctly. `q` and the remainder are
+/// computed exactly by schoolbook long division (Knuth, TAOCP vol. 2, §4.3.1, Algorithm D;
+/// Brent & Zimmermann, MCA §1.4.1).
+fn div_r(a: &MpFloat, b: &MpFloat, rnd: Round, p: u32) -> MpFloat {
+    let p = p.clamp(1, INTERNAL_MAX);
+    if a.len == 0 {
+        return MpFloat::ZERO;
+    }
+    let neg = a.neg != b.neg;
+    let (la, lb) = (a.len as usize, b.len as usize);
+    let e = ((p as usize + 2).div_ceil(64) + lb).saturating_sub(la);
+    let nu = la + e;
+    let mut u = [0u64; BUF + 2];
+    u[e..nu].copy_from_slice(a.mag());
+    let mut q = [0u64; BUF + 2];
+    let (qlen, sticky) = if lb == 1 {
+        let d = b.limbs[0] as u128;
+        let mut rem: u128 = 0;
+        for i in (0..nu).rev() {
+            let cur = (rem << 64) | u[i] as u128;
+            q[i] = (cur / d) as u64;
+            rem = cur % d;
+        }
+        (nu, rem != 0)
+    } else {
+        let m = nu - lb;
+        knuth_divrem(&mut u[..nu + 1], b.mag(), &mut q[..m + 1]);
+        (m + 1, u[..lb].iter().any(|&w| w != 0))
+    };
+    round_mag(
+        &mut q[..qlen],
+        a.exp - 64 * e as i64 - b.exp,
+        sticky,
+        rnd.mag_up(neg),
+        p,
+        neg,
+    )
+}
+
+/// Knuth's Algorithm D: divides `u` (`m + n + 1` limbs, top limb zero) by `v` (`n ≥ 2` limbs,
+/// top bit of `v[n-1]` set, so no normalization shift is needed), writing the `m + 1` quotient
+/// limbs to `q` and leaving the remainder in `u[..n]` (higher limbs become zero).
+fn knuth_divrem(u: &mut [u64], v: &[u64], q: &mut [u64]) {
+    let n = v.len();
+    let m = u.len() - n - 1;
+    debug_assert!(n >= 2 && v[n - 1] >> 63 == 1 && u[m + n] == 0 && q.len() == m + 1);
+    const B: u128 = 1 << 64;
+    let vtop = v[n - 1] as u128;
+    let vnext = v[n - 2] as u128;
+    for j in (0..=m).rev() {
+        // estimate q̂ from the top two limbs; the partial remainder u[j..=j+n] is < B·v
+        let num = ((u[j + n] as u128) << 64) | u[j + n - 1] as u128;
+        let mut qhat = num / vtop;
+        let mut rhat = num % vtop;
+        while qhat >= B || qhat * vnext > ((rhat << 64) | u[j + n - 2] as u128) {
+            qhat -= 1;
+            rhat += vtop;
+            if rhat >= B {
+                break;
+            }
+        }
+        // u[j..=j+n] -= q̂·v
+        let mut borrow = false;
+        let mut carry: u64 = 0;
+        for i in 0..n {
+            let prod = qhat * v[i] as u128 + carry as u128;
+            carry = (prod >> 64) as u64;
+            let (t, b1) = u[i + j].overflowing_sub(prod as u64);
+            let (t, b2) = t.overflowing_sub(u64::from(borrow));
+            u[i + j] = t;
+            borrow = b1 || b2;
+        }
+        let (t, b1) = u[j + n].overflowing_sub(carry);
+        let (t, b2) = t.overflowing_sub(u64::from(borrow));
+        u[j + n] = t;
+        if b1 || b2 {
+            // q̂ was one too large: add v back
+            qhat -= 1;
+            let mut c = false;
+            for i in 0..n {
+                let (s1, c1) = u[i + j].overflowing_add(v[i]);
+                let (s2, c2) = s1.overflowing_add(u64::from(c));
+                u[i + j] = s2;
+                c = c1 || c2;
+            }
+            u[j + n] = u[j + n].wrapping_add(u64::from(c));
+        }
+        debug_assert!(qhat < B);
+        q[j] = qhat as u64;
+    }
+}
+
+fn num_integer_div_rem(a: &BigUint, b: &BigUint) -> (BigUint, BigUint) {
+    let q = a / b;
+    let r = a - &q * b;
+    (q, r)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Intervals
+// ---------------------------------------------------------------------------------------------
+
+/// A closed interval `[lo, hi]` of reals with multiprecision endpoints, or the entire real line.
+///
+/// Arithmetic rounds outward at the working precision of the current thread ([`precision`],
+/// set with [`with_precision`]).
+///
+/// # Soundness
+///
+/// Every operation is inclusion isotone: if `x ∈ X` and `y ∈ Y` then `x ∘ y ∈ X ∘ Y`. The
+/// endpoints are finite unless the interval is the entire line (`lo = −∞`, `hi = +∞`), which is
+/// the result whenever no finite enclosure is available.
+#[derive(Clone)]
+pub struct MpInterval {
+    lo: MpFloat,
+    hi: MpFloat,
+}
+
+/// Error of [`MpInterval::from_decimal`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParseDecimalError {
+    /// The rejected text.
+    pub text: String,
+    /// What is wrong with it.
+    pub reason: &'static str,
+}
+
+impl fmt::Display for ParseDecimalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid decimal literal {:?}: {}",
+            self.text, self.reason
+        )
+    }
+}
+
+impl std::error::Error for ParseDecimalError {}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum SignClass {
+    /// `lo ≥ 0`
+    Pos,
+    /// `hi ≤ 0` and `lo < 0`
+    Neg,
+    /// `lo < 0 < hi`
+    Mixed,
+}
+
+impl MpInterval {
+    fn raw(lo: MpFloat, hi: MpFloat) -> MpInterval {
+        if lo.inf || hi.inf {
+            MpInterval::entire()
+        } else {
+            MpInterval { lo, hi }
+        }
+    }
+
+    fn thin(x: MpFloat) -> MpInterval {
+        MpInterval::raw(x, x)
+    }
+
+    /// The entire real line `(−∞, +∞)`.
+    pub fn entire() -> MpInterval {
+        MpInterval {
+            lo: MpFloat::infinity(true),
+            hi: MpFloat::infinity(false),
+        }
+    }
+
+    /// `[−1, 1]`.
+    pub fn unit() -> MpInterval {
+        MpInterval {
+            lo: MpFloat::from_i64(-1),
+            hi: MpFloat::from_i64(1),
+        }
+    }
+
+    /// Whether this is the entire line (the result of operations without finite enclosure).
+    pub fn is_entire(&self) -> bool {
+        self.lo.inf
+    }
+
+    /// Lower endpoint (−∞ for the entire line).
+    pub fn lo(&self) -> &MpFloat {
+        &self.lo
+    }
+
+    /// Upper endpoint (+∞ for the entire line).
+    pub fn hi(&self) -> &MpFloat {
+        &self.hi
+    }
+
+    /// Whether `lo = hi`.
+    pub fn is_thin(&self) -> bool {
+        !self.is_entire() && self.lo == self.hi
+    }
+
+    /// Enclosure of a double interval `[lo, hi]`, rounded outward to the working precision
+    /// (exact when the precision is at least 53 bits).
+    ///
+    /// Infinite endpoints, NaN or `lo > hi` give the entire line.
+    pub fn from_f64_interval(lo: f64, hi: f64) -> MpInterval {
+        if lo.is_nan() || hi.is_nan() || lo > hi || lo.is_infinite() || hi.is_infinite() {
+            return MpInterval::entire();
+        }
+        let p = precision();
+        MpInterval::raw(
+            round_float(&MpFloat::from_f64(lo), Round::Down, p),
+            round_float(&MpFloat::from_f64(hi), Round::Up, p),
+        )
+    }
+
+    /// Enclosure of the exact value `m · 2^e`, tight at the working precision (exact when
+    /// representable).
+    pub fn from_bigint_exp(m: &BigInt, e: i64) -> MpInterval {
+        if m.is_zero() {
+            return MpInterval::zero();
+        }
+        if e.unsigned_abs() > EXP_LIMIT as u64 {
+            return MpInterval::entire();
+        }
+        let p = precision();
+        let neg = m.sign() == Sign::Minus;
+        let mut digits = m.magnitude().to_u64_digits();
+        let mut digits2 = digits.clone();
+        MpInterval::raw(
+            round_mag(&mut digits, e, false, Round::Down.mag_up(neg), p, neg),
+            round_mag(&mut digits2, e, false, Round::Up.mag_up(neg), p, neg),
+        )
+    }
+
+    /// Enclosure of a decimal literal in TOML syntax: optional sign, decimal digits (single
+    /// underscores allowed between digits), an optional fraction `.digits`, an optional exponent
+    /// `e`/`E` with optional sign and digits. Leading zeros are accepted. `inf` and `nan` are
+    /// rejected, as are decimal exponents beyond ±100000.
+    ///
+    /// # Soundness
+    ///
+    /// The literal denotes the rational `D·10^E`. The integer `D·10^E` (for `E ≥ 0`) or the
+    /// quotient `⌊D·2^s / 10^(−E)⌋` with at least `p + 2` bits and the remainder as sticky flag
+    /// (for `E < 0`) is rounded down for the lower and up for the upper endpoint. The result
+    /// contains the exact value, is exact (thin) when the value is representable at the working
+    /// precision `p`, and otherwise has consecutive `p`-bit endpoints.
+    pub fn from_decimal(text: &str) -> Result<MpInterval, ParseDecimalError> {
+        let err = |reason| ParseDecimalError {
+            text: text.to_string(),
+            reason,
+        };
+        let s = text.trim();
+        let (neg, s) = match s.as_bytes().first() {
+            Some(b'-') => (true, &s[1..]),
+            Some(b'+') => (false, &s[1..]),
+            _ => (false, s),
+        };
+        let (mant, exp_part) = match s.find(['e', 'E']) {
+            Some(i) => (&s[..i], Some(&s[i + 1..])),
+            None => (s, None),
+        };
+        let (int_part, frac_part) = match mant.find('.') {
+            Some(i) => (&mant[..i], Some(&mant[i + 1..])),
+            None => (mant, None),
+        };
+        /// Digits with single underscores between digits; returns the digits without them.
+        fn digits(s: &str) -> Option<String> {
+            let b = s.as_bytes();
+            if b.is_empty() || b[0] == b'_' || b[b.len() - 1] == b'_' {
+                return None;
+            }
+            let mut out = String::with_capacity(b.len());
+            let mut prev_us = false;
+            for &c in b {
+                match c {
+                    b'0'..=b'9' => {
+                        out.push(c as char);
+                        prev_us = false;
+                    }
+                    b'_' if !prev_us => prev_us = true,
+                    _ => return None,
+                }
+            }
+            Some(out)
+        }
+        let mut all = digits(int_part).ok_or_else(|| err("bad integer part"))?;
+        let frac_len = match frac_part {
+            Some(f) => {
+                let f = digits(f).ok_or_else(|| err("bad fraction"))?;
+                all.push_str(&f);
+                f.len() as i64
+            }
+            None => 0,
+        };
+        let e10: i64 = match exp_part {
+            Some(e) => {
+                let (eneg, e) = match e.as_bytes().first() {
+                    Some(b'-') => (true, &e[1..]),
+                    Some(b'+') => (false, &e[1..]),
+                    _ => (false, e),
+                };
+                let d = digits(e).ok_or_else(|| err("bad exponent"))?;
+                let d = d.trim_start_matches('0');
+                if d.len() > 12 {
+                    return Err(err("exponent out of range"));
+                }
+                let v: i64 = if d.is_empty() {
+                    0
+                } else {
+                    d.parse().map_err(|_| err("bad exponent"))?
+                };
+                if eneg {
+                    -v
+                } else {
+                    v
+                }
+            }
+            None => 0,
+        };
+        let e = e10 - frac_len;
+        let d = BigUint::parse_bytes(all.as_bytes(), 10).ok_or_else(|| err("bad digits"))?;
+        if d.is_zero() {
+            return Ok(MpInterval::zero());
+        }
+        if e.abs() > MAX_DECIMAL_EXPONENT {
+            return Err(err("exponent out of range"));
+        }
+        let p = precision();
+        let ten = BigUint::from(10u32);
+        let (mut q, bexp, sticky) = if e >= 0 {
+            ((d * ten.pow(e as u32)).to_u64_digits(), 0i64, false)
+        } else {
+            let den = ten.pow((-e) as u32);
+            let s = (p as i64 + 2 + den.bits() as i64 - d.bits() as i64).max(0);
+            let num = d << s as u64;
+            let (q, r) = num_integer_div_rem(&num, &den);
+            (q.to_u64_digits(), -s, !r.is_zero())
+        };
+        let mut q2 = q.clone();
+        let lo = round_mag(&mut q, bexp, sticky, Round::Down.mag_up(neg), p, neg);
+        let hi = round_mag(&mut q2, bexp, sticky, Round::Up.mag_up(neg), p, neg);
+        Ok(MpInterval::raw(lo, hi))
+    }
+
+    /// The endpoints rounded outward to doubles: `(lo↓, hi↑)`, so `[lo, hi] ⊆ [a, b]` for the
+    /// returned `(a, b)`. The entire line gives `(−∞, +∞)`.
+    pub fn to_f64_outward(&self) -> (f64, f64) {
+        (self.inf_f64(), self.sup_f64())
+    }
+
+    /// Lower endpoint rounded down to a double.
+    pub fn inf_f64(&self) -> f64 {
+        self.lo.to_f64(Round::Down)
+    }
+
+    /// Upper endpoint rounded up to a double.
+    pub fn sup_f64(&self) -> f64 {
+        self.hi.to_f64(Round::Up)
+    }
+
+    /// A point of the interval (its midpoint rounded to the working precision, clamped into the
+    /// interval); zero for the entire line.
+    pub fn mid_float(&self) -> MpFloat {
+        self.mid_float_p(precision())
+    }
+
+    fn mid_float_p(&self, p: u32) -> MpFloat {
+        if self.is_entire() {
+            return MpFloat::ZERO;
+        }
+        let m = add_r(&self.lo, &self.hi, Round::Down, p).scale2(-1);
+        if m.inf {
+            return self.lo;
+        }
+        *min_f(max_f(&m, &self.lo), &self.hi)
+    }
+
+    /// The thin interval at [`MpInterval::mid_float`].
+    pub fn mid(&self) -> MpInterval {
+        MpInterval::thin(self.mid_float())
+    }
+
+    /// The midpoint as a double (approximate, not rigorous).
+    pub fn mid_f64(&self) -> f64 {
+        let m = self.mid_float();
+        let d = m.to_f64(Round::Down);
+        let u = m.to_f64(Round::Up);
+        if d == u || !d.is_finite() || !u.is_finite() {
+            return d;
+        }
+        // pick the nearer of the two bracketing doubles
+        let md = sub_r(&m, &MpFloat::from_f64(d), Round::Up, 64);
+        let mu = sub_r(&MpFloat::from_f64(u), &m, Round::Up, 64);
+        if cmp_float(&md, &mu) == Ordering::Greater {
+            u
+        } else {
+            d
+        }
+    }
+
+    /// An upper bound of the radius `(hi − lo)/2`, as a double (`+∞` for the entire line).
+    pub fn rad_f64(&self) -> f64 {
+        self.width_upper().scale2(-1).to_f64(Round::Up)
+    }
+
+    /// An upper bound of the width `hi − lo`, as a double (`+∞` for the entire line).
+    pub fn width_f64(&self) -> f64 {
+        self.width_upper().to_f64(Round::Up)
+    }
+
+    fn width_upper(&self) -> MpFloat {
+        if self.is_entire() {
+            return MpFloat::infinity(false);
+        }
+        sub_r(&self.hi, &self.lo, Round::Up, precision())
+    }
+
+    /// Upper bound of `max(|lo|, |hi|)`.
+    fn mag_upper(&self) -> MpFloat {
+        if self.is_entire() {
+            return MpFloat::infinity(false);
+        }
+        *max_f(&self.lo.abs(), &self.hi.abs())
+    }
+
+    /// Whether the real `x` lies in the interval (exact comparison; NaN is never contained).
+    pub fn contains_f64(&self, x: f64) -> bool {
+        if x.is_nan() {
+            return false;
+        }
+        if self.is_entire() {
+            return true;
+        }
+        let v = MpFloat::from_f64(x);
+        self.lo <= v && v <= self.hi
+    }
+
+    /// Whether every element is `> 0`.
+    pub fn is_certainly_positive(&self) -> bool {
+        !self.is_entire() && cmp_float(&self.lo, &MpFloat::ZERO) == Ordering::Greater
+    }
+
+    /// Whether every element is `< 0`.
+    pub fn is_certainly_negative(&self) -> bool {
+        !self.is_entire() && cmp_float(&self.hi, &MpFloat::ZERO) == Ordering::Less
+    }
+
+    /// Whether `0 ∈ self`.
+    pub fn contains_zero(&self) -> bool {
+        self.lo <= MpFloat::ZERO && MpFloat::ZERO <= self.hi
+    }
+
+    /// The smallest interval containing both (exact, no rounding).
+    pub fn hull(&self, other: &MpInterval) -> MpInterval {
+        MpInterval::raw(*min_f(&self.lo, &other.lo), *max_f(&self.hi, &other.hi))
+    }
+
+    /// The intersection, or `None` when it is empty (exact, no rounding).
+    pub fn intersect(&self, other: &MpInterval) -> Option<MpInterval> {
+        let lo = *max_f(&self.lo, &other.lo);
+        let hi = *min_f(&self.hi, &other.hi);
+        if cmp_float(&lo, &hi) == Ordering::Greater {
+            None
+        } else if lo.inf || hi.inf {
+            Some(MpInterval::entire())
+        } else {
+            Some(MpInterval { lo, hi })
+        }
+    }
+
+    /// Whether `self ⊆ other`.
+    pub fn subset(&self, other: &MpInterval) -> bool {
+        other.lo <= self.lo && self.hi <= other.hi
+    }
+
+    /// Whether `self` lies in the interior of `other`: `other.lo < self.lo` and
+    /// `self.hi < other.hi` (the entire line is in the interior of nothing).
+    pub fn interior(&self, other: &MpInterval) -> bool {
+        other.lo < self.lo && self.hi < other.hi
+    }
+
+    /// `[lo − eps, hi + eps]` rounded outward at the working precision (`|eps|` is used; NaN
+    /// or infinite `eps` gives the entire line).
+    pub fn inflate(&self, eps: f64) -> MpInterval {
+        if !eps.is_finite() || self.is_entire() {
+            return MpInterval::entire();
+        }
+        let p = precision();
+        let e = MpFloat::from_f64(eps.abs());
+        MpInterval::raw(
+            sub_r(&self.lo, &e, Round::Down, p),
+            add_r(&self.hi, &e, Round::Up, p),
+        )
+    }
+
+    /// The interval rounded outward to `bits` bits of precision.
+    pub fn to_precision(&self, bits: u32) -> MpInterval {
+        self.round_out(clamp_precision(bits))
+    }
+
+    fn round_out(&self, p: u32) -> MpInterval {
+        if self.is_entire() {
+            return self.clone();
+        }
+        MpInterval::raw(
+            round_float(&self.lo, Round::Down, p),
+            round_float(&self.hi, Round::Up, p),
+        )
+    }
+
+    /// Enclosure of π at the working precision (tight: consecutive endpoints).
+    pub fn pi() -> MpInterval {
+        let p = precision();
+        pi_enclosure(guarded(p, 16)).round_out(p)
+    }
+
+    /// `|x|` as an interval (tight).
+    pub fn abs(&self) -> MpInterval {
+        if self.is_entire() {
+            return MpInterval::entire();
+        }
+        match self.sign_class() {
+            SignClass::Pos => self.clone(),
+            SignClass::Neg => -self.clone(),
+            SignClass::Mixed => MpInterval::raw(MpFloat::ZERO, self.mag_upper()),
+        }
+    }
+
+    fn sign_class(&self) -> SignClass {
+        if !self.lo.is_sign_negative() {
+            SignClass::Pos
+        } else if self.hi <= MpFloat::ZERO {
+            SignClass::Neg
+        } else {
+            SignClass::Mixed
+        }
+    }
+
+    // --- operations at an explicit precision ---------------------------------------------
+
+    fn add_p(&self, o: &MpInterval, p: u32) -> MpInterval {
+        if self.is_entire() || o.is_entire() {
+            return MpInterval::entire();
+        }
+        MpInterval::raw(
+            add_r(&self.lo, &o.lo, Round::Down, p),
+            add_r(&self.hi, &o.hi, Round::Up, p),
+        )
+    }
+
+    fn sub_p(&self, o: &MpInterval, p: u32) -> MpInterval {
+        if self.is_entire() || o.is_entire() {
+            return MpInterval::entire();
+        }
+        MpInterval::raw(
+            sub_r(&self.lo, &o.hi, Round::Down, p),
+            sub_r(&self.hi, &o.lo, Round::Up, p),
+        )
+    }
+
+    fn neg_i(&self) -> MpInterval {
+        if self.is_entire() {
+            return MpInterval::entire();
+        }
+        MpInterval {
+            lo: self.hi.negate(),
+            hi: self.lo.negate(),
+        }
+    }
+
+    /// Product by sign classes (at most two endpoint products except when both straddle 0).
+    fn mul_p(&self, o: &MpInterval, p: u32) -> MpInterval {
+        use SignClass::*;
+        if self.is_entire() || o.is_entire() {
+            return MpInterval::entire();
+        }
+        let (a, b, c, d) = (&self.lo, &self.hi, &o.lo, &o.hi);
+        let dn = |x: &MpFloat, y: &MpFloat| mul_r(x, y, Round::Down, p);
+        let up = |x: &MpFloat, y: &MpFloat| mul_r(x, y, Round::Up, p);
+        let (lo, hi) = match (self.sign_class(), o.sign_class()) {
+            (Pos, Pos) => (dn(a, c), up(b, d)),
+            (Pos, Neg) => (dn(b, c), up(a, d)),
+            (Pos, Mixed) => (dn(b, c), up(b, d)),
+            (Neg, Pos) => (dn(a, d), up(b, c)),
+            (Neg, Neg) => (dn(b, d), up(a, c)),
+            (Neg, Mixed) => (dn(a, d), up(a, c)),
+            (Mixed, Pos) => (dn(a, d), up(b, d)),
+            (Mixed, Neg) => (dn(b, c), up(a, c)),
+            (Mixed, Mixed) => {
+                let (l1, l2) = (dn(a, d), dn(b, c));
+                let (h1, h2) = (up(a, c), up(b, d));
+                (*min_f(&l1, &l2), *max_f(&h1, &h2))
+            }
+        };
+        MpInterval::raw(lo, hi)
+    }
+
+    /// Quotient; the entire line when `0 ∈ o`.
+    fn div_p(&self, o: &MpInterval, p: u32) -> MpInterval {
+        if self.is_entire() || o.is_entire() || o.contains_zero() {
+            return MpInterval::entire();
+        }
+        if o.lo.is_sign_negative() {
+            // o < 0: x/o = (−x)/(−o)
+            return self.neg_i().div_p(&o.neg_i(), p);
+        }
+        // o > 0: x/y is increasing in x; for fixed x its minimum over y is at y = hi if x ≥ 0,
+        // at y = lo if x < 0 (and symmetrically for the maximum).
+        let (a, b, c, d) = (&self.lo, &self.hi, &o.lo, &o.hi);
+        let lo = div_r(a, if a.is_sign_negative() { c } else { d }, Round::Down, p);
+        let hi = div_r(b, if b.is_sign_negative() { d } else { c }, Round::Up, p);
+        MpInterval::raw(lo, hi)
+    }
+
+    /// Division by a positive integer.
+    fn div_u64_p(&self, d: u64, p: u32) -> MpInterval {
+        if self.is_entire() || d == 0 {
+            return MpInterval::entire();
+        }
+        MpInterval::raw(
+            div_u64_r(&self.lo, d, Round::Down, p),
+            div_u64_r(&self.hi, d, Round::Up, p),
+        )
+    }
+
+    fn sqr_p(&self, p: u32) -> MpInterval {
+        if self.is_entire() {
+            return MpInterval::entire();
+        }
+        let (a, b) = (&self.lo, &self.hi);
+        match self.sign_class() {
+            SignClass::Pos => {
+                MpInterval::raw(mul_r(a, a, Round::Down, p), mul_r(b, b, Round::Up, p))
+            }
+            SignClass::Neg => {
+                MpInterval::raw(mul_r(b, b, Round::Down, p), mul_r(a, a, Round::Up, p))
+            }
+            SignClass::Mixed => {
+                let m = self.mag_upper();
+                MpInterval::raw(MpFloat::ZERO, mul_r(&m, &m, Round::Up, p))
+            }
+        }
+    }
+
+    fn scale2(&self, k: i64) -> MpInterval {
+        if self.is_entire() {
+            return MpInterval::entire();
+        }
+        MpInterval::raw(self.lo.scale2(k), self.hi.scale2(k))
+    }
+
+    fn clamp_unit(self) -> MpInterval {
+        let one = MpFloat::from_i64(1);
+        let m_one = MpFloat::from_i64(-1);
+        if self.is_entire() {
+            return MpInterval::unit();
+        }
+        let lo = *max_f(&self.lo, &m_one);
+        let hi = *min_f(&self.hi, &one);
+        if lo > hi {
+            // cannot happen for sound inputs; stay sound anyway
+            return MpInterval::unit();
+        }
+        MpInterval { lo, hi }
+    }
+
+    /// `(sin X, cos X)` at precision `p`; see the `Scalar::sin_cos` implementation.
+    fn sin_cos_p(&self, p: u32) -> (MpInterval, MpInterval) {
+        let p = clamp_precision(p);
+        let unit = || (MpInterval::unit(), MpInterval::unit());
+        if self.is_entire() || self.mag_upper().top() > 62 {
+            return unit();
+        }
+        if self.lo == self.hi {
+            return sin_cos_point(&self.lo, p);
+        }
+        let width = self.width_upper_p(p);
+        if width >= MpFloat::from_i64(7) {
+            return unit();
+        }
+        if width.top() < -20 {
+            // midpoint form
+            let w = guarded(p, 16);
+            let m = self.mid_float_p(w);
+            let rho = *max_f(
+                &sub_r(&self.hi, &m, Round::Up, w),
+                &sub_r(&m, &self.lo, Round::Up, w),
+            );
+            let (sm, cm) = sin_cos_point(&m, w);
+            let r = MpInterval::raw(rho.negate(), rho);
+            let e2 = mul_r(&rho, &rho, Round::Up, w).scale2(-1);
+            let e = MpInterval::raw(e2.negate(), e2);
+            let s = sm.add_p(&cm.mul_p(&r, w), w).add_p(&e, w);
+            let c = cm.sub_p(&sm.mul_p(&r, w), w).add_p(&e, w);
+            return (s.round_out(p).clamp_unit(), c.round_out(p).clamp_unit());
+        }
+        // endpoint form with critical points
+        let (sa, ca) = sin_cos_point(&self.lo, p);
+        let (sb, cb) = sin_cos_point(&self.hi, p);
+        let w = guarded(p, 16);
+        let pi = pi_enclosure(w);
+        let half_pi = pi.scale2(-1);
+        // sin: critical points π/2 + jπ (value (−1)^j); cos: jπ (value (−1)^j)
+        let js = self.sub_p(&half_pi, w).div_p(&pi, w);
+        let jc = self.div_p(&pi, w);
+        let extend = |lo_hi: MpInterval, j: &MpInterval| -> MpInterval {
+            let (Some(jl), Some(jh)) = (j.lo.floor_i64(), j.hi.floor_i64()) else {
+                return MpInterval::unit();
+            };
+            // integers in j: ceil(j.lo) ..= floor(j.hi)
+            let first = if MpFloat::from_i64(jl) == j.lo {
+                jl
+            } else {
+                jl + 1
+            };
+            let (mut has_even, mut has_odd) = (false, false);
+            if first <= jh {
+                if jh - first >= 1 {
+                    has_even = true;
+                    has_odd = true;
+                } else if first.rem_euclid(2) == 0 {
+                    has_even = true;
+                } else {
+                    has_odd = true;
+                }
+            }
+            let mut r = lo_hi;
+            if has_even {
+                r = r.hull(&MpInterval::thin(MpFloat::from_i64(1)));
+            }
+            if has_odd {
+                r = r.hull(&MpInterval::thin(MpFloat::from_i64(-1)));
+            }
+            r
+        };
+        let s = extend(sa.hull(&sb), &js);
+        let c = extend(ca.hull(&cb), &jc);
+        (s.clamp_unit(), c.clamp_unit())
+    }
+
+    fn width_upper_p(&self, p: u32) -> MpFloat {
+        sub_r(&self.hi, &self.lo, Round::Up, p)
+    }
+}
+
+/// Constants for `sin_cos` at one internal precision `w`.
+struct TrigConsts {
+    /// Enclosure of π.
+    pi: MpInterval,
+    /// An approximation of 2/π (only used to choose the reduction multiple `k`).
+    two_over_pi: MpFloat,
+    /// Enclosures of `1/n!`, `n = 0, 1, …`.
+    inv_fact: Vec<MpInterval>,
+}
+
+/// The constants for precision `w` with at least `nfact + 1` inverse factorials, cached per
+/// thread (a few precisions at a time).
+fn trig_consts(w: u32, nfact: usize) -> Rc<TrigConsts> {
+    let cached = TRIG_CACHE.with(|c| {
+        c.borrow()
+            .iter()
+            .find(|(p, _)| *p == w)
+            .map(|(_, v)| v.clone())
+    });
+    if let Some(tc) = &cached {
+        if tc.inv_fact.len() > nfact {
+            return tc.clone();
+        }
+    }
+    let (pi, two_over_pi) = match &cached {
+        Some(tc) => (tc.pi.clone(), tc.two_over_pi),
+        None => {
+            let pi = compute_pi(w);
+            let t = MpInterval::thin(MpFloat::from_i64(2)).div_p(&pi, w);
+            (pi, t.mid_float_p(w))
+        }
+    };
+    let n_max = nfact.max(2 * (w as usize / 4) + 8);
+    let mut inv_fact = Vec::with_capacity(n_max + 1);
+    inv_fact.push(MpInterval::one());
+    for n in 1..=n_max {
+        let next = inv_fact[n - 1].div_u64_p(n as u64, w);
+        inv_fact.push(next);
+    }
+    let tc = Rc::new(TrigConsts {
+        pi,
+        two_over_pi,
+        inv_fact,
+    });
+    TRIG_CACHE.with(|c| {
+        let mut c = c.borrow_mut();
+        c.retain(|(p, _)| *p != w);
+        if c.len() >= 8 {
+            c.remove(0);
+        }
+        c.push((w, tc.clone()));
+    });
+    tc
+}
+
+/// Enclosure of π at precision `w` (cached).
+fn pi_enclosure(w: u32) -> MpInterval {
+    trig_consts(w, 0).pi.clone()
+}
+
+/// Enclosure of π at precision `w`.
+///
+/// # Soundness
+///
+/// Machin's formula `π = 16 atan(1/5) − 4 atan(1/239)` (Brent & Zimmermann, MCA §4.9.1) with
+/// each arctangent series `atan(1/n) = Σ (−1)^k / ((2k+1) n^(2k+1))` summed in interval
+/// arithmetic at `w + 16` bits; the alternating tail with decreasing terms is bounded by the
+/// first omitted term (Leibniz), whose enclosure's upper endpoint `t` is added as `[−t, t]`.
+fn compute_pi(w: u32) -> MpInterval {
+    let wp = guarded(w, 16);
+    let atan_inv = |n: u64| -> MpInterval {
+        let n2 = n * n;
+        let mut pw = MpInterval::one().div_u64_p(n, wp); // 1/n^(2k+1)
+        let mut sum = MpInterval::zero();
+        let mut k: u64 = 0;
+        loop {
+            let term = pw.div_u64_p(2 * k + 1, wp);
+            if term.hi.top() < -(wp as i64) - 8 {
+                let t = term.hi;
+                return sum.add_p(&MpInterval::raw(t.negate(), t), wp);
+            }
+            sum = if k.is_multiple_of(2) {
+                sum.add_p(&term, wp)
+            } else {
+                sum.sub_p(&term, wp)
+            };
+            pw = pw.div_u64_p(n2, wp);
+            k += 1;
+        }
+    };
+    atan_inv(5)
+        .scale2(4)
+        .sub_p(&atan_inv(239).scale2(2), wp)
+        .round_out(w)
+}
+
+/// `(sin x, cos x)` for a point `x`, rounded outward to `p` bits.
+///
+/// # Soundness
+///
+/// With `w = max(p, 64) + 48 + max(0, ⌈log₂|x|⌉)` bits: `k` is an integer (exactly representable;
+/// any integer is valid, the nearest to `x·2/π` keeps `|r| ≲ π/4`); `r = x − k·π/2` is enclosed
+/// using the interval `π/2`, so the true reduced argument lies in `r`, and `sin x`, `cos x`
+/// follow exactly from `sin r`, `cos r` by the quadrant `k mod 4`. `sin r`, `cos r` come from
+/// [`taylor_sin_cos`] at `r/2^j` (exact scaling) followed by `j` interval evaluations of the
+/// double-angle identities `sin 2a = 2 sin a cos a`, `cos 2a = 1 − 2 sin² a` (MCA §4.3), which
+/// cost about `j` of the guard bits. Outward rounding to `p` bits keeps the enclosure; intersecting with
+/// `[−1, 1]` is exact.
+fn sin_cos_point(x: &MpFloat, p: u32) -> (MpInterval, MpInterval) {
+    if x.inf || x.top() > 62 {
+        return (MpInterval::unit(), MpInterval::unit());
+    }
+    if x.len == 0 {
+        return (MpInterval::zero(), MpInterval::one());
+    }
+    let w = guarded(p.max(64), 48 + x.top().max(0) as u32);
+    let tc = trig_consts(w, 0);
+    let xi = MpInterval::thin(*x);
+    let half_pi = tc.pi.scale2(-1);
+    let q = mul_r(x, &tc.two_over_pi, Round::Down, w);
+    let k = add_r(&q, &MpFloat::pow2(false, -1), Round::Down, w)
+        .floor_i64()
+        .unwrap_or(0);
+    let kf = MpInterval::thin(MpFloat::from_i64(k));
+    let r = xi.sub_p(&kf.mul_p(&half_pi, w), w);
+    // halve the argument j times (fewer Taylor terms), then double back with
+    // sin 2a = 2 sin a cos a, cos 2a = 1 − 2 sin² a (exact identities, evaluated in intervals)
+    let j = (r.mag_upper().top() + 6).clamp(0, 12);
+    let Some((mut s, mut c)) = taylor_sin_cos(&r.scale2(-j), w) else {
+        return (MpInterval::unit(), MpInterval::unit());
+    };
+    let one = MpInterval::one();
+    for _ in 0..j {
+        let s2 = s.mul_p(&c, w).scale2(1);
+        c = one.sub_p(&s.sqr_p(w).scale2(1), w);
+        s = s2;
+    }
+    let (s, c) = match k.rem_euclid(4) {
+        0 => (s, c),
+        1 => (c, s.neg_i()),
+        2 => (s.neg_i(), c.neg_i()),
+        _ => (c.neg_i(), s),
+    };
+    (s.round_out(p).clamp_unit(), c.round_out(p).clamp_unit())
+}
+
+/// `x^n` rounded up, for `x ≥ 0` (binary powering at precision `p`).
+fn pow_up(x: &MpFloat, mut n: u64, p: u32) -> MpFloat {
+    let mut result = MpFloat::from_i64(1);
+    let mut base = round_float(x, Round::Up, p);
+    while n > 0 {
+        if n & 1 == 1 {
+            result = mul_r(&result, &base, Round::Up, p);
+        }
+        n >>= 1;
+        if n > 0 {
+            base = mul_r(&base, &base, Round::Up, p);
+        }
+    }
+    result
+}
+
+/// `(sin r, cos r)` for an interval `r` (meant for `|r| ≲ 1`) at precision `w`, or `None` if
+/// `r` is too large for a reasonable number of terms.
+///
+/// # Soundness
+///
+/// `sin r = Σ_{k<N} (−1)^k r^(2k+1)/(2k+1)! + R_s` with `|R_s| ≤ ρ^(2N+1)/(2N+1)!`, and
+/// `cos r = Σ_{k<N} (−1)^k r^(2k)/(2k)! + R_c` with `|R_c| ≤ ρ^(2N)/(2N)!` (Lagrange form of
+/// the Taylor remainder; all derivatives of sin and cos are bounded by 1 in magnitude), for
+/// `ρ ≥ |r|`. The polynomials in `t = r²` are evaluated by Horner's rule in interval arithmetic
+/// with interval enclosures of the coefficients `1/n!`; the remainder bounds are computed with
+/// upward rounding from the upper endpoints of those enclosures.
+fn taylor_sin_cos(r: &MpInterval, w: u32) -> Option<(MpInterval, MpInterval)> {
+    let rho = r.mag_upper();
+    // choose N: smallest with ρ^(2N)/(2N)! < 2^-(w+4) (estimate; rigor comes from the bound)
+    let l = rho.to_f64(Round::Up).log2();
+    let target = -(w as f64) - 4.0;
+    let mut n_terms = 1usize;
+    if rho.len > 0 {
+        let mut lf = 0.0f64;
+        let mut n = 0usize;
+        loop {
+            n += 1;
+            lf += (n as f64).log2();
+            if n.is_multiple_of(2) && n as f64 * l - lf < target {
+                n_terms = n / 2;
+                break;
+            }
+            if n > 2000 {
+                return None;
+            }
+        }
+    }
+    let tc = trig_consts(w, 2 * n_terms + 1);
+    let f = &tc.inv_fact;
+    let t = r.sqr_p(w);
+    // Horner: acc = a_{N-1}; acc = a_k + acc·t, with a_k = (−1)^k f[2k+1] (sin), f[2k] (cos)
+    let signed = |x: &MpInterval, k: usize| {
+        if k.is_multiple_of(2) {
+            x.clone()
+        } else {
+            x.neg_i()
+        }
+    };
+    let mut acc_s = signed(&f[2 * n_terms - 1], n_terms - 1);
+    let mut acc_c = signed(&f[2 * n_terms - 2], n_terms - 1);
+    for k in (0..n_terms - 1).rev() {
+        let (fs, fc) = (&f[2 * k + 1], &f[2 * k]);
+        let (ms, mc) = (acc_s.mul_p(&t, w), acc_c.mul_p(&t, w));
+        if k.is_multiple_of(2) {
+            acc_s = fs.add_p(&ms, w);
+            acc_c = fc.add_p(&mc, w);
+        } else {
+            acc_s = ms.sub_p(fs, w);
+            acc_c = mc.sub_p(fc, w);
+        }
+    }
+    let sin_poly = r.mul_p(&acc_s, w);
+    // remainder bounds (only need to be upper bounds: computed at 64 bits, rounded up)
+    let rn = |n: usize| {
+        let v = mul_r(&pow_up(&rho, n as u64, 64), &f[n].hi, Round::Up, 64);
+        MpInterval::raw(v.negate(), v)
+    };
+    let sin = sin_poly.add_p(&rn(2 * n_terms + 1), w);
+    let cos = acc_c.add_p(&rn(2 * n_terms), w);
+    Some((sin, cos))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trait implementations
+// ---------------------------------------------------------------------------------------------
+
+impl PartialEq for MpInterval {
+    /// Equality of the endpoints (exact).
+    fn eq(&self, other: &Self) -> bool {
+        self.lo == other.lo && self.hi == other.hi
+    }
+}
+
+impl fmt::Debug for MpInterval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_entire() {
+            return write!(f, "[-inf, inf]");
+        }
+        let bits = self
+            .lo
+            .significant_bits()
+            .max(self.hi.significant_bits())
+            .max(1);
+        let digits = (bits as f64 * std::f64::consts::LOG10_2) as usize + 2;
+        write!(
+            f,
+            "[{}, {}]",
+            self.lo.to_decimal_string(digits, Round::Down),
+            self.hi.to_decimal_string(digits, Round::Up)
+        )
+    }
+}
+
+impl fmt::Display for MpInterval {
+    /// Outward-rounded decimal endpoints; the precision (`{:.N}`) gives significant digits
+    /// (default 20).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_entire() {
+            return write!(f, "[-inf, inf]");
+        }
+        let digits = f.precision().unwrap_or(20);
+        write!(
+            f,
+            "[{}, {}]",
+            self.lo.to_decimal_string(digits, Round::Down),
+            self.hi.to_decimal_string(digits, Round::Up)
+        )
+    }
+}
+
+macro_rules! binop {
+    ($Tr:ident, $m:ident, $f:ident) => {
+        impl $Tr for MpInterval {
+            type Output = MpInterval;
+            #[inline]
+            fn $m(self, o: MpInterval) -> MpInterval {
+                self.$f(&o, precision())
+            }
+        }
+        impl $Tr<&MpInterval> for MpInterval {
+            type Output = MpInterval;
+            #[inline]
+            fn $m(self, o: &MpInterval) -> MpInterval {
+                self.$f(o, precision())
+            }
+        }
+        impl $Tr<MpInterval> for &MpInterval {
+            type Output = MpInterval;
+            #[inline]
+            fn $m(self, o: MpInterval) -> MpInterval {
+                self.$f(&o, precision())
+            }
+        }
+        impl $Tr<&MpInterval> for &MpInterval {
+            type Output = MpInterval;
+            #[inline]
+            fn $m(self, o: &MpInterval) -> MpInterval {
+                self.$f(o, precision())
+            }
+        }
+    };
+}
+
+binop!(Add, add, add_p);
+binop!(Sub, sub, sub_p);
+binop!(Mul, mul, mul_p);
+binop!(Div, div, div_p);
+
+impl Neg for MpInterval {
+    type Output = MpInterval;
+    fn neg(self) -> MpInterval {
+        self.neg_i()
+    }
+}
+
+impl Neg for &MpInterval {
+    type Output = MpInterval;
+    fn neg(self) -> MpInterval {
+        self.neg_i()
+    }
+}
+
+impl Zero for MpInterval {
+    fn zero() -> Self {
+        MpInterval::thin(MpFloat::ZERO)
+    }
+    fn is_zero(&self) -> bool {
+        self.lo.is_zero() && self.hi.is_zero()
+    }
+}
+
+impl One for MpInterval {
+    fn one() -> Self {
+        MpInterval::thin(MpFloat::from_i64(1))
+    }
+}
+
+impl crate::arith::scalar::Scalar for MpInterval {
+    /// Exact embedding of a double (rounded outward if the working precision is below 53 bits;
+    /// NaN and infinities give the entire line).
+    fn from_exact(x: f64) -> Self {
+        MpInterval::from_f64_interval(x, x)
+    }
+
+    /// `(sin X, cos X)` at the working precision, tight (a few ulps) on thin arguments.
+    ///
+    /// # Soundness
+    ///
+    /// * Thin `X = {x}` with `|x| < 2⁶²`: see `sin_cos_point` (Machin π, interval argument
+    ///   reduction with `log₂|x| + 48` guard bits, Taylor series with Lagrange remainder).
+    /// * Narrow `X` (width below `2⁻²⁰`) of radius `ρ` around a point `m ∈ X`: by Taylor's theorem with
+    ///   Lagrange remainder, `sin x ∈ sin m + cos m·[−ρ, ρ] + [−ρ²/2, ρ²/2]` and
+    ///   `cos x ∈ cos m − sin m·[−ρ, ρ] + [−ρ²/2, ρ²/2]` for `|x − m| ≤ ρ`.
+    /// * Wider `X = [a, b]`: the extrema of `sin` on `[a, b]` are attained at `a`, `b` or at
+    ///   interior critical points `π/2 + jπ`, where `sin = (−1)^j`; the integers `j` are
+    ///   enclosed by `(X − π/2)/π` in interval arithmetic, and similarly `jπ` for `cos`. The
+    ///   result is the hull of the endpoint enclosures and of `±1` where a critical point may lie.
+    /// * Width `≥ 7 > 2π`, `|x| ≥ 2⁶²` or the entire line: `[−1, 1]`.
+    ///
+    /// All results are intersected with `[−1, 1]`.
+    fn sin_cos(&self) -> (Self, Self) {
+        self.sin_cos_p(precision())
+    }
+
+    /// Tight square: `[min x², max x²]` over the interval, never negative.
+    fn sqr(&self) -> Self {
+        self.sqr_p(precision())
+    }
+
+    /// `max(|lo|, |hi|)` as a double (approximate; `+∞` for the entire line).
+    fn mag(&self) -> f64 {
+        self.mag_upper().to_f64(Round::Up)
+    }
+}

@@ -1,0 +1,8 @@
+//! The validated flow: Taylor coefficients from the model's own code, a-priori enclosures,
+//! Lohner sets, the C¹ flow and the section crossing, in double and in multiprecision.
+
+pub mod dynamics;
+pub mod enclose;
+pub mod enclose_mp;
+pub mod step;
+pub mod taylor;

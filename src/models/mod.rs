@@ -1,0 +1,3 @@
+//! The models, each written once over [`crate::arith::scalar::Scalar`].
+
+pub mod gomes_ruina;

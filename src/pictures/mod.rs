@@ -1,0 +1,5 @@
+//! Figures (SVG): the gait, the branch, the widths, the perturbation study, and an animation.
+
+pub mod animate;
+pub mod perturb;
+pub mod plot;

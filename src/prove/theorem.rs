@@ -1,0 +1,1540 @@
+//! Theorems about the whole model family, proved by interval branch-and-bound.
+//!
+//! # `pull-at-liftoff`
+//!
+//! **Statement.** For every parameter point of the region (units `m_l = l_l = g = 1`) and every
+//! torso rate `w`, at the symmetric double-support state `θ1 = a`, `θ2 = −a`, `θ3 = π`,
+//! `θ̇1 = θ̇2 = 0`, `θ̇3 = w`: the lift-off acceleration `ÿ_swing(0)` is negative (the new swing
+//! foot cannot lift) or the stance normal force `F_y(0)` is negative (the ground must pull).
+//! Equivalently: wherever the new swing foot can lift off, a push-only floor cannot hold the
+//! stance foot. No gait of the family walks on a push-only floor.
+//!
+//! **Region.** A box in `x = (a, p_l, s, m_t, p_t, I_t, K)` with the leg's central inertia
+//! `I_l = s · p_l (1 − p_l)`. For a leg whose mass lies along its length, `I_l ≤ p_l (1 − p_l)`
+//! (equality: the mass split between hip and foot), so `s ∈ [0, 1]` is the whole physical range;
+//! the coupled constraint is handled exactly by this parametrisation. The default region is
+//! [`DEFAULT_REGION`].
+//!
+//! # The identities (`MODEL.md`, last section)
+//!
+//! With `J = I_l + p_l²`, `I3 = I_t + m_t p_t²`, `D = J + p_l cos 2a`, `A2 = J − p_l cos² a`,
+//! `X = 2(1 − p_l) + m_t I_t / I3`, `N = A2 D + J X cos² a`, `P = K a + p_l sin a`, `W = 2 + m_t`
+//! (the weight) and `m = m_t I_t / I3`, the equations of motion at the symmetric state give, for
+//! every `w`,
+//!
+//! ```text
+//! J sin(a) F_y = N θ̈1 + A2 P,      J (θ̈1 + θ̈2) = D θ̈1 + P,      lift-off = −sin(a) (θ̈1 + θ̈2),
+//! θ̈1(w) = θ̈1(0) − m_t p_t sin(a) w² / S,       S = det M / (J I3),
+//! lift-off(w = 0) = −sin(a) Q / (J S),      Q = D W sin a + P (2(1 − p_l) + m_t sin² a + m cos² a).
+//! ```
+//!
+//! The first two eliminate `w`; the third says that the torso's spin only ever lowers `θ̈1`
+//! (`S > 0`, the Schur complement of the positive definite `M`); the last is the second at `w = 0`
+//! with `θ̈1(0)` solved from the equations. `tests/theorem.rs` checks all of them against the
+//! model's own code ([`crate::models::gomes_ruina`]: `accelerations`, `ground_reaction`,
+//! `lift_off_acceleration`, `mass_matrix_and_rhs`) *exactly*, by running that generic code on
+//! rational numbers at angles with rational sine and cosine, and also in `f64` and in intervals.
+//!
+//! # The rewritten forms used for enclosures
+//!
+//! With `q = 1 − p_l`, `t = q (1 − s)`, `r = 1 − t` (so `J = p_l r`), `u = cos² a`, `v = sin² a`
+//! and `m = 1 / (1/m_t + p_t²/I_t)`:
+//!
+//! ```text
+//! D = p_l (2u − t)
+//! N = N⁺ + p_l v D,    N⁺ = p_l u (2 q s + r m) + p_l² t²
+//! S = [p_l q² + s q (p_l (r + p_l) + 2q) + 4 p_l u v] / r + m_t v + m u
+//! Q = p_l sin a (4u + 2 q s + m_t (u + r) + m u) + K a (2q + m_t v + m u)
+//! ```
+//!
+//! These equal the definitions (checked exactly in the tests, against the definitions and the
+//! model) and repeat few variables, so their interval enclosures are tight. They also show why
+//! the theorem holds: every term is non-negative, so `N ≥ N⁺ > 0` wherever `D ≥ 0` (`N ≤ 0`
+//! happens only where `D < 0`), `S > 0`, and `Q > 0` everywhere: at `w = 0` the foot never lifts,
+//! only the torso's spin can lift it. In these forms one interval evaluation decides the whole
+//! default region (and far wider ones); the branch-and-bound does real work with model evidence
+//! (below) and where a region reaches `a = 0`, where the statement is false.
+//!
+//! # The proof per sub-box
+//!
+//! Each leaf of the bisection is proved by one of three arguments, every inequality checked
+//! *certainly* in outward-rounded interval arithmetic over the whole leaf:
+//!
+//! * **pull** (`P`): `sin a > 0`, `J > 0`, `p_l > 0`, `D > 0`, `N⁺ > 0` (so
+//!   `N = N⁺ + p_l v D > 0`) and `B = −P X cos² a / (D sin a) < 0`. If lift-off `≥ 0` then
+//!   `θ̈1 + θ̈2 ≤ 0`, so `D θ̈1 + P ≤ 0` and `θ̈1 ≤ −P/D`; with `N > 0`,
+//!   `J sin(a) F_y ≤ −N P/D + A2 P = −J X P cos² a / D`, i.e. `F_y ≤ B < 0`.
+//! * **no-lift** (`N`): `sin a > 0`, `J > 0`, `p_l > 0`, `S > 0`, `m_t, p_t ≥ 0`, `D ≤ 0` and the
+//!   lift-off acceleration at `w = 0`, `L0`, negative. Then `θ̈1(w) ≤ θ̈1(0)`, so
+//!   `D θ̈1(w) ≥ D θ̈1(0)` and `lift-off(w) = −sin(a) (D θ̈1(w) + P)/J ≤ L0 < 0` for every `w`.
+//! * **split** (`S`): the sign of `D` is unknown, but `N⁺ > 0`, `P > 0`, `X > 0`, `cos a > 0`
+//!   and the no-lift conditions other than `D ≤ 0` hold. At each point either `D > 0` (then
+//!   `N > N⁺ > 0`, `B < 0`, and the pull argument applies) or `D ≤ 0` (the no-lift argument
+//!   applies).
+//!
+//! # Evidence for the facts at rest
+//!
+//! The facts at `w = 0`, `L0 < 0` and `S > 0`, come from one of two sources ([`Evidence`]):
+//!
+//! * **closed form** (default): `S` in its rewritten form, and `L0` enclosed as the intersection of
+//!   the closed form `−sin(a) Q/(J S)` with the model's own enclosure (below). Each contains the
+//!   true value at every point of the leaf, so the intersection does.
+//! * **model**: `det M > 0` from the model's mass matrix ([`crate::models::gomes_ruina::mass_matrix_and_rhs`];
+//!   `S = det M/(J I3)`), and `L0` from the model's own interval instantiation alone, no ODE:
+//!   `ÿ_swing` by [`crate::models::gomes_ruina::swing_foot_acceleration_with`] from `θ̈` by
+//!   [`crate::models::gomes_ruina::solve_sym3`] (that is, [`crate::models::gomes_ruina::accelerations`]), intersected with
+//!   `−sin(a) (D θ̈1(0) + P)/J`, the second identity applied to the model's `θ̈1(0)`. Cramer's rule
+//!   in intervals loses the cancellations that the closed forms keep, badly where
+//!   `J = I_l + p_l²` is small, so this needs many boxes and is practical on moderate regions
+//!   (`proofs/pull-at-liftoff/model-evidence/`), not on the default one.
+//!
+//! Either way the elimination of `w` rests on the first three identities, and the pull argument
+//! on `D` and `N⁺` in closed form.
+//!
+//! # Bisection and certificate
+//!
+//! A box that no argument decides is halved along its widest coordinate, widths measured
+//! relative to the region's (coordinates of zero width are never split), at the double
+//! `0.5·lo + 0.5·hi`, left half first. The tree is written in preorder as one character per
+//! box: `'0'`–`'6'` a split along that coordinate, `P`/`N`/`S` a leaf and its argument, `U` an
+//! undecided leaf. The certificate stores this string with the region's text and the evidence;
+//! [`verify`] re-encloses the region from the text, replays the splits (two halves always cover
+//! their box, so the leaves cover the region) and re-checks every leaf's argument with the
+//! current code.
+
+use crate::arith::interval::Interval as I;
+use crate::arith::scalar::Scalar;
+use crate::models::gomes_ruina::params::InputError;
+use crate::models::gomes_ruina::{self as model, Params};
+use serde_json::{json, Value as Json};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::time::Instant;
+use toml_edit::{ImDocument, Item, Value};
+
+/// The certificate format's name and version.
+pub const FORMAT: &str = "walker-prove theorem certificate";
+pub const FORMAT_VERSION: u64 = 1;
+/// The theorem's name.
+pub const THEOREM: &str = "pull-at-liftoff";
+
+/// The statement, as written into certificates and reports.
+pub const STATEMENT: &str = "For every parameter point of the region (units m_l = l_l = g = 1, \
+leg_inertia = leg_inertia_ratio * leg_com * (1 - leg_com)) and every torso rate w, at the \
+symmetric double-support state (theta1 = a, theta2 = -a, theta3 = pi, leg rates 0, torso rate w) \
+the lift-off acceleration of the new swing foot is negative or the stance normal force F_y(0) is \
+negative: wherever the foot can lift off, the ground must pull.";
+
+/// The region's coordinates, in the order of a box.
+pub const COORDS: [&str; 7] = [
+    "half_phi",
+    "leg_com",
+    "leg_inertia_ratio",
+    "torso_mass",
+    "torso_com",
+    "torso_inertia",
+    "spring",
+];
+
+/// The default region (shipped as `proofs/pull-at-liftoff/region.toml`).
+pub const DEFAULT_REGION: &str = "\
+# The region of `walker-prove theorem pull-at-liftoff`, in units m_l = l_l = g = 1.
+# Every key is a closed range [lo, hi] of decimals (or one decimal), enclosed exactly.
+[region]
+half_phi = [0.01, 1.5]         # a = phi/2 (rad), half the angle between the legs
+leg_com = [0.02, 0.98]         # p_l, leg centre of mass from the hip
+leg_inertia_ratio = [0, 1]     # s: leg_inertia I_l = s * p_l * (1 - p_l); [0, 1] is all of 0 <= I_l <= p_l (1 - p_l)
+torso_mass = [0.05, 5]         # m_t
+torso_com = [0.02, 1]          # p_t, torso centre of mass from the hip
+torso_inertia = [0.0001, 1]    # I_t, central moment of inertia of the torso
+spring = [0, 50]               # K, stiffness of each hip spring
+";
+
+/// A box of the region: one enclosure per coordinate of [`COORDS`].
+pub type Cube = [I; 7];
+
+/// A parsed region.
+#[derive(Clone, Debug)]
+pub struct Region {
+    /// Where it came from, for messages.
+    pub path: String,
+    /// The whole text, kept verbatim for certificates.
+    pub text: String,
+    /// The bounds as written, `[lo, hi]` per coordinate.
+    pub bounds: [[String; 2]; 7],
+    /// The root box: per coordinate the hull of the exact enclosures of `lo` and `hi`.
+    pub root: Cube,
+}
+
+fn line_of(source: &str, offset: usize) -> usize {
+    source[..offset.min(source.len())].matches('\n').count() + 1
+}
+
+impl Region {
+    /// The default region [`DEFAULT_REGION`].
+    pub fn default_region() -> Region {
+        Region::parse("(default region)", DEFAULT_REGION).expect("the default region parses")
+    }
+
+    /// Read and validate a region file.
+    pub fn read(path: &str) -> Result<Region, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::Io {
+            path: path.to_string(),
+            message: e.to_string(),
+        })?;
+        Region::parse(path, &text)
+    }
+
+    /// Parse and validate region text: a `[region]` table holding every key of [`COORDS`] as
+    /// `[lo, hi]` (or a single number), decimals only.
+    ///
+    /// # Errors
+    /// Malformed TOML; unknown, missing or duplicated keys; non-numbers, inf, nan, hexadecimal;
+    /// `lo > hi`; values outside the model's domain (`0 ≤ half_phi < π/2`, `0 < leg_com < 1`,
+    /// `leg_inertia_ratio ≥ 0`, `torso_mass > 0`, `torso_com ≥ 0`, `torso_inertia > 0`,
+    /// `spring ≥ 0`). Each message names the key and the line.
+    pub fn parse(path: &str, text: &str) -> Result<Region, InputError> {
+        let err = |message: String| InputError::Invalid {
+            path: path.to_string(),
+            message,
+        };
+        let doc = ImDocument::parse(text.to_string()).map_err(|e| {
+            let line = e.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+            err(format!(
+                "malformed TOML at line {line}: {}",
+                e.message().trim()
+            ))
+        })?;
+        let root = doc.as_table();
+        for (key, item) in root.iter() {
+            if key != "region" {
+                let line = item.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+                return Err(err(format!(
+                    "unknown section or key `{key}` (line {line}); expected only [region]"
+                )));
+            }
+        }
+        let table = match root.get("region") {
+            Some(Item::Table(t)) => t,
+            Some(other) => {
+                let line = other.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+                return Err(err(format!("`region` must be a table (line {line})")));
+            }
+            None => return Err(err("missing section [region]".into())),
+        };
+        let table_line = table.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+        for (key, item) in table.iter() {
+            if !COORDS.contains(&key) {
+                let line = table
+                    .key(key)
+                    .and_then(|k| k.span())
+                    .or_else(|| item.span())
+                    .map(|s| line_of(text, s.start))
+                    .unwrap_or(0);
+                return Err(err(format!(
+                    "unknown key `region.{key}` (line {line}); allowed: {}",
+                    COORDS.join(", ")
+                )));
+            }
+        }
+        let mut bounds: Vec<[String; 2]> = Vec::with_capacity(7);
+        let mut root_box = Vec::with_capacity(7);
+        for name in COORDS {
+            let key = format!("region.{name}");
+            let item = table.get(name).ok_or_else(|| {
+                err(format!(
+                    "missing key `{key}` in [region] (line {table_line}); every one of {} is required",
+                    COORDS.join(", ")
+                ))
+            })?;
+            let line = item.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+            let (lo, hi) = match item {
+                Item::Value(Value::Array(a)) => {
+                    if a.len() != 2 {
+                        return Err(err(format!(
+                            "`{key}` (line {line}): a range is written [lo, hi] with two numbers, found {} entries",
+                            a.len()
+                        )));
+                    }
+                    let lo = number(a.get(0).expect("two entries"), &key, text, &err)?;
+                    let hi = number(a.get(1).expect("two entries"), &key, text, &err)?;
+                    (lo, hi)
+                }
+                Item::Value(v) => {
+                    let n = number(v, &key, text, &err)?;
+                    (n.clone(), n)
+                }
+                _ => {
+                    return Err(err(format!(
+                        "`{key}` (line {line}) must be [lo, hi] or a number"
+                    )))
+                }
+            };
+            if lo.1 > hi.1 {
+                return Err(err(format!(
+                    "`{key}` (line {line}): range [{}, {}] has lo > hi",
+                    lo.0, hi.0
+                )));
+            }
+            let enclosure = lo.2.hull(hi.2);
+            domain_check(name, &lo, &hi, enclosure)
+                .map_err(|m| err(format!("`{key}` (line {line}): {m}")))?;
+            bounds.push([lo.0, hi.0]);
+            root_box.push(enclosure);
+        }
+        Ok(Region {
+            path: path.to_string(),
+            text: text.to_string(),
+            bounds: bounds.try_into().expect("seven coordinates"),
+            root: root_box.try_into().expect("seven coordinates"),
+        })
+    }
+
+    /// One line per coordinate, as written.
+    pub fn describe(&self) -> Vec<String> {
+        COORDS
+            .iter()
+            .zip(&self.bounds)
+            .map(|(name, [lo, hi])| {
+                let extra = if *name == "leg_inertia_ratio" {
+                    "   (leg_inertia = leg_inertia_ratio * leg_com * (1 - leg_com))"
+                } else {
+                    ""
+                };
+                format!("{name:18} in [{lo}, {hi}]{extra}")
+            })
+            .collect()
+    }
+
+    fn bounds_json(&self) -> Json {
+        let m: serde_json::Map<String, Json> = COORDS
+            .iter()
+            .zip(&self.bounds)
+            .map(|(n, b)| (n.to_string(), json!(b)))
+            .collect();
+        Json::Object(m)
+    }
+}
+
+/// A number as written: text, nearest double, exact enclosure.
+type Num = (String, f64, I);
+
+fn number(
+    v: &Value,
+    key: &str,
+    source: &str,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<Num, InputError> {
+    let span = v.span();
+    let line = span.clone().map(|s| line_of(source, s.start)).unwrap_or(0);
+    let text = span
+        .map(|s| source[s].trim().to_string())
+        .unwrap_or_default();
+    let value = match v {
+        Value::Integer(i) => *i.value() as f64,
+        Value::Float(f) => *f.value(),
+        other => {
+            return Err(err(format!(
+                "`{key}` (line {line}) must be a number, found {}",
+                other.type_name()
+            )))
+        }
+    };
+    if !value.is_finite() {
+        return Err(err(format!(
+            "`{key}` (line {line}) must be a finite number, found {text}"
+        )));
+    }
+    let lower = text.to_ascii_lowercase();
+    if lower.starts_with("0x") || lower.starts_with("0o") || lower.starts_with("0b") {
+        return Err(err(format!(
+            "`{key}` (line {line}): write numbers in decimal, found {text}"
+        )));
+    }
+    let enclosure = I::from_decimal(&text).map_err(|e| {
+        err(format!(
+            "`{key}` (line {line}): cannot enclose {text} exactly: {e}"
+        ))
+    })?;
+    Ok((text, value, enclosure))
+}
+
+fn domain_check(name: &str, lo: &Num, hi: &Num, enc: I) -> Result<(), String> {
+    let problem = match name {
+        "half_phi" if lo.1 < 0.0 => Some("half_phi must not be negative"),
+        "half_phi" if enc.sup() >= I::frac_pi_2().inf() => Some("half_phi must stay below pi/2"),
+        "leg_com" if lo.1 <= 0.0 || hi.1 >= 1.0 => {
+            Some("leg_com must lie strictly between 0 and the leg length 1")
+        }
+        "leg_inertia_ratio" | "torso_com" | "spring" if lo.1 < 0.0 => Some("must not be negative"),
+        "torso_mass" | "torso_inertia" if lo.1 <= 0.0 => Some("must be positive"),
+        _ => None,
+    };
+    match problem {
+        Some(what) => Err(format!("[{}, {}]: {what}", lo.0, hi.0)),
+        None => Ok(()),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed forms
+// ---------------------------------------------------------------------------------------------
+
+/// The quantities of the identities at one parameter point (or enclosures over a box).
+#[derive(Clone, Debug)]
+pub struct ClosedForms<S> {
+    pub sin_a: S,
+    pub cos_a: S,
+    /// `J = I_l + p_l²`.
+    pub j: S,
+    /// `I3 = I_t + m_t p_t²`.
+    pub i3: S,
+    /// `D = J + p_l cos 2a`.
+    pub d: S,
+    /// `A2 = J − p_l cos² a`.
+    pub a2: S,
+    /// `X = 2(1 − p_l) + m_t I_t / I3`.
+    pub x: S,
+    /// `N = A2 D + J X cos² a` (rewritten form `N⁺ + p_l sin² a · D`).
+    pub n: S,
+    /// `N⁺ = N − p_l sin² a · D`, a lower bound of `N` wherever `D ≥ 0`.
+    pub n_plus: S,
+    /// `P = K a + p_l sin a`.
+    pub p: S,
+    /// `S = det M / (J I3)`, the Schur complement of `M` on `θ1` (rewritten form).
+    pub schur: S,
+    /// The bound `B = −P X cos² a / (D sin a)` on `F_y` where lift-off `≥ 0` (if `D, N > 0`).
+    pub bound: S,
+    /// `Q = D W sin a + P (2(1 − p_l) + m_t sin² a + m cos² a)`, `W = 2 + m_t`.
+    pub q_rest: S,
+    /// The lift-off acceleration at `w = 0`, `−sin(a) Q / (J S)`.
+    pub lift_off_rest: S,
+}
+
+/// The closed forms at `x = (a, p_l, s, m_t, p_t, I_t, K)`, given `sin a` and `cos a` (passed in
+/// so that exact arithmetic can be used in tests).
+pub fn closed_forms<S: Scalar>(x: &[S; 7], sin_a: S, cos_a: S) -> ClosedForms<S> {
+    let [a, pl, s, mt, pt, it, k] = x.clone();
+    let one = S::one();
+    let two = S::from_exact(2.0);
+    let q = one.clone() - pl.clone();
+    let t = q.clone() * (one.clone() - s.clone());
+    let r = one.clone() - t.clone();
+    let j = pl.clone() * r.clone();
+    let i3 = it.clone() + mt.clone() * pt.sqr();
+    let u = cos_a.sqr();
+    let v = sin_a.sqr();
+    let d = pl.clone() * (two.clone() * u.clone() - t.clone());
+    let m = one.clone() / (one / mt.clone() + pt.sqr() / it);
+    let x_ = two.clone() * q.clone() + m.clone();
+    let a2 = pl.clone() * (r.clone() - u.clone());
+    let p = k.clone() * a.clone() + pl.clone() * sin_a.clone();
+    let n_plus =
+        pl.clone() * u.clone() * (two.clone() * q.clone() * s.clone() + r.clone() * m.clone())
+            + (pl.clone() * t).sqr();
+    let n = n_plus.clone() + pl.clone() * v.clone() * d.clone();
+    let four = S::from_exact(4.0);
+    let schur = (pl.clone() * q.sqr()
+        + s.clone()
+            * q.clone()
+            * (pl.clone() * (r.clone() + pl.clone()) + two.clone() * q.clone())
+        + four.clone() * pl.clone() * u.clone() * v.clone())
+        / r.clone()
+        + mt.clone() * v.clone()
+        + m.clone() * u.clone();
+    let bound = -(p.clone() * x_.clone() * u.clone()) / (d.clone() * sin_a.clone());
+    let q_rest = pl
+        * sin_a.clone()
+        * (four * u.clone()
+            + two.clone() * q.clone() * s
+            + mt.clone() * (u.clone() + r)
+            + m.clone() * u.clone())
+        + k * a * (two * q + mt * v + m * u);
+    let lift_off_rest = -(sin_a.clone() * q_rest.clone()) / (j.clone() * schur.clone());
+    ClosedForms {
+        sin_a,
+        cos_a,
+        j,
+        i3,
+        d,
+        a2,
+        x: x_,
+        n,
+        n_plus,
+        p,
+        schur,
+        bound,
+        q_rest,
+        lift_off_rest,
+    }
+}
+
+/// The model's parameters at `x`: unit leg mass, leg length and gravity,
+/// `I_l = s · p_l (1 − p_l)`, torso length 1 (it does not enter the dynamics).
+pub fn model_params<S: Scalar>(x: &[S; 7]) -> Params<S> {
+    let [_, pl, s, mt, pt, it, k] = x.clone();
+    Params {
+        leg_mass: S::one(),
+        leg_length: S::one(),
+        gravity: S::one(),
+        leg_com: pl.clone(),
+        leg_inertia: s * pl.clone() * (S::one() - pl),
+        torso_mass: mt,
+        torso_length: S::one(),
+        torso_com: pt,
+        torso_inertia: it,
+        spring: k,
+    }
+}
+
+/// Enclosures of the lift-off acceleration at `w = 0` over a box.
+#[derive(Clone, Copy, Debug)]
+pub struct RestLiftOff {
+    /// From the model's own equations (`θ̈` by [`model::accelerations`], `ÿ_swing` by
+    /// [`model::swing_foot_acceleration_with`]) intersected with `−sin(a) (D θ̈1(0) + P) / J`
+    /// (the second identity, with the model's `θ̈1(0)`).
+    pub model: I,
+    /// The closed form `−sin(a) Q / (J S)`.
+    pub closed: I,
+    /// The intersection of the two.
+    pub both: I,
+    /// `det M` from the model's mass matrix ([`model::mass_matrix_and_rhs`]).
+    pub det_m: I,
+}
+
+/// The lift-off acceleration at `w = 0` over a box, enclosed from the model and in closed form.
+pub fn lift_off_at_rest(x: &Cube, cf: &ClosedForms<I>) -> RestLiftOff {
+    let params = model_params(x);
+    let state = model::symmetric_initial_state(x[0], I::point(0.0));
+    // `model::accelerations` is exactly these two calls; the mass matrix is kept for `det M`.
+    let (mm, rhs) = model::mass_matrix_and_rhs(&params, &state[0..3], &state[3..6]);
+    let acc = model::solve_sym3(&mm, &rhs);
+    let [m11, m22, m33, m12, m13, m23] = mm;
+    let det_m = m11 * (m22 * m33 - m23.sqr()) - m12 * (m12 * m33 - m13 * m23)
+        + m13 * (m12 * m23 - m13 * m22);
+    let direct = model::swing_foot_acceleration_with(&params, &state, &acc)[1];
+    let via = -(cf.sin_a * (cf.d * acc[0] + cf.p)) / cf.j;
+    // Every enclosure contains the true values, so the intersections are never empty in exact
+    // terms; an empty one would be a bug, and is treated as "no information".
+    let model = direct.intersect(via).unwrap_or(I::ENTIRE);
+    let closed = cf.lift_off_rest;
+    let both = model.intersect(closed).unwrap_or(I::ENTIRE);
+    RestLiftOff {
+        model,
+        closed,
+        both,
+        det_m,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The three arguments
+// ---------------------------------------------------------------------------------------------
+
+/// Where the facts at rest (`w = 0`: the lift-off acceleration `L0 < 0` and `S > 0`) come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evidence {
+    /// The closed forms `−sin(a) Q/(J S)` and `S`, intersected with the model's enclosures.
+    ClosedForm,
+    /// The model's own interval code only: `L0` from [`model::accelerations`] (with the second
+    /// identity) and `det M > 0` from [`model::mass_matrix_and_rhs`].
+    Model,
+}
+
+impl Evidence {
+    pub fn name(self) -> &'static str {
+        match self {
+            Evidence::ClosedForm => "closed-form",
+            Evidence::Model => "model",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Evidence> {
+        [Evidence::ClosedForm, Evidence::Model]
+            .into_iter()
+            .find(|e| e.name() == s)
+    }
+}
+
+/// The argument that proves a leaf.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// `D > 0`, `N⁺ > 0`: where lift-off `≥ 0`, `F_y ≤ B < 0`.
+    Pull,
+    /// `D ≤ 0`: lift-off `< 0` for every `w`.
+    NoLift,
+    /// Sign of `D` unknown: each point is covered by one of the two.
+    Split,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 3] = [Kind::Pull, Kind::NoLift, Kind::Split];
+
+    /// The character in the tree string.
+    pub fn code(self) -> char {
+        match self {
+            Kind::Pull => 'P',
+            Kind::NoLift => 'N',
+            Kind::Split => 'S',
+        }
+    }
+
+    fn index(self) -> usize {
+        match self {
+            Kind::Pull => 0,
+            Kind::NoLift => 1,
+            Kind::Split => 2,
+        }
+    }
+
+    /// The name used in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Pull => "pull",
+            Kind::NoLift => "no-lift",
+            Kind::Split => "split",
+        }
+    }
+
+    fn from_code(c: char) -> Option<Kind> {
+        Kind::ALL.into_iter().find(|k| k.code() == c)
+    }
+}
+
+/// An evaluation of a box: the closed forms and (if computed) the lift-off acceleration at rest.
+pub struct BoxEval {
+    pub cf: ClosedForms<I>,
+    pub l0: Option<RestLiftOff>,
+}
+
+/// Evaluate the closed forms over a box.
+pub fn evaluate(x: &Cube) -> BoxEval {
+    let (sin_a, cos_a) = x[0].sin_cos();
+    BoxEval {
+        cf: closed_forms(x, sin_a, cos_a),
+        l0: None,
+    }
+}
+
+fn pos(x: I) -> bool {
+    x.is_certainly_positive()
+}
+
+/// `sin a > 0`, `J > 0` and `p_l > 0` (the last for `N = N⁺ + p_l sin² a · D ≥ N⁺` where
+/// `D ≥ 0`).
+fn common_ok(x: &Cube, cf: &ClosedForms<I>) -> bool {
+    pos(cf.sin_a) && pos(cf.j) && pos(x[1])
+}
+
+fn pull_ok(x: &Cube, cf: &ClosedForms<I>) -> bool {
+    common_ok(x, cf) && pos(cf.d) && pos(cf.n_plus) && cf.bound.is_certainly_negative()
+}
+
+/// The no-lift argument's conditions other than the sign of `D`.
+fn rest_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
+    let (schur_pos, l0_neg) = match ev {
+        Evidence::ClosedForm => (pos(cf.schur), l0.both.is_certainly_negative()),
+        // S = det M / (J I3), with J > 0 and I3 > 0.
+        Evidence::Model => (
+            pos(l0.det_m) && pos(cf.i3),
+            l0.model.is_certainly_negative(),
+        ),
+    };
+    common_ok(x, cf) && schur_pos && x[3].inf() >= 0.0 && x[4].inf() >= 0.0 && l0_neg
+}
+
+fn no_lift_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
+    rest_ok(x, cf, l0, ev) && !cf.d.is_empty() && cf.d.sup() <= 0.0
+}
+
+fn split_ok(x: &Cube, cf: &ClosedForms<I>, l0: &RestLiftOff, ev: Evidence) -> bool {
+    rest_ok(x, cf, l0, ev) && pos(cf.n_plus) && pos(cf.p) && pos(cf.x) && pos(cf.cos_a)
+}
+
+/// Whether `kind`'s argument proves the statement over the box (every check certain).
+pub fn check(kind: Kind, x: &Cube, ev: Evidence) -> bool {
+    let e = evaluate(x);
+    match kind {
+        Kind::Pull => pull_ok(x, &e.cf),
+        Kind::NoLift => no_lift_ok(x, &e.cf, &lift_off_at_rest(x, &e.cf), ev),
+        Kind::Split => split_ok(x, &e.cf, &lift_off_at_rest(x, &e.cf), ev),
+    }
+}
+
+/// The first argument that proves the statement over the box, if any.
+pub fn decide(x: &Cube, ev: Evidence) -> Option<(Kind, BoxEval)> {
+    let mut e = evaluate(x);
+    if pull_ok(x, &e.cf) {
+        return Some((Kind::Pull, e));
+    }
+    if !common_ok(x, &e.cf) {
+        return None;
+    }
+    let l0 = lift_off_at_rest(x, &e.cf);
+    e.l0 = Some(l0);
+    if no_lift_ok(x, &e.cf, &l0, ev) {
+        return Some((Kind::NoLift, e));
+    }
+    if split_ok(x, &e.cf, &l0, ev) {
+        return Some((Kind::Split, e));
+    }
+    None
+}
+
+/// Why no argument decides the box: the enclosures of the deciding quantities.
+pub fn diagnose(x: &Cube) -> String {
+    let e = evaluate(x);
+    let cf = &e.cf;
+    let l0 = lift_off_at_rest(x, cf);
+    let mut why = Vec::new();
+    if !pos(cf.sin_a) {
+        why.push(format!(
+            "sin a not certainly positive ({}; at a = 0 the statement fails: lift-off = 0, F_y = weight)",
+            cf.sin_a
+        ));
+    }
+    why.push(format!("D ∈ {}", cf.d));
+    why.push(format!("N ∈ {}, N⁺ ∈ {}", cf.n, cf.n_plus));
+    why.push(format!(
+        "lift-off at w = 0 ∈ {} (model {}, closed form {})",
+        l0.both, l0.model, l0.closed
+    ));
+    why.push(format!("S ∈ {}, det M (model) ∈ {}", cf.schur, l0.det_m));
+    why.join("; ")
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bisection
+// ---------------------------------------------------------------------------------------------
+
+/// Halve `x` along coordinate `k` at the double `0.5·lo + 0.5·hi`; `None` if that double is not
+/// strictly inside (a coordinate of zero or one-ulp width).
+pub fn split_at(x: &Cube, k: usize) -> Option<(Cube, Cube)> {
+    let (lo, hi) = (x[k].inf(), x[k].sup());
+    if !(lo.is_finite() && hi.is_finite()) {
+        return None;
+    }
+    let m = 0.5 * lo + 0.5 * hi;
+    if !(lo < m && m < hi) {
+        return None;
+    }
+    let (mut l, mut r) = (*x, *x);
+    l[k] = I::new(lo, m)?;
+    r[k] = I::new(m, hi)?;
+    Some((l, r))
+}
+
+/// The coordinate to split: the widest relative to the root's width (first on ties), skipping
+/// coordinates of zero root width and those too narrow to split.
+fn choose_split(root_wid: &[f64; 7], x: &Cube) -> Option<(usize, Cube, Cube)> {
+    let mut order: Vec<(f64, usize)> = (0..7)
+        .filter(|&i| root_wid[i] > 0.0)
+        .map(|i| (x[i].wid() / root_wid[i], i))
+        .collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    order
+        .into_iter()
+        .find_map(|(_, i)| split_at(x, i).map(|(l, r)| (i, l, r)))
+}
+
+/// Limits of a proof run.
+#[derive(Clone, Debug)]
+pub struct Limits {
+    /// Largest depth of the tree (the root has depth 0).
+    pub max_depth: usize,
+    /// Largest number of boxes examined.
+    pub max_boxes: u64,
+    /// Worker threads (1: sequential).
+    pub threads: usize,
+    /// How many undecided boxes to keep for the report (all are counted).
+    pub keep_undecided: usize,
+    /// Where the facts at rest come from.
+    pub evidence: Evidence,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_depth: 60,
+            max_boxes: 5_000_000,
+            threads: std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1),
+            keep_undecided: 10_000,
+            evidence: Evidence::ClosedForm,
+        }
+    }
+}
+
+/// A box no argument decided.
+#[derive(Clone, Debug)]
+pub struct Undecided {
+    pub cube: Cube,
+    pub depth: usize,
+    pub reason: String,
+}
+
+/// Counts of a tree (or a subtree).
+#[derive(Clone, Debug)]
+pub struct Stats {
+    /// Boxes examined (internal nodes and leaves).
+    pub boxes: u64,
+    /// Decided leaves per [`Kind`] (in the order of [`Kind::ALL`]).
+    pub leaves: [u64; 3],
+    pub undecided_count: u64,
+    /// The first undecided boxes (at most [`Limits::keep_undecided`]).
+    pub undecided: Vec<Undecided>,
+    pub max_depth: usize,
+    /// The largest upper end of the enclosures of `B` over the pull leaves: wherever the foot
+    /// can lift on those leaves, `F_y ≤ B ≤ weakest_bound`.
+    pub weakest_bound: f64,
+    /// No-lift and split leaves whose lift-off enclosure from the model alone is negative.
+    pub model_decided: u64,
+}
+
+impl Stats {
+    fn new() -> Stats {
+        Stats {
+            boxes: 0,
+            leaves: [0; 3],
+            undecided_count: 0,
+            undecided: Vec::new(),
+            max_depth: 0,
+            weakest_bound: f64::NEG_INFINITY,
+            model_decided: 0,
+        }
+    }
+
+    fn merge(&mut self, o: Stats, keep: usize) {
+        self.boxes += o.boxes;
+        for i in 0..3 {
+            self.leaves[i] += o.leaves[i];
+        }
+        self.undecided_count += o.undecided_count;
+        for u in o.undecided {
+            if self.undecided.len() < keep {
+                self.undecided.push(u);
+            }
+        }
+        self.max_depth = self.max_depth.max(o.max_depth);
+        self.weakest_bound = self.weakest_bound.max(o.weakest_bound);
+        self.model_decided += o.model_decided;
+    }
+
+    /// All leaves, decided or not.
+    pub fn leaf_count(&self) -> u64 {
+        self.leaves.iter().sum::<u64>() + self.undecided_count
+    }
+}
+
+struct Ctx {
+    root_wid: [f64; 7],
+    limits: Limits,
+    /// Threads at work (the caller's included).
+    active: AtomicUsize,
+    examined: AtomicU64,
+}
+
+impl Ctx {
+    /// Claim a worker slot if one is free.
+    fn acquire_worker(&self) -> bool {
+        let mut a = self.active.load(Ordering::Acquire);
+        while a < self.limits.threads {
+            match self
+                .active
+                .compare_exchange_weak(a, a + 1, Ordering::AcqRel, Ordering::Acquire)
+            {
+                Ok(_) => return true,
+                Err(now) => a = now,
+            }
+        }
+        false
+    }
+
+    fn release_worker(&self) {
+        self.active.fetch_sub(1, Ordering::AcqRel);
+    }
+}
+
+fn undecided(ctx: &Ctx, st: &mut Stats, out: &mut String, x: &Cube, depth: usize, why: String) {
+    out.push('U');
+    st.undecided_count += 1;
+    if st.undecided.len() < ctx.limits.keep_undecided {
+        st.undecided.push(Undecided {
+            cube: *x,
+            depth,
+            reason: why,
+        });
+    }
+}
+
+fn solve(ctx: &Ctx, x: Cube, depth: usize, out: &mut String, st: &mut Stats) {
+    if ctx.examined.fetch_add(1, Ordering::Relaxed) >= ctx.limits.max_boxes {
+        undecided(
+            ctx,
+            st,
+            out,
+            &x,
+            depth,
+            "box limit reached (--max-boxes); not examined".into(),
+        );
+        return;
+    }
+    st.boxes += 1;
+    st.max_depth = st.max_depth.max(depth);
+    if let Some((kind, e)) = decide(&x, ctx.limits.evidence) {
+        out.push(kind.code());
+        st.leaves[kind.index()] += 1;
+        if kind == Kind::Pull {
+            st.weakest_bound = st.weakest_bound.max(e.cf.bound.sup());
+        }
+        if e.l0
+            .is_some_and(|l| kind != Kind::Pull && l.model.is_certainly_negative())
+        {
+            st.model_decided += 1;
+        }
+        return;
+    }
+    if depth >= ctx.limits.max_depth {
+        let why = format!("depth limit {} reached: {}", depth, diagnose(&x));
+        undecided(ctx, st, out, &x, depth, why);
+        return;
+    }
+    let Some((k, l, r)) = choose_split(&ctx.root_wid, &x) else {
+        let why = format!("too narrow to split: {}", diagnose(&x));
+        undecided(ctx, st, out, &x, depth, why);
+        return;
+    };
+    out.push(char::from(b'0' + k as u8));
+    if !ctx.acquire_worker() {
+        solve(ctx, l, depth + 1, out, st);
+        solve(ctx, r, depth + 1, out, st);
+        return;
+    }
+    // A worker is idle: hand it the left half. The output does not depend on the scheduling:
+    // the two subtrees' strings are joined left then right.
+    let run = |c: Cube| {
+        let (mut o, mut s) = (String::new(), Stats::new());
+        solve(ctx, c, depth + 1, &mut o, &mut s);
+        (o, s)
+    };
+    let (left, right) = std::thread::scope(|scope| {
+        let spawned = std::thread::Builder::new().spawn_scoped(scope, || {
+            let res = run(l);
+            ctx.release_worker();
+            res
+        });
+        match spawned {
+            Ok(handle) => {
+                let right = run(r);
+                // Idle while waiting: let another split use this core.
+                ctx.release_worker();
+                let left = handle
+                    .join()
+                    .unwrap_or_else(|e| std::panic::resume_unwind(e));
+                ctx.active.fetch_add(1, Ordering::AcqRel);
+                (left, right)
+            }
+            Err(_) => {
+                ctx.release_worker();
+                (run(l), run(r))
+            }
+        }
+    });
+    let keep = ctx.limits.keep_undecided;
+    out.push_str(&left.0);
+    st.merge(left.1, keep);
+    out.push_str(&right.0);
+    st.merge(right.1, keep);
+}
+
+/// The outcome of a proof run.
+#[derive(Clone, Debug)]
+pub struct Proof {
+    pub region: Region,
+    /// The bisection tree in preorder (see the module documentation).
+    pub tree: String,
+    pub stats: Stats,
+    pub elapsed_seconds: f64,
+    pub threads: usize,
+    pub evidence: Evidence,
+}
+
+impl Proof {
+    /// Every leaf decided.
+    pub fn proved(&self) -> bool {
+        self.stats.undecided_count == 0
+    }
+}
+
+/// Run the branch-and-bound over the region.
+pub fn prove(region: &Region, limits: &Limits) -> Proof {
+    let start = Instant::now();
+    let threads = limits.threads.max(1);
+    let ctx = Ctx {
+        root_wid: region.root.map(|c| c.wid()),
+        limits: Limits {
+            threads,
+            ..limits.clone()
+        },
+        active: AtomicUsize::new(1),
+        examined: AtomicU64::new(0),
+    };
+    let mut tree = String::new();
+    let mut stats = Stats::new();
+    solve(&ctx, region.root, 0, &mut tree, &mut stats);
+    Proof {
+        region: region.clone(),
+        tree,
+        stats,
+        elapsed_seconds: start.elapsed().as_secs_f64(),
+        threads,
+        evidence: limits.evidence,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Certificates
+// ---------------------------------------------------------------------------------------------
+
+fn cube_json(x: &Cube) -> Json {
+    let m: serde_json::Map<String, Json> = COORDS
+        .iter()
+        .zip(x)
+        .map(|(n, c)| {
+            (
+                n.to_string(),
+                json!([format!("{:?}", c.inf()), format!("{:?}", c.sup())]),
+            )
+        })
+        .collect();
+    Json::Object(m)
+}
+
+fn kinds_json(leaves: &[u64; 3]) -> Json {
+    json!({"pull": leaves[0], "no_lift": leaves[1], "split": leaves[2]})
+}
+
+/// The certificate of a run (JSON).
+pub fn certificate(p: &Proof) -> Json {
+    json!({
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "theorem": THEOREM,
+        "statement": STATEMENT,
+        "tool_version": env!("CARGO_PKG_VERSION"),
+        "region_text": p.region.text,
+        "region": p.region.bounds_json(),
+        "coordinates": COORDS,
+        "encoding": "preorder, one character per box: '0'-'6' = split along that coordinate at the double 0.5*lo + 0.5*hi, left half first; P = pull, N = no-lift, S = split leaf; U = undecided",
+        "evidence": p.evidence.name(),
+        "tree": p.tree,
+        "proved": p.proved(),
+        "boxes": p.stats.boxes,
+        "leaves": p.stats.leaf_count(),
+        "leaves_by_kind": kinds_json(&p.stats.leaves),
+        "undecided_boxes": p.stats.undecided_count,
+        "max_depth": p.stats.max_depth,
+        "weakest_pull_bound": finite_or_null(p.stats.weakest_bound),
+        "elapsed_seconds": p.elapsed_seconds,
+        "threads": p.threads,
+    })
+}
+
+fn finite_or_null(x: f64) -> Json {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Json::Null
+    }
+}
+
+/// One re-checked claim of a certificate.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Check {
+    pub claim: String,
+    pub holds: bool,
+    pub detail: String,
+}
+
+/// The outcome of [`verify`].
+#[derive(Clone, Debug)]
+pub struct Verification {
+    pub checks: Vec<Check>,
+    pub region: Region,
+    pub boxes: u64,
+    pub leaves: u64,
+    pub undecided: u64,
+    pub max_depth: usize,
+    pub elapsed_seconds: f64,
+}
+
+impl Verification {
+    /// Every check holds (which includes: no undecided leaf).
+    pub fn all_hold(&self) -> bool {
+        self.checks.iter().all(|c| c.holds)
+    }
+}
+
+/// Per kind: leaves that hold, leaves that fail; and the first failing leaf.
+type LeafTally = ([u64; 3], [u64; 3], Option<(char, Cube)>);
+
+/// Deepest tree a certificate may hold.
+const MAX_TREE_DEPTH: usize = 400;
+
+/// Re-check a certificate with the current code: re-enclose the region from its text, replay
+/// the splits of the tree, and re-check every leaf's argument.
+///
+/// # Errors
+/// A certificate that is not one (wrong format, version or theorem, missing fields, a region
+/// text that does not parse, a tree string that is not a complete bisection tree).
+pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
+    let start = Instant::now();
+    let field = |k: &str| cert.get(k).ok_or_else(|| format!("missing field `{k}`"));
+    if field("format")?.as_str() != Some(FORMAT) {
+        return Err(format!("`format` is not \"{FORMAT}\""));
+    }
+    if field("format_version")?.as_u64() != Some(FORMAT_VERSION) {
+        return Err(format!(
+            "unsupported `format_version` (this tool reads {FORMAT_VERSION})"
+        ));
+    }
+    if field("theorem")?.as_str() != Some(THEOREM) {
+        return Err(format!("unknown `theorem` (this tool knows \"{THEOREM}\")"));
+    }
+    let text = field("region_text")?
+        .as_str()
+        .ok_or("`region_text` must be a string")?;
+    let region = Region::parse("certificate region_text", text).map_err(|e| e.to_string())?;
+    let tree = field("tree")?.as_str().ok_or("`tree` must be a string")?;
+    let evidence = field("evidence")?
+        .as_str()
+        .and_then(Evidence::from_name)
+        .ok_or("`evidence` must be \"closed-form\" or \"model\"")?;
+
+    // Replay the tree; collect the leaves.
+    let mut leaves: Vec<(char, Cube)> = Vec::new();
+    let mut stack: Vec<(Cube, usize)> = vec![(region.root, 0)];
+    let mut boxes = 0u64;
+    let mut max_depth = 0usize;
+    let mut chars = tree.chars().enumerate();
+    while let Some((x, depth)) = stack.pop() {
+        let Some((pos, c)) = chars.next() else {
+            return Err("`tree` ends before every box is decided or split".into());
+        };
+        boxes += 1;
+        max_depth = max_depth.max(depth);
+        match c {
+            '0'..='6' => {
+                if depth >= MAX_TREE_DEPTH {
+                    return Err(format!("`tree` deeper than {MAX_TREE_DEPTH}"));
+                }
+                let k = (c as u8 - b'0') as usize;
+                let (l, r) = split_at(&x, k).ok_or_else(|| {
+                    format!(
+                        "`tree` position {pos}: coordinate {} cannot be split",
+                        COORDS[k]
+                    )
+                })?;
+                stack.push((r, depth + 1));
+                stack.push((l, depth + 1));
+            }
+            'P' | 'N' | 'S' | 'U' => leaves.push((c, x)),
+            other => {
+                return Err(format!(
+                    "`tree` position {pos}: unexpected character {other:?}"
+                ))
+            }
+        }
+    }
+    if chars.next().is_some() {
+        return Err("`tree` has characters after the last box".into());
+    }
+
+    // Re-check the leaves, in parallel.
+    let threads = threads.max(1).min(leaves.len().max(1));
+    let chunk = leaves.len().div_ceil(threads).max(1);
+    let results: Vec<LeafTally> = std::thread::scope(|scope| {
+        let work = |part: &[(char, Cube)]| {
+            let mut ok = [0u64; 3];
+            let mut bad = [0u64; 3];
+            let mut first_bad = None;
+            for (c, x) in part {
+                if let Some(kind) = Kind::from_code(*c) {
+                    if check(kind, x, evidence) {
+                        ok[kind.index()] += 1;
+                    } else {
+                        bad[kind.index()] += 1;
+                        first_bad.get_or_insert((*c, *x));
+                    }
+                }
+            }
+            (ok, bad, first_bad)
+        };
+        let handles: Vec<_> = leaves
+            .chunks(chunk)
+            .map(|part| {
+                std::thread::Builder::new()
+                    .spawn_scoped(scope, move || work(part))
+                    .map_err(|_| part)
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h {
+                Ok(h) => h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)),
+                Err(part) => work(part),
+            })
+            .collect()
+    });
+    let mut ok = [0u64; 3];
+    let mut bad = [0u64; 3];
+    let mut first_bad: Option<(char, Cube)> = None;
+    for (o, b, f) in results {
+        for i in 0..3 {
+            ok[i] += o[i];
+            bad[i] += b[i];
+        }
+        if first_bad.is_none() {
+            first_bad = f;
+        }
+    }
+    let undecided = leaves.iter().filter(|(c, _)| *c == 'U').count() as u64;
+
+    let mut checks = vec![Check {
+        claim: "the tree is a complete bisection of the region".into(),
+        holds: true,
+        detail: format!(
+            "{boxes} boxes, {} leaves, depth {max_depth}; the region re-enclosed from its text, every split replayed (two halves cover their box); facts at w = 0 from the {}",
+            leaves.len(),
+            match evidence {
+                Evidence::ClosedForm => "closed forms (with the model's enclosures)",
+                Evidence::Model => "model's own interval code",
+            }
+        ),
+    }];
+    let what = [
+        "pull leaves: D > 0, N > 0, so F_y <= -P X cos^2 a / (D sin a) < 0 wherever lift-off >= 0",
+        "no-lift leaves: D <= 0, S > 0, lift-off at w = 0 negative, so lift-off < 0 for every w",
+        "split leaves: N > 0 where D > 0, S > 0, lift-off at w = 0 negative: one of the two at each point",
+    ];
+    for kind in Kind::ALL {
+        let i = kind.index();
+        let detail = if bad[i] == 0 {
+            format!("{} leaves re-checked", ok[i])
+        } else {
+            let mut d = format!("{} of {} leaves FAIL", bad[i], ok[i] + bad[i]);
+            if let Some((c, x)) = first_bad.filter(|(c, _)| *c == kind.code()) {
+                d += &format!("; first: {} ({c})", cube_json(&x));
+            }
+            d
+        };
+        checks.push(Check {
+            claim: what[i].into(),
+            holds: bad[i] == 0,
+            detail,
+        });
+    }
+    checks.push(Check {
+        claim: "no undecided leaf".into(),
+        holds: undecided == 0,
+        detail: format!("{undecided} undecided"),
+    });
+    let stated = (
+        cert.get("boxes").and_then(Json::as_u64),
+        cert.get("leaves").and_then(Json::as_u64),
+        cert.get("undecided_boxes").and_then(Json::as_u64),
+        cert.get("proved").and_then(Json::as_bool),
+    );
+    let recomputed = (
+        Some(boxes),
+        Some(leaves.len() as u64),
+        Some(undecided),
+        Some(undecided == 0),
+    );
+    checks.push(Check {
+        claim: "the stated counts match the tree".into(),
+        holds: stated == recomputed,
+        detail: format!(
+            "stated boxes {:?}, leaves {:?}, undecided {:?}, proved {:?}",
+            stated.0, stated.1, stated.2, stated.3
+        ),
+    });
+    Ok(Verification {
+        checks,
+        region,
+        boxes,
+        leaves: leaves.len() as u64,
+        undecided,
+        max_depth,
+        elapsed_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Command line
+// ---------------------------------------------------------------------------------------------
+
+pub mod cli {
+    //! `walker-prove theorem ...` and the `verify` branch for theorem certificates.
+
+    use super::*;
+    use std::process::ExitCode;
+
+    const NEGATIVE: u8 = 1;
+    const BAD_INPUT: u8 = 2;
+
+    /// The theorems.
+    #[derive(clap::Subcommand)]
+    pub enum TheoremCommand {
+        /// Prove, for a whole box of parameters and every torso rate, that wherever the new swing
+        /// foot can lift off at the support transfer, the ground must pull on the stance foot.
+        PullAtLiftoff {
+            /// Region file (TOML, a [region] table of [lo, hi] ranges); default: the built-in
+            /// generous region (printed in the report).
+            #[arg(long)]
+            region: Option<String>,
+            /// Print one JSON object on stdout.
+            #[arg(long)]
+            json: bool,
+            /// Write a certificate (JSON) that `verify` re-checks.
+            #[arg(short = 'o', long = "out")]
+            out: Option<String>,
+            /// Largest depth of the bisection.
+            #[arg(long, default_value_t = 60)]
+            max_depth: usize,
+            /// Largest number of boxes examined.
+            #[arg(long, default_value_t = 5_000_000)]
+            max_boxes: u64,
+            /// Worker threads (default: all cores).
+            #[arg(long)]
+            threads: Option<usize>,
+            /// Where the facts at w = 0 (lift-off < 0, det M > 0) come from: the tight closed
+            /// forms (intersected with the model's enclosures), or the model's own interval code
+            /// alone (many more boxes).
+            #[arg(long, value_enum, default_value = "closed-form")]
+            evidence: EvidenceArg,
+        },
+    }
+
+    #[derive(Clone, Copy, clap::ValueEnum)]
+    pub enum EvidenceArg {
+        ClosedForm,
+        Model,
+    }
+
+    /// Run a theorem subcommand.
+    pub fn run(c: TheoremCommand) -> ExitCode {
+        match c {
+            TheoremCommand::PullAtLiftoff {
+                region,
+                json,
+                out,
+                max_depth,
+                max_boxes,
+                threads,
+                evidence,
+            } => {
+                let region = match region {
+                    Some(path) => match Region::read(&path) {
+                        Ok(r) => r,
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            return ExitCode::from(BAD_INPUT);
+                        }
+                    },
+                    None => Region::default_region(),
+                };
+                if threads == Some(0) || max_depth > 200 {
+                    eprintln!("error: need --threads >= 1 and --max-depth <= 200");
+                    return ExitCode::from(BAD_INPUT);
+                }
+                let mut limits = Limits {
+                    max_depth,
+                    max_boxes,
+                    evidence: match evidence {
+                        EvidenceArg::ClosedForm => Evidence::ClosedForm,
+                        EvidenceArg::Model => Evidence::Model,
+                    },
+                    ..Limits::default()
+                };
+                if let Some(t) = threads {
+                    limits.threads = t;
+                }
+                let proof = prove(&region, &limits);
+                let cert_path = match out {
+                    Some(path) => {
+                        let text = match serde_json::to_string_pretty(&certificate(&proof)) {
+                            Ok(t) => t,
+                            Err(e) => {
+                                eprintln!("error: cannot serialise the certificate: {e}");
+                                return ExitCode::from(BAD_INPUT);
+                            }
+                        };
+                        if let Err(e) = std::fs::write(&path, text + "\n") {
+                            eprintln!("error: cannot write {path}: {e}");
+                            return ExitCode::from(BAD_INPUT);
+                        }
+                        Some(path)
+                    }
+                    None => None,
+                };
+                report(&proof, json, cert_path.as_deref());
+                if proof.proved() {
+                    ExitCode::SUCCESS
+                } else {
+                    ExitCode::from(NEGATIVE)
+                }
+            }
+        }
+    }
+
+    fn report(p: &Proof, json_out: bool, cert: Option<&str>) {
+        let s = &p.stats;
+        if json_out {
+            let undecided: Vec<Json> = s
+                .undecided
+                .iter()
+                .map(|u| json!({"box": cube_json(&u.cube), "depth": u.depth, "reason": u.reason}))
+                .collect();
+            println!(
+                "{}",
+                json!({
+                    "theorem": THEOREM,
+                    "proved": p.proved(),
+                    "statement": STATEMENT,
+                    "region": p.region.bounds_json(),
+                    "region_file": p.region.path,
+                    "boxes": s.boxes,
+                    "leaves": s.leaf_count(),
+                    "leaves_by_kind": kinds_json(&s.leaves),
+                    "undecided_boxes": s.undecided_count,
+                    "undecided": undecided,
+                    "undecided_listed": s.undecided.len(),
+                    "max_depth": s.max_depth,
+                    "weakest_pull_bound": finite_or_null(s.weakest_bound),
+                    "elapsed_seconds": p.elapsed_seconds,
+                    "threads": p.threads,
+                    "certificate": cert,
+                })
+            );
+            return;
+        }
+        println!("theorem pull-at-liftoff (units m_l = l_l = g = 1)");
+        println!("region {}:", p.region.path);
+        for line in p.region.describe() {
+            println!("  {line}");
+        }
+        println!(
+            "statement: for every point of the region and every torso rate w, at the symmetric \
+double-support state the lift-off acceleration is negative or F_y(0) < 0 (the ground must pull)."
+        );
+        println!(
+            "{} boxes, {} leaves ({} pull, {} no-lift, {} split, {} undecided), depth {}, {:.3} s on {} thread(s)",
+            s.boxes,
+            s.leaf_count(),
+            s.leaves[0],
+            s.leaves[1],
+            s.leaves[2],
+            s.undecided_count,
+            s.max_depth,
+            p.elapsed_seconds,
+            p.threads
+        );
+        if s.leaves[0] > 0 {
+            println!(
+                "on the pull leaves, wherever the foot can lift: F_y <= -P X cos^2 a / (D sin a) <= {:.6e}",
+                s.weakest_bound
+            );
+        }
+        const SHOW: usize = 50;
+        for u in s.undecided.iter().take(SHOW) {
+            let b: Vec<String> = COORDS
+                .iter()
+                .zip(&u.cube)
+                .map(|(n, c)| format!("{n} {c}"))
+                .collect();
+            println!("  undecided (depth {}): {}", u.depth, b.join(", "));
+            println!("    reason: {}", u.reason);
+        }
+        if s.undecided_count > SHOW as u64 {
+            println!(
+                "  ... and {} more undecided boxes (--json lists up to {})",
+                s.undecided_count - SHOW as u64,
+                s.undecided.len()
+            );
+        }
+        if let Some(c) = cert {
+            println!("wrote certificate {c}");
+        }
+        println!(
+            "{}",
+            if p.proved() {
+                "PROVED over the whole region"
+            } else {
+                "NOT PROVED: some sub-boxes are undecided"
+            }
+        );
+    }
+
+    /// The `verify` branch: if `path` holds a theorem certificate, re-check it and return the
+    /// exit code; otherwise `None` (not ours, or unreadable: the caller reports it).
+    pub fn verify_if_theorem(path: &str, json_out: bool) -> Option<ExitCode> {
+        let text = std::fs::read_to_string(path).ok()?;
+        let cert: Json = serde_json::from_str(&text).ok()?;
+        if cert.get("format").and_then(Json::as_str) != Some(FORMAT) {
+            return None;
+        }
+        let threads = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
+        let v = match verify(&cert, threads) {
+            Ok(v) => v,
+            Err(e) => {
+                eprintln!("error: malformed theorem certificate {path}: {e}");
+                return Some(ExitCode::from(BAD_INPUT));
+            }
+        };
+        if json_out {
+            println!(
+                "{}",
+                json!({
+                    "theorem": THEOREM,
+                    "holds": v.all_hold(),
+                    "proved": v.all_hold(),
+                    "checks": v.checks,
+                    "boxes": v.boxes,
+                    "leaves": v.leaves,
+                    "undecided_boxes": v.undecided,
+                    "region": v.region.bounds_json(),
+                    "elapsed_seconds": v.elapsed_seconds,
+                })
+            );
+        } else {
+            println!("theorem pull-at-liftoff, region:");
+            for line in v.region.describe() {
+                println!("  {line}");
+            }
+            for c in &v.checks {
+                println!(
+                    "  [{}] {} — {}",
+                    if c.holds { "ok" } else { "FAILS" },
+                    c.claim,
+                    c.detail
+                );
+            }
+            println!(
+                "{} ({:.3} s)",
+                if v.all_hold() {
+                    "all claims hold: the theorem is proved over the region"
+                } else {
+                    "A CLAIM FAILS"
+                },
+                v.elapsed_seconds
+            );
+        }
+        Some(if v.all_hold() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(NEGATIVE)
+        })
+    }
+}

@@ -1,0 +1,334 @@
+//! Certified continuation (issue 6): the real binary on short ranges, its documents re-proved
+//! by `verify`, tampered documents refused, shards merged, the loss of admissibility reported,
+//! and the tubes checked against independent f64 roots.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use walker_prove::flow::taylor::WalkerSeries;
+use walker_prove::models::gomes_ruina::params::ParamFile;
+use walker_prove::prove::continuation::{self, BranchPoint, SegmentOutcome};
+
+const PAPER: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/proofs/gomes-ruina-2005/params.toml"
+);
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_walker-prove"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("walker-prove-cont-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn read(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn write(path: &Path, v: &Value) -> String {
+    std::fs::write(path, serde_json::to_string_pretty(v).unwrap()).unwrap();
+    path.display().to_string()
+}
+
+/// `continue` over `[from, to]` of the spring, writing the document to `out`.
+fn continue_spring(from: &str, to: &str, out: &Path, extra: &[&str]) -> Output {
+    let out = out.display().to_string();
+    let mut args = vec![
+        "continue", PAPER, "--param", "spring", "--from", from, "--to", to, "-o", &out,
+    ];
+    args.extend_from_slice(extra);
+    run(&args)
+}
+
+#[test]
+fn a_short_range_is_certified_verified_and_tampering_is_refused() {
+    let d = scratch("short");
+    let doc_path = d.join("c.json");
+    let csv = d.join("c.csv").display().to_string();
+    let svg = d.join("c.svg").display().to_string();
+    let o = continue_spring(
+        "1.4999996",
+        "1.5000004",
+        &doc_path,
+        &["--json", "--csv", &csv, "--plot", &svg],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let printed: Value = serde_json::from_slice(&o.stdout).expect("--json prints one object");
+    assert_eq!(printed["certified_fraction"].as_f64(), Some(1.0));
+    let segments = printed["segments"].as_array().unwrap();
+    assert!(segments.len() >= 2, "both sides of the file's value");
+    for s in segments {
+        assert_eq!(s["outcome"], "certified");
+        assert_eq!(s["admissible"], true);
+        // The published gait's ground pulls, all along the branch near it.
+        assert_eq!(s["unilateral"], "violated");
+    }
+    let doc = read(&doc_path);
+    assert_eq!(doc, printed, "the file and --json hold the same document");
+
+    // CSV: a header and one row per segment; SVG: well formed, with the tube.
+    let table = std::fs::read_to_string(&csv).unwrap();
+    assert!(table.starts_with("lo,hi,centre,outcome"));
+    assert_eq!(table.lines().count(), segments.len() + 1);
+    let figure = std::fs::read_to_string(&svg).unwrap();
+    assert!(figure.starts_with("<svg") && figure.trim_end().ends_with("</svg>"));
+    assert!(figure.contains("certified tube") && figure.contains("<polygon"));
+
+    let doc_arg = doc_path.display().to_string();
+    let o = run(&["verify", &doc_arg, "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["holds"], true);
+    assert_eq!(v["segments_reproved"].as_u64(), Some(segments.len() as u64));
+
+    // Each tampering must be caught by the recomputation itself.
+    let tamper = |name: &str, edit: &dyn Fn(&mut Value)| -> i32 {
+        let mut t = doc.clone();
+        edit(&mut t);
+        let p = write(&d.join(format!("{name}.json")), &t);
+        run(&["verify", &p]).status.code().unwrap_or(-1)
+    };
+    // The tube moved off the branch by 1e-6 in torso_rate.
+    let moved = tamper("moved", &|t| {
+        let w = t["segments"][0]["root"][1].as_f64().unwrap();
+        t["segments"][0]["root"][1] = Value::from(w + 1e-6);
+    });
+    assert_eq!(moved, 1, "a tube off the branch");
+    // A segment claiming ten times its parameter interval.
+    let widened = tamper("widened", &|t| {
+        let s = &mut t["segments"][0];
+        let (lo, hi) = (s["lo"].as_f64().unwrap(), s["hi"].as_f64().unwrap());
+        s["lo"] = Value::from(lo - 9.0 * (hi - lo));
+    });
+    assert_eq!(widened, 1, "a widened parameter interval");
+    // A flipped verdict on contact.
+    let flipped = tamper("flipped", &|t| {
+        t["segments"][1]["unilateral"] = Value::from("holds");
+    });
+    assert_eq!(flipped, 1, "a flipped unilateral verdict");
+    // A perturbed parameter in the stored file (the published gait needs I_t = 0.0196).
+    let perturbed = tamper("perturbed", &|t| {
+        let toml = t["params_toml"]
+            .as_str()
+            .unwrap()
+            .replace("torso_inertia = 0.0196", "torso_inertia = 0.0197");
+        assert!(toml.contains("0.0197"));
+        t["params_toml"] = Value::from(toml);
+    });
+    assert_eq!(perturbed, 1, "a perturbed parameter");
+    // A fraction larger than the segments cover.
+    let inflated = tamper("inflated", &|t| {
+        let s = t["segments"].as_array_mut().unwrap();
+        s.pop();
+        t["certified_fraction"] = Value::from(1.0);
+    });
+    assert_eq!(inflated, 1, "a claimed fraction beyond the segments");
+    // A narrower range than the one asked for, with the fraction still 1.
+    let narrowed = tamper("narrowed", &|t| {
+        let s = t["segments"].as_array_mut().unwrap();
+        let last = s.pop().unwrap();
+        t["range"][1] = last["lo"].clone();
+        t["full_range"][1] = last["lo"].clone();
+    });
+    assert_eq!(narrowed, 1, "a narrowed range");
+    // A claimed lift-off enclosure that the recomputation does not fit in.
+    let lift = tamper("lift", &|t| {
+        let l = &mut t["segments"][0]["lift_off_acceleration"];
+        let (a, b) = (l[0].as_f64().unwrap(), l[1].as_f64().unwrap());
+        l[0] = Value::from(a + 0.25 * (b - a));
+    });
+    assert_eq!(lift, 1, "a narrowed lift-off claim");
+    // Malformed: a segment without its outcome.
+    let malformed = tamper("malformed", &|t| {
+        t["segments"][0].as_object_mut().unwrap().remove("outcome");
+    });
+    assert_eq!(malformed, 2, "a malformed document");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn shards_merge_into_the_whole_range() {
+    let d = scratch("shards");
+    let (from, to) = ("1.4999997", "1.5000003");
+    let mut parts = Vec::new();
+    for i in 0..2 {
+        let p = d.join(format!("shard{i}.json"));
+        let shard = format!("{i}/2");
+        let o = continue_spring(from, to, &p, &["--shard", &shard, "--threads", "1"]);
+        assert_eq!(o.status.code(), Some(0), "shard {i}: {}", text(&o));
+        let doc = read(&p);
+        assert_eq!(doc["shard"], serde_json::json!([i, 2]));
+        parts.push(p.display().to_string());
+    }
+    let merged = d.join("merged.json").display().to_string();
+    let o = run(&[
+        "continue-merge",
+        &parts[0],
+        &parts[1],
+        "-o",
+        &merged,
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let m: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(m["certified_fraction"].as_f64(), Some(1.0));
+    assert!(m.get("shard").is_none());
+    let full = m["full_range"].clone();
+    assert_eq!(m["range"], full);
+    let o = run(&["verify", &merged]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    // A missing or repeated shard is not a merge.
+    assert_eq!(run(&["continue-merge", &parts[0]]).status.code(), Some(2));
+    assert_eq!(
+        run(&["continue-merge", &parts[0], &parts[0]]).status.code(),
+        Some(2)
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_loss_of_admissibility_is_reported_not_hidden() {
+    // Near spring = 3.4 the branch still exists (certified) but the new stance foot would have to
+    // be pulled off the ground at lift-off: the paper's condition fails.
+    let d = scratch("admissible");
+    let p = d.join("c.json");
+    let o = continue_spring("3.4", "3.4000002", &p, &["--threads", "1", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let doc: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["certified_fraction"].as_f64(), Some(0.0));
+    let s = &doc["segments"][0];
+    assert_eq!(s["outcome"], "certified");
+    assert_eq!(s["admissible"], false);
+    let lift = s["lift_off_acceleration"].as_array().unwrap();
+    assert!(lift[1].as_f64().unwrap() < 0.0, "lift-off {lift:?}");
+    assert!(s["reason"].as_str().unwrap().contains("conditions"));
+    // And the verdict re-checks.
+    let o = run(&["verify", &p.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn unusable_requests_exit_2() {
+    let d = scratch("bad");
+    let p = d.join("c.json");
+    for (from, to, extra, why) in [
+        ("1.5", "1.4", vec![], "from ≥ to"),
+        ("abc", "1.6", vec![], "not a number"),
+        ("-1", "1.5", vec![], "a negative spring"),
+        ("1.4", "1.6", vec!["--shard", "2/2"], "shard out of range"),
+        ("1.4", "1.6", vec!["--width", "0"], "zero width"),
+    ] {
+        let o = continue_spring(from, to, &p, &extra);
+        assert_eq!(o.status.code(), Some(2), "{why}: {}", text(&o));
+    }
+    let o = run(&[
+        "continue", PAPER, "--param", "nope", "--from", "1", "--to", "2",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("spring"),
+        "the message lists the parameters"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn independent_f64_roots_lie_in_the_certified_tube() {
+    // The tube claims: for every κ of the segment the gait is at x0 + x′(κ − κ0) + y, y ∈ Y.
+    // Newton at parameter values across the segment (from a guess off the tube) must land there.
+    let pf = ParamFile::read(PAPER).unwrap();
+    let ws = WalkerSeries::new();
+    let p64 = pf.params_f64();
+    let index = continuation::parameter_index("spring").unwrap();
+    let (lo, hi) = (1.5 - 4e-7, 1.5 + 4e-7);
+    let centre = 1.5;
+    let bp: BranchPoint =
+        continuation::branch_point(&ws, &p64, index, centre, pf.guess_f64(), 1e-13).unwrap();
+    let seg = continuation::certify_segment(
+        &pf.params_interval(),
+        index,
+        lo,
+        hi,
+        &bp,
+        &walker_prove::flow::enclose::EncloseSettings::default(),
+    );
+    assert_eq!(seg.outcome, SegmentOutcome::Certified, "{:?}", seg.reason);
+    let y = seg.y.unwrap();
+    for k in 0..=8 {
+        let kappa = lo + (hi - lo) * k as f64 / 8.0;
+        let guess = [bp.root[0] + 1e-4, bp.root[1] - 1e-3];
+        let r = continuation::branch_point(&ws, &p64, index, kappa, guess, 1e-13).unwrap();
+        for (i, yi) in y.iter().enumerate() {
+            let off = r.root[i] - (seg.root[i] + seg.tangent[i] * (kappa - seg.centre));
+            // The f64 root is accurate to about 1e-13; Y is far wider than that.
+            assert!(
+                off >= yi[0] - 1e-12 && off <= yi[1] + 1e-12,
+                "κ = {kappa}: offset {off:e} ∉ {yi:?}"
+            );
+        }
+    }
+    // The same segment shifted off the branch is refused.
+    let mut off = bp.clone();
+    off.root[1] += 1e-5;
+    let refused = continuation::certify_segment(
+        &pf.params_interval(),
+        index,
+        lo,
+        hi,
+        &off,
+        &walker_prove::flow::enclose::EncloseSettings::default(),
+    );
+    assert_ne!(refused.outcome, SegmentOutcome::Certified);
+}
+
+#[test]
+fn a_survey_certifies_spots_and_accounts_for_the_gaps() {
+    let d = scratch("survey");
+    let p = d.join("s.json");
+    let o = continue_spring(
+        "1.4",
+        "1.6",
+        &p,
+        &["--survey", "3", "--width", "1e-7", "--json"],
+    );
+    // Spots only: the range is not covered, so the answer is negative (exit 1), not an error.
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let doc: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["survey"].as_u64(), Some(3));
+    let segs = doc["segments"].as_array().unwrap();
+    let spots: Vec<&Value> = segs
+        .iter()
+        .filter(|s| s["outcome"] == "certified")
+        .collect();
+    assert_eq!(spots.len(), 3);
+    for s in &spots {
+        assert_eq!(s["admissible"], true);
+        assert_eq!(s["unilateral"], "violated");
+    }
+    // The gaps tile the rest of the range.
+    assert_eq!(segs.len(), 7);
+    for w in segs.windows(2) {
+        assert_eq!(w[0]["hi"], w[1]["lo"]);
+    }
+    let fraction = doc["certified_fraction"].as_f64().unwrap();
+    assert!((fraction - 3.0 * 1e-7 / 0.2).abs() < 1e-9, "{fraction}");
+    let o = run(&["verify", &p.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}

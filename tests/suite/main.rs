@@ -1,0 +1,25 @@
+//! The test suite, one module per concern, built as one binary (one link instead of nineteen).
+//!
+//! Run it with `cargo test --release` (the README's test command).
+
+#![allow(clippy::excessive_precision)]
+
+mod certificates;
+mod certify_cli;
+mod cli;
+mod containment;
+mod continuation;
+mod energy;
+mod extended_precision;
+mod hybrid;
+mod interval_jets;
+mod interval_props;
+mod lagrangian;
+mod mp_interval;
+mod reference_root;
+mod rk4_method;
+mod soundness;
+mod spring_family;
+mod stability;
+mod symmetry;
+mod theorem;
