@@ -11,7 +11,7 @@ use walker_prove::flow::taylor::WalkerSeries;
 use walker_prove::models::gomes_ruina::params::ParamFile;
 use walker_prove::models::gomes_ruina::PARAM_NAMES;
 use walker_prove::pictures::plot;
-use walker_prove::prove::certify::{self, Unilateral};
+use walker_prove::prove::certify::{self, Verdict};
 use walker_prove::prove::continuation::{
     self as cont, BranchPoint, ContinuationDoc, ContinuationSettings, SegmentOutcome,
     SettingsRecord,
@@ -393,6 +393,7 @@ fn document(
         settings: SettingsRecord::of(&settings.enclose),
         threads,
         seconds: started.elapsed().as_secs_f64(),
+        coverage: Default::default(),
         certified_fraction: 0.0,
         certified_length: 0.0,
         segments_total: 0,
@@ -465,7 +466,7 @@ fn finish(doc: &ContinuationDoc, outputs: Outputs) -> ExitCode {
 
 fn print_summary(doc: &ContinuationDoc) {
     let count = |o: SegmentOutcome| doc.segments.iter().filter(|s| s.outcome == o).count();
-    let unilateral = |u: Unilateral| {
+    let unilateral = |u: Verdict| {
         doc.segments
             .iter()
             .filter(|s| s.outcome == SegmentOutcome::Certified && s.unilateral == Some(u))
@@ -488,9 +489,9 @@ fn print_summary(doc: &ContinuationDoc) {
     );
     println!(
         "  unilateral contact over the certified segments: holds in {}, fails (proved) in {}, undecided in {}",
-        unilateral(Unilateral::Holds),
-        unilateral(Unilateral::Violated),
-        unilateral(Unilateral::Undecided)
+        unilateral(Verdict::Holds),
+        unilateral(Verdict::Violated),
+        unilateral(Verdict::Undecided)
     );
     let widths: Vec<f64> = doc
         .segments
@@ -605,11 +606,18 @@ fn csv_table(doc: &ContinuationDoc) -> String {
 }
 
 /// The `verify` branch for continuation documents; `None` if `path` is not one.
-pub fn verify_if_continuation(path: &str, json_out: bool) -> Option<ExitCode> {
+pub fn verify_if_continuation(
+    path: &str,
+    json_out: bool,
+    selection: &cont::Selection,
+) -> Option<ExitCode> {
     let text = std::fs::read_to_string(path).ok()?;
     let value: serde_json::Value = serde_json::from_str(&text).ok()?;
     if value.get("format").and_then(|f| f.as_str()) != Some(cont::FORMAT) {
         return None;
+    }
+    if let Err(e) = walker_prove::prove::document::check_fields(&value, cont::FIELDS) {
+        return Some(bad(format!("malformed continuation document {path}: {e}")));
     }
     let doc: ContinuationDoc = match serde_json::from_value(value) {
         Ok(d) => d,
@@ -623,13 +631,18 @@ pub fn verify_if_continuation(path: &str, json_out: bool) -> Option<ExitCode> {
         Err(e) => return Some(bad(format!("{path}: the stored parameter file: {e}"))),
     };
     let started = Instant::now();
-    let certified = doc
-        .segments
+    let mut sorted = doc.segments.clone();
+    sorted.sort_by(|a, b| a.lo.total_cmp(&b.lo));
+    let to_prove = cont::selected(&sorted, selection)
+        .iter()
+        .filter(|p| **p)
+        .count();
+    let certified = sorted
         .iter()
         .filter(|s| s.outcome == SegmentOutcome::Certified)
         .count();
-    let pb = progress_bar(certified);
-    let checks = cont::verify_doc(&doc, &pf.params_interval(), index, || {
+    let pb = progress_bar(to_prove);
+    let checks = cont::verify_doc(&doc, &pf.params_interval(), index, selection, || {
         if let Some(pb) = &pb {
             pb.inc(1);
         }
@@ -642,6 +655,7 @@ pub fn verify_if_continuation(path: &str, json_out: bool) -> Option<ExitCode> {
         Err(e) => return Some(bad(format!("{path}: {e}"))),
     };
     let holds = checks.iter().all(|c| c.holds);
+    let sampled = to_prove < certified;
     if json_out {
         println!(
             "{}",
@@ -649,26 +663,45 @@ pub fn verify_if_continuation(path: &str, json_out: bool) -> Option<ExitCode> {
                 "holds": holds,
                 "parameter": doc.parameter,
                 "range": doc.range,
+                "coverage": doc.coverage,
                 "certified_fraction": doc.certified_fraction,
-                "segments_reproved": certified,
+                "segments_certified": certified,
+                "segments_reproved": to_prove,
+                "sampled": sampled,
                 "checks": checks,
                 "elapsed_seconds": started.elapsed().as_secs_f64(),
             })
         );
     } else {
         println!(
-            "continuation in {} over [{}, {}]: {} certified segments re-proved",
-            doc.parameter, doc.range[0], doc.range[1], certified
+            "continuation in {} over [{}, {}]: {to_prove} of {certified} certified segments re-proved{}",
+            doc.parameter,
+            doc.range[0],
+            doc.range[1],
+            if sampled {
+                " (a sample: the others are taken as claimed)"
+            } else {
+                ""
+            }
         );
+        if holds {
+            for (name, parts) in [
+                ("certified", &doc.coverage.certified),
+                ("admissible", &doc.coverage.admissible),
+                ("proved inadmissible", &doc.coverage.inadmissible),
+            ] {
+                println!("  {name}: {}", cont::describe_parts(parts));
+            }
+        }
         for c in checks.iter().filter(|c| !c.holds).take(10) {
             println!("  [FAILS] {} — {}", c.claim, c.detail);
         }
         println!(
             "{} ({:.2} s)",
-            if holds {
-                "all claims hold"
-            } else {
-                "A CLAIM FAILS"
+            match (holds, sampled) {
+                (true, false) => "all claims hold",
+                (true, true) => "all re-proved claims hold (a sample)",
+                _ => "A CLAIM FAILS",
             },
             started.elapsed().as_secs_f64()
         );

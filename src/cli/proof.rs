@@ -9,7 +9,8 @@ use walker_prove::arith::interval::Interval as I;
 use walker_prove::flow::enclose::{EncloseSettings, FlowEncloser};
 use walker_prove::flow::taylor::WalkerSeries;
 use walker_prove::prove::certificate::Certificate;
-use walker_prove::prove::certify::Unilateral;
+use walker_prove::prove::certify::Verdict;
+use walker_prove::prove::continuation::Selection;
 use walker_prove::prove::krawczyk::KrawczykOutcome;
 use walker_prove::studies::search::{self, TaylorControl};
 
@@ -56,10 +57,22 @@ pub enum ProofCommand {
     },
     /// Re-check a certificate from its stored parameters and boxes with the current code.
     Verify {
-        cert: String,
+        #[arg(required_unless_present = "fields")]
+        cert: Option<String>,
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Continuation documents: re-prove every segment at a verdict boundary and N others
+        /// (chosen from --seed); the rest are taken as claimed, and the output says so.
+        #[arg(long, value_name = "N")]
+        sample: Option<usize>,
+        /// The seed of --sample (CI passes the commit).
+        #[arg(long, default_value = "", requires = "sample")]
+        seed: String,
+        /// Print the kind of every field of every document (input, claim, steering, record)
+        /// as Markdown tables, and exit.
+        #[arg(long)]
+        fields: bool,
     },
     /// Enclose H (and DH) rigorously over the box of radius R around the guess.
     Enclose {
@@ -117,7 +130,23 @@ pub fn run(c: ProofCommand) -> ExitCode {
                 &policy,
             )
         }
-        ProofCommand::Verify { cert, json } => cmd_verify(&cert, json),
+        ProofCommand::Verify {
+            cert,
+            json,
+            sample,
+            seed,
+            fields,
+        } => {
+            if fields {
+                print!("{}", walker_prove::prove::fields_tables());
+                return ExitCode::SUCCESS;
+            }
+            let selection = match sample {
+                Some(count) => Selection::Sample { count, seed },
+                None => Selection::All,
+            };
+            cmd_verify(cert.as_deref().unwrap_or_default(), json, &selection)
+        }
         ProofCommand::Enclose {
             file,
             radius,
@@ -511,7 +540,7 @@ fn cmd_certify(
         | KrawczykOutcome::Inconclusive { x, .. } => *x,
     };
     let k = run.tight.k();
-    let unilateral_ok = cond.unilateral == Unilateral::Holds;
+    let unilateral_ok = cond.unilateral == Verdict::Holds;
     let required_ok = !require.contains(&Requirement::Unilateral) || unilateral_ok;
     if json_out {
         let mut o = json!({
@@ -675,11 +704,11 @@ fn print_theorem(
     );
     let [lo, hi] = cond.stance_normal_force_min;
     match cond.unilateral {
-        Unilateral::Holds => println!(
+        Verdict::Holds => println!(
             "  Unilateral contact HOLDS: normal force ≥ {lo:.6} > 0; friction needed |F_x/F_y| ≤ {:.6}",
             cond.friction_ratio_max.unwrap_or(f64::NAN)
         ),
-        Unilateral::Violated => {
+        Verdict::Violated => {
             let p = cond.pull.as_ref().expect("violated has a witness");
             println!(
                 "  Unilateral contact FAILS (proved): the normal force is in {} < 0 for t ∈ {}; \
@@ -689,20 +718,31 @@ the ground must pull on the stance foot (minimum ∈ [{lo:.4}, {hi:.4}], body we
                 model_weight(pf)
             );
         }
-        Unilateral::Undecided => {
+        Verdict::Undecided => {
             println!("  Unilateral contact undecided (normal force minimum ∈ [{lo:.4}, {hi:.4}])")
         }
     }
     for i in 0..2 {
-        println!(
-            "  published digit check: {} {} the rounding interval {} of {}",
+        let (name, x, r) = (
             ["half_phi", "torso_rate"][i],
-            if run.digits.inside[i] {
-                "lies inside"
-            } else {
-                "is NOT inside"
-            },
+            run.box_enclosure_x()[i],
             run.digits.intervals[i],
+        );
+        let verdict = if run.digits.inside[i] {
+            "proved (the box lies inside)".to_string()
+        } else if x.intersect(r).is_none() {
+            "refuted (the box lies outside)".to_string()
+        } else if run.precision <= 53 {
+            "undecided at 53 bits (the box straddles an end); `--precision 128` decides it"
+                .to_string()
+        } else {
+            format!(
+                "undecided at {} bits (the box straddles an end)",
+                run.precision
+            )
+        };
+        println!(
+            "  published digits {} of {name}, rounding interval {r}: {verdict}",
             run.digits.texts[i]
         );
     }
@@ -723,11 +763,12 @@ fn model_weight(pf: &walker_prove::models::gomes_ruina::params::ParamFile) -> f6
     walker_prove::models::gomes_ruina::body_weight(&pf.params_f64())
 }
 
-fn cmd_verify(path: &str, json_out: bool) -> ExitCode {
+fn cmd_verify(path: &str, json_out: bool, selection: &Selection) -> ExitCode {
     if let Some(code) = walker_prove::prove::theorem::cli::verify_if_theorem(path, json_out) {
         return code;
     }
-    if let Some(code) = crate::cli::continuation::verify_if_continuation(path, json_out) {
+    if let Some(code) = crate::cli::continuation::verify_if_continuation(path, json_out, selection)
+    {
         return code;
     }
     let cert = match Certificate::read(path) {

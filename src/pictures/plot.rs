@@ -798,7 +798,7 @@ pub fn branch_figure(
 }
 
 fn draw_branch(doc: &crate::prove::continuation::ContinuationDoc, path: &Path) -> DrawResult {
-    use crate::prove::certify::Unilateral;
+    use crate::prove::certify::Verdict;
     use crate::prove::continuation::SegmentOutcome;
     const HOLDS: RGBColor = RGBColor(30, 150, 70);
     const UNDECIDED: RGBColor = RGBColor(240, 170, 30);
@@ -840,9 +840,9 @@ fn draw_branch(doc: &crate::prove::continuation::ContinuationDoc, path: &Path) -
     let k_span = k_hi - k_lo;
     let k_fmt = move |x: &f64| tick(x - k_ref, k_span);
     let colour = |s: &crate::prove::continuation::Segment| match (s.admissible, s.unilateral) {
-        (Some(false), _) => NOT_ADMISSIBLE,
-        (_, Some(Unilateral::Holds)) => HOLDS,
-        (_, Some(Unilateral::Violated)) => PULL,
+        (Some(Verdict::Violated | Verdict::Undecided), _) => NOT_ADMISSIBLE,
+        (_, Some(Verdict::Holds)) => HOLDS,
+        (_, Some(Verdict::Violated)) => PULL,
         _ => UNDECIDED,
     };
     let certified: Vec<_> = tried

@@ -11,14 +11,16 @@
 use crate::arith::interval::Interval as I;
 use crate::flow::enclose::{EncloseSettings, FlowEncloser, Wrapping};
 use crate::models::gomes_ruina::params::ParamFile;
-use crate::prove::certify::{self, Certification, Unilateral};
+use crate::prove::certify::{self, Certification, Verdict};
+pub use crate::prove::document::Check;
+use crate::prove::document::{field, Field, Kind};
 use crate::prove::krawczyk::{self, KrawczykOutcome};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// The certificate format's name and version.
 pub const FORMAT: &str = "walker-prove certificate";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// An interval as two round-trip decimal strings.
 pub type IText = [String; 2];
@@ -33,6 +35,7 @@ fn i2t(x: I) -> IText {
 
 /// The settings that make the recomputation deterministic.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct SettingsRecord {
     pub order: usize,
     /// Taylor order of the flow's Jacobian.
@@ -58,11 +61,13 @@ pub struct SettingsRecord {
 
 /// The claims of a certificate.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Claims {
     /// A unique zero of H in `box`.
     pub certified: bool,
-    /// The paper's conditions hold over `box`.
-    pub admissible: bool,
+    /// The paper's conditions over `box`: hold, violated (lift-off certainly not positive), or
+    /// undecided. Only a certified certificate has a verdict other than undecided.
+    pub admissible: Verdict,
     #[serde(rename = "box")]
     pub box_: [IText; 2],
     /// `K(box)`, claimed to lie in the interior of `box`.
@@ -76,7 +81,7 @@ pub struct Claims {
     pub half_period: IText,
     pub lift_off_acceleration: IText,
     pub transversal_rate: IText,
-    pub unilateral: Unilateral,
+    pub unilateral: Verdict,
     pub stance_normal_force_min: [String; 2],
     /// Where the ground must pull, when unilateral contact fails.
     pub pull_time: Option<IText>,
@@ -89,11 +94,12 @@ pub struct Claims {
 
 /// A certificate file.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Certificate {
     pub format: String,
     pub format_version: u32,
     pub tool_version: String,
-    /// The theorem in words.
+    /// The theorem in words, generated from the claims ([`statement`]).
     pub statement: String,
     /// The parameter file, verbatim.
     pub params_text: String,
@@ -125,16 +131,60 @@ fn wrapping_name(w: Wrapping) -> &'static str {
     }
 }
 
-/// The theorem in words.
-pub fn statement() -> String {
-    "For the model parameters enclosed exactly as written in params_text, the shooting map \
-H(a, w) = (θ2(t*), θ3(t*) − π) has exactly one zero in box (half_phi × torso_rate); for every \
-point of box the first crossing of θ1 = 0 is transversal (θ̇1 in transversal_rate) and happens \
-at t* in half_period; admissible means in addition that the lift-off acceleration, enclosed in \
-lift_off_acceleration, is positive on all of box. Separately, unilateral states whether the \
-stance normal force stays positive over the half step (holds), is certainly negative somewhere \
-(violated, with pull_time and pull_force), or neither is proved (undecided)."
-        .to_string()
+/// The theorem in words, generated from the claims: each sentence states only what a claim
+/// that `verify` recomputes says.
+pub fn statement(cl: &Claims) -> String {
+    if !cl.certified {
+        return "No theorem: the Krawczyk test did not prove a zero of H in box.".into();
+    }
+    let mut s =
+        "For the model parameters enclosed exactly as written in params_text, the shooting \
+map H(a, w) = (θ2(t*), θ3(t*) − π) has exactly one zero in box (half_phi × torso_rate); for every \
+point of box the first crossing of θ1 = 0 is transversal (θ̇1 in transversal_rate) and happens at \
+t* in half_period."
+            .to_string();
+    if cl.isolating_box.is_some() {
+        s += " The zero is also the only one in isolating_box.";
+    }
+    s += match cl.admissible {
+        Verdict::Holds => {
+            " The paper's conditions hold: the lift-off acceleration, enclosed in \
+lift_off_acceleration, is positive on all of box."
+        }
+        Verdict::Violated => {
+            " The paper's conditions fail: the lift-off acceleration, enclosed in \
+lift_off_acceleration, is not positive on box."
+        }
+        Verdict::Undecided => {
+            " Whether the paper's conditions hold is not decided (lift-off \
+acceleration in lift_off_acceleration)."
+        }
+    };
+    s += match cl.unilateral {
+        Verdict::Holds => {
+            " Unilateral contact holds: the stance normal force stays positive over \
+the half step (its minimum in stance_normal_force_min), and the friction it needs is at most \
+friction_ratio_max."
+        }
+        Verdict::Violated => {
+            " Unilateral contact fails: the stance normal force is certainly \
+negative (in pull_force) over pull_time, so the ground must pull."
+        }
+        Verdict::Undecided => {
+            " Whether the stance normal force stays positive is not decided \
+(its minimum in stance_normal_force_min)."
+        }
+    };
+    let names = ["half_phi", "torso_rate"];
+    for (i, name) in names.iter().enumerate() {
+        if cl.digits_proved[i] {
+            s += &format!(
+                " The guess's digits of {name} are proved: box lies inside their rounding \
+interval digits_intervals[{i}]."
+            );
+        }
+    }
+    s
 }
 
 impl Certificate {
@@ -155,7 +205,7 @@ impl Certificate {
             format: FORMAT.into(),
             format_version: FORMAT_VERSION,
             tool_version: env!("CARGO_PKG_VERSION").into(),
-            statement: statement(),
+            statement: String::new(),
             params_text: pf.source.clone(),
             settings: SettingsRecord {
                 order: s.order,
@@ -174,7 +224,11 @@ impl Certificate {
             c: run.c.map(|row| row.map(f2s)),
             claims: Claims {
                 certified: run.certified(),
-                admissible: run.certified() && cond.admissible(),
+                admissible: if run.certified() {
+                    cond.admissibility()
+                } else {
+                    Verdict::Undecided
+                },
                 box_: x.map(i2t),
                 krawczyk_image: k.map(i2t),
                 h_at_m: run.h_m.map(i2t),
@@ -196,6 +250,13 @@ impl Certificate {
             box_steps: run.box_steps,
             seconds: run.seconds,
         }
+        .with_statement()
+    }
+
+    /// The certificate with its statement generated from its claims.
+    pub fn with_statement(mut self) -> Self {
+        self.statement = statement(&self.claims);
+        self
     }
 
     /// Read a certificate file.
@@ -204,11 +265,14 @@ impl Certificate {
             path: path.into(),
             message: e.to_string(),
         })?;
-        let c: Certificate =
-            serde_json::from_str(&text).map_err(|e| CertificateError::Malformed {
-                path: path.into(),
-                message: e.to_string(),
-            })?;
+        let malformed = |message: String| CertificateError::Malformed {
+            path: path.into(),
+            message,
+        };
+        let value: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| malformed(e.to_string()))?;
+        crate::prove::document::check_fields(&value, FIELDS).map_err(malformed)?;
+        let c: Certificate = serde_json::from_value(value).map_err(|e| malformed(e.to_string()))?;
         if c.format != FORMAT || c.format_version != FORMAT_VERSION {
             return Err(CertificateError::Malformed {
                 path: path.into(),
@@ -226,14 +290,6 @@ impl Certificate {
         let text = serde_json::to_string_pretty(self).expect("serialisable");
         std::fs::write(path, text + "\n")
     }
-}
-
-/// One checked claim.
-#[derive(Clone, Debug, Serialize)]
-pub struct Check {
-    pub claim: String,
-    pub holds: bool,
-    pub detail: String,
 }
 
 /// The result of re-verification.
@@ -334,6 +390,15 @@ pub fn verify(
         [parse_f(&cert.c[1][0], "C")?, parse_f(&cert.c[1][1], "C")?],
     ];
     let cl = &cert.claims;
+    if !cl.certified && cl.admissible != Verdict::Undecided {
+        return Err(format!(
+            "admissible is `{}` but certified is false: a verdict on the conditions needs a certified zero",
+            cl.admissible
+        ));
+    }
+    if cl.pull_time.is_some() != cl.pull_force.is_some() {
+        return Err("pull_time and pull_force must come together".into());
+    }
     let x = parse_box(&cl.box_, "box")?;
     let dh_box = parse_box(&cl.dh_box, "dh_box")?;
     let k_claim = parse_box(&cl.krawczyk_image, "krawczyk_image")?;
@@ -364,6 +429,23 @@ pub fn verify(
             detail,
         })
     };
+    check(
+        "the statement is the one generated from the claims",
+        cert.statement == statement(cl),
+        "the statement is regenerated from the claims and compared word for word".into(),
+    );
+    if !cl.certified {
+        check(
+            "the certificate claims a theorem",
+            false,
+            "certified is false: the document proves nothing, so it is not a valid certificate"
+                .into(),
+        );
+        return Ok(Verification {
+            checks,
+            tool_version_matches: cert.tool_version == env!("CARGO_PKG_VERSION"),
+        });
+    }
     let inside2 = |a: &[I; 2], b: &[I; 2]| a[0].subset(b[0]) && a[1].subset(b[1]);
 
     progress("point enclosure", 0.0);
@@ -420,18 +502,16 @@ pub fn verify(
     let dh = over_box.dh.expect("C¹ run");
     let out = krawczyk::krawczyk(m, point.h, c, dh, x);
     let k = out.k();
-    if cl.certified {
-        check(
-            "K(X) ⊂ int X (a unique zero in the box)",
-            out.is_unique(),
-            format!("K(X) = [{}, {}]", k[0], k[1]),
-        );
-        check(
-            "K(X) ⊆ claimed",
-            inside2(&k, &k_claim),
-            format!("recomputed [{}, {}]", k[0], k[1]),
-        );
-    }
+    check(
+        "K(X) ⊂ int X (a unique zero in the box)",
+        out.is_unique(),
+        format!("K(X) = [{}, {}]", k[0], k[1]),
+    );
+    check(
+        "K(X) ⊆ claimed",
+        inside2(&k, &k_claim),
+        format!("recomputed [{}, {}]", k[0], k[1]),
+    );
     let mut cond = certify::conditions(&params, x, &over_box);
     cond.half_period = certify::tight_half_period_at(point.crossing_time, &over_box, m, x);
     check(
@@ -449,18 +529,27 @@ pub fn verify(
         cond.transversal_rate.subset(rate_claim),
         format!("recomputed {}", cond.transversal_rate),
     );
-    if cl.admissible {
-        check(
-            "the paper's conditions hold (lift-off > 0, transversal first crossing)",
-            cond.admissible()
-                && lift_claim.is_certainly_positive()
-                && rate_claim.is_certainly_negative(),
-            format!(
-                "lift-off {}, θ̇1 {}, min θ1 before the crossing {:.6}",
-                cond.lift_off_acceleration, cond.transversal_rate, cond.theta1_min_before
-            ),
-        );
-    }
+    check(
+        &format!(
+            "the paper's conditions (lift-off > 0, transversal first crossing): {}",
+            cl.admissible
+        ),
+        cond.admissibility() == cl.admissible
+            && match cl.admissible {
+                Verdict::Holds => {
+                    lift_claim.is_certainly_positive() && rate_claim.is_certainly_negative()
+                }
+                Verdict::Violated => lift_claim.sup() <= 0.0,
+                Verdict::Undecided => true,
+            },
+        format!(
+            "recomputed {}: lift-off {}, θ̇1 {}, min θ1 before the crossing {:.6}",
+            cond.admissibility(),
+            cond.lift_off_acceleration,
+            cond.transversal_rate,
+            cond.theta1_min_before
+        ),
+    );
     check(
         "unilateral verdict",
         cond.unilateral == cl.unilateral,
@@ -474,6 +563,32 @@ pub fn verify(
         "stance normal force minimum ⊆ claimed",
         lo >= fmin_claim[0] && hi <= fmin_claim[1],
         format!("recomputed [{lo}, {hi}]"),
+    );
+    let friction_claim = cl
+        .friction_ratio_max
+        .as_ref()
+        .map(|t| parse_f(t, "friction_ratio_max"))
+        .transpose()?;
+    check(
+        "friction ratio bound ⊇ recomputed",
+        match (cond.friction_ratio_max, friction_claim) {
+            (Some(r), Some(c)) => r <= c,
+            (None, None) => true,
+            _ => false,
+        },
+        format!(
+            "recomputed {:?}, claimed {:?}",
+            cond.friction_ratio_max, friction_claim
+        ),
+    );
+    check(
+        "a pull is claimed exactly when unilateral contact is violated",
+        cl.pull_time.is_some() == (cl.unilateral == Verdict::Violated),
+        format!(
+            "unilateral {}, pull claimed: {}",
+            cl.unilateral,
+            cl.pull_time.is_some()
+        ),
     );
     if let (Some(t), Some(f)) = (&cl.pull_time, &cl.pull_force) {
         let (t, f) = (parse_i(t, "pull_time")?, parse_i(f, "pull_force")?);
@@ -491,13 +606,26 @@ pub fn verify(
     }
     let digits = certify::digits_check(&pf, x);
     for i in 0..2 {
-        if cl.digits_proved[i] {
-            check(
-                &format!("box inside the rounding interval of {}", digits.texts[i]),
-                digits.inside[i],
-                format!("rounding interval {}", digits.intervals[i]),
-            );
-        }
+        check(
+            &format!(
+                "box {} the rounding interval of {}",
+                if cl.digits_proved[i] {
+                    "inside"
+                } else {
+                    "not proved inside"
+                },
+                digits.texts[i]
+            ),
+            digits.inside[i] == cl.digits_proved[i]
+                && i2t(digits.intervals[i]) == cl.digits_intervals[i],
+            format!(
+                "rounding interval {} (claimed [{}, {}]), box inside: {}",
+                digits.intervals[i],
+                cl.digits_intervals[i][0],
+                cl.digits_intervals[i][1],
+                digits.inside[i]
+            ),
+        );
     }
     if let Some((xi, ki)) = iso {
         progress("isolating box", 0.6);
@@ -531,3 +659,132 @@ pub fn verify(
         tool_version_matches: cert.tool_version == env!("CARGO_PKG_VERSION"),
     })
 }
+
+/// The fields of a gait certificate (see [`crate::prove::document`]).
+pub const FIELDS: &[Field] = &[
+    field("format", Kind::Input, "must name this format"),
+    field("format_version", Kind::Input, "must be this version"),
+    field(
+        "tool_version",
+        Kind::Record,
+        "kept; a mismatch is reported, never a failure",
+    ),
+    field(
+        "statement",
+        Kind::Claim,
+        "must be the one generated from the claims",
+    ),
+    field(
+        "params_text",
+        Kind::Input,
+        "the parameter file, re-parsed and re-run",
+    ),
+    field("settings", Kind::Input, "the integrator's settings, re-run"),
+    field("settings.order", Kind::Input, "re-run"),
+    field("settings.jacobian_order", Kind::Input, "re-run"),
+    field("settings.point_jacobian_order", Kind::Input, "re-run"),
+    field("settings.step_tolerance", Kind::Input, "re-run"),
+    field("settings.wrapping", Kind::Input, "re-run"),
+    field("settings.max_condition", Kind::Input, "re-run"),
+    field("settings.max_steps", Kind::Input, "re-run"),
+    field("settings.t_max", Kind::Input, "re-run"),
+    field("settings.precision", Kind::Input, "re-run"),
+    field("settings.precision_order", Kind::Input, "re-run"),
+    field("settings.precision_step_tolerance", Kind::Input, "re-run"),
+    field(
+        "m",
+        Kind::Steering,
+        "the Krawczyk centre: used, the proof holds for any m in box",
+    ),
+    field(
+        "c",
+        Kind::Steering,
+        "the preconditioner: used, the proof holds for any C",
+    ),
+    field("claims", Kind::Claim, "every entry recomputed"),
+    field(
+        "claims.certified",
+        Kind::Claim,
+        "must be true (a document that proves nothing is refused)",
+    ),
+    field(
+        "claims.admissible",
+        Kind::Claim,
+        "verdict, must equal the recomputed one",
+    ),
+    field("claims.box", Kind::Claim, "K(box) ⊂ int box recomputed"),
+    field(
+        "claims.krawczyk_image",
+        Kind::Claim,
+        "must contain the recomputed K(box)",
+    ),
+    field(
+        "claims.h_at_m",
+        Kind::Claim,
+        "must contain the recomputed H(m)",
+    ),
+    field(
+        "claims.dh_box",
+        Kind::Claim,
+        "must contain box; DH re-enclosed over it",
+    ),
+    field("claims.isolating_box", Kind::Claim, "K ⊂ int recomputed"),
+    field(
+        "claims.isolating_krawczyk_image",
+        Kind::Claim,
+        "must contain the recomputed K",
+    ),
+    field(
+        "claims.half_period",
+        Kind::Claim,
+        "must contain the recomputed enclosure",
+    ),
+    field(
+        "claims.lift_off_acceleration",
+        Kind::Claim,
+        "must contain the recomputed enclosure",
+    ),
+    field(
+        "claims.transversal_rate",
+        Kind::Claim,
+        "must contain the recomputed enclosure",
+    ),
+    field(
+        "claims.unilateral",
+        Kind::Claim,
+        "verdict, must equal the recomputed one",
+    ),
+    field(
+        "claims.stance_normal_force_min",
+        Kind::Claim,
+        "must contain the recomputed enclosure",
+    ),
+    field(
+        "claims.pull_time",
+        Kind::Claim,
+        "must contain the recomputed witness's time",
+    ),
+    field(
+        "claims.pull_force",
+        Kind::Claim,
+        "must contain the recomputed witness's force, < 0",
+    ),
+    field(
+        "claims.friction_ratio_max",
+        Kind::Claim,
+        "must bound the recomputed ratio",
+    ),
+    field(
+        "claims.digits_proved",
+        Kind::Claim,
+        "verdicts, must equal the recomputed ones",
+    ),
+    field(
+        "claims.digits_intervals",
+        Kind::Claim,
+        "must equal the recomputed rounding intervals",
+    ),
+    field("point_steps", Kind::Record, "kept"),
+    field("box_steps", Kind::Record, "kept"),
+    field("seconds", Kind::Record, "kept"),
+];

@@ -47,16 +47,30 @@ pub enum CertifyError {
     SingularJacobian,
 }
 
-/// The verdict on unilateral contact (a push-only floor).
+/// A three-valued verdict on a condition: proved to hold, proved to fail, or neither. A boolean
+/// cannot tell a proved failure from an undecided one.
+///
+/// For unilateral contact (a push-only floor): `Holds` is a positive lower bound of the normal
+/// force over every step enclosure, `Violated` a normal force certainly negative somewhere (the
+/// ground must pull). For the paper's conditions (admissibility): `Holds` is a certainly
+/// positive lift-off acceleration with a transversal first crossing, `Violated` a lift-off
+/// acceleration certainly not positive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Unilateral {
-    /// A positive lower bound of the normal force over every step enclosure.
+pub enum Verdict {
     Holds,
-    /// The normal force is certainly negative somewhere: the ground must pull.
     Violated,
-    /// Neither proved.
     Undecided,
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Verdict::Holds => "holds",
+            Verdict::Violated => "violated",
+            Verdict::Undecided => "undecided",
+        })
+    }
 }
 
 /// Where the normal force was proved negative.
@@ -79,7 +93,7 @@ pub struct Conditions {
     /// Smallest lower bound of θ1 over the steps before the crossing step.
     pub theta1_min_before: f64,
     pub first_crossing: bool,
-    pub unilateral: Unilateral,
+    pub unilateral: Verdict,
     pub stance_normal_force_min: [f64; 2],
     pub pull: Option<PullWitness>,
     /// `max |F_x/F_y|` upper bound, when unilateral contact holds.
@@ -93,6 +107,18 @@ impl Conditions {
     /// The paper's own conditions.
     pub fn admissible(&self) -> bool {
         self.lift_off_positive && self.transversal && self.first_crossing
+    }
+
+    /// The paper's conditions as a verdict: `Violated` only when the lift-off acceleration is
+    /// certainly not positive (a proved failure), `Undecided` when nothing is proved.
+    pub fn admissibility(&self) -> Verdict {
+        if self.admissible() {
+            Verdict::Holds
+        } else if self.lift_off_acceleration.sup() <= 0.0 {
+            Verdict::Violated
+        } else {
+            Verdict::Undecided
+        }
     }
 }
 
@@ -136,6 +162,11 @@ impl Certification {
     /// A unique root in the tight box.
     pub fn certified(&self) -> bool {
         self.tight.is_unique()
+    }
+
+    /// The tight box `X` of the Krawczyk test (proved to hold the zero when certified).
+    pub fn box_enclosure_x(&self) -> [I; 2] {
+        self.tight.x()
     }
 }
 
@@ -514,11 +545,11 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
     let [fx, fy] = model::ground_reaction(params, &e.state_at_section);
     consider(e.crossing_time, fy, fx);
     let unilateral = if pull.is_some() {
-        Unilateral::Violated
+        Verdict::Violated
     } else if all_positive {
-        Unilateral::Holds
+        Verdict::Holds
     } else {
-        Unilateral::Undecided
+        Verdict::Undecided
     };
     Conditions {
         lift_off_acceleration: lift,
@@ -531,7 +562,7 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
         unilateral,
         stance_normal_force_min: [lo, hi],
         pull,
-        friction_ratio_max: if unilateral == Unilateral::Holds {
+        friction_ratio_max: if unilateral == Verdict::Holds {
             Some(ratio)
         } else {
             None

@@ -42,7 +42,9 @@ use crate::arith::interval::Interval as I;
 use crate::flow::enclose::{EncloseSettings, FlowEncloser, LohnerSet, ParameterDirection};
 use crate::flow::taylor::WalkerSeries;
 use crate::models::gomes_ruina::{self as model, Params, PARAM_NAMES};
-use crate::prove::certify::{self, Unilateral};
+use crate::prove::certify::{self, Verdict};
+pub use crate::prove::document::Check;
+use crate::prove::document::{field, Field, Kind};
 use crate::prove::krawczyk::{self, inverse2, KrawczykOutcome};
 use crate::studies::search::{self, SearchError, TaylorControl};
 use serde::{Deserialize, Serialize};
@@ -175,6 +177,7 @@ pub enum SegmentOutcome {
 /// One segment of the continuation, as written in the JSON output and re-checked by
 /// [`verify_segment`].
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Segment {
     /// The parameter interval (doubles, exact).
     pub lo: f64,
@@ -189,13 +192,15 @@ pub struct Segment {
     /// The proved offset box `Y` (`[lo, hi]` per unknown).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub y: Option<[[f64; 2]; 2]>,
+    /// `‖I − C·DH‖∞` of the proving run (a record: it depends on `C`, which steers).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contraction: Option<f64>,
-    /// The paper's conditions over the tube (lift-off, transversal and first crossing).
+    /// The paper's conditions over the tube (lift-off, transversal and first crossing):
+    /// holds, violated (lift-off certainly not positive) or undecided.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub admissible: Option<bool>,
+    pub admissible: Option<Verdict>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub unilateral: Option<Unilateral>,
+    pub unilateral: Option<Verdict>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lift_off_acceleration: Option<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -239,7 +244,12 @@ impl Segment {
 
     /// Certified, and admissible by the paper's conditions.
     pub fn counts(&self) -> bool {
-        self.outcome == SegmentOutcome::Certified && self.admissible == Some(true)
+        self.outcome == SegmentOutcome::Certified && self.admissible == Some(Verdict::Holds)
+    }
+
+    /// Certified, and the paper's conditions proved to fail.
+    pub fn proved_inadmissible(&self) -> bool {
+        self.outcome == SegmentOutcome::Certified && self.admissible == Some(Verdict::Violated)
     }
 
     pub fn width(&self) -> f64 {
@@ -408,7 +418,7 @@ pub fn certify_segment(
                 }),
                 y: Some([pair(y[0]), pair(y[1])]),
                 contraction: Some(proof.contraction),
-                admissible: Some(cond.admissible()),
+                admissible: Some(cond.admissibility()),
                 unilateral: Some(cond.unilateral),
                 lift_off_acceleration: Some(pair(cond.lift_off_acceleration)),
                 normal_force_min: Some(cond.stance_normal_force_min),
@@ -626,16 +636,75 @@ pub fn fill_gaps(
     out
 }
 
+/// The exact union of the parameter intervals of `segments` that satisfy `keep`, clipped to
+/// `[from, to]`: sorted, and adjacent intervals (sharing an endpoint as exact doubles) joined.
+/// Only comparisons of doubles: no rounding, no tolerance.
+pub fn union_of(
+    segments: &[Segment],
+    from: f64,
+    to: f64,
+    keep: impl Fn(&Segment) -> bool,
+) -> Vec<[f64; 2]> {
+    let mut parts: Vec<[f64; 2]> = segments
+        .iter()
+        .filter(|s| keep(s))
+        .map(|s| [s.lo.max(from), s.hi.min(to)])
+        .filter(|[a, b]| a < b)
+        .collect();
+    parts.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(parts.len());
+    for p in parts {
+        match out.last_mut() {
+            Some(last) if p[0] <= last[1] => last[1] = last[1].max(p[1]),
+            _ => out.push(p),
+        }
+    }
+    out
+}
+
+/// The total length of disjoint intervals, in f64 (a summary for readers; the claim is the
+/// union itself).
+pub fn length_of(parts: &[[f64; 2]]) -> f64 {
+    parts.iter().map(|[a, b]| b - a).sum()
+}
+
+/// What a document covers, as exact unions of certified segments.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Coverage {
+    /// Where a unique gait is proved in its tube.
+    pub certified: Vec<[f64; 2]>,
+    /// Where, in addition, the paper's conditions are proved to hold.
+    pub admissible: Vec<[f64; 2]>,
+    /// Where, in addition, they are proved to fail.
+    pub inadmissible: Vec<[f64; 2]>,
+}
+
+impl Coverage {
+    /// The coverage of `[from, to]` by `segments` (taken as they claim).
+    pub fn of(segments: &[Segment], from: f64, to: f64) -> Self {
+        let certified = |s: &Segment| s.outcome == SegmentOutcome::Certified;
+        Coverage {
+            certified: union_of(segments, from, to, certified),
+            admissible: union_of(segments, from, to, Segment::counts),
+            inadmissible: union_of(segments, from, to, Segment::proved_inadmissible),
+        }
+    }
+
+    /// Whether the admissible part is all of `[from, to]`.
+    pub fn admissible_everywhere(&self, from: f64, to: f64) -> bool {
+        self.admissible == [[from, to]]
+    }
+}
+
 /// The fraction of `[from, to]` covered by segments that are certified and admissible.
 pub fn certified_fraction(segments: &[Segment], from: f64, to: f64) -> f64 {
-    let covered: f64 = segments
-        .iter()
-        .filter(|s| s.counts())
-        .map(|s| s.hi.min(to) - s.lo.max(from))
-        .filter(|w| *w > 0.0)
-        .sum();
+    fraction_of(&Coverage::of(segments, from, to).admissible, from, to)
+}
+
+fn fraction_of(parts: &[[f64; 2]], from: f64, to: f64) -> f64 {
     if to > from {
-        covered / (to - from)
+        length_of(parts) / (to - from)
     } else {
         0.0
     }
@@ -681,11 +750,11 @@ pub fn verify_segment(
         ));
     }
     let cond = proof.conditions.expect("computed when unique");
-    if seg.admissible != Some(cond.admissible()) {
+    if seg.admissible != Some(cond.admissibility()) {
         return Err(format!(
-            "admissible is claimed {:?} but recomputes to {}",
+            "admissible is claimed {:?} but recomputes to {:?}",
             seg.admissible,
-            cond.admissible()
+            cond.admissibility()
         ));
     }
     if seg.unilateral != Some(cond.unilateral) {
@@ -710,6 +779,15 @@ pub fn verify_segment(
         cond.lift_off_acceleration,
         seg.lift_off_acceleration,
     )?;
+    let [f_lo, f_hi] = cond.stance_normal_force_min;
+    match seg.normal_force_min {
+        Some([a, b]) if a <= f_lo && f_hi <= b => {}
+        claimed => {
+            return Err(format!(
+                "normal force minimum: the recomputed [{f_lo}, {f_hi}] is not inside the claimed {claimed:?}"
+            ))
+        }
+    }
     Ok(())
 }
 
@@ -764,29 +842,101 @@ mod tests {
         assert!(all.iter().all(|s| s.lo <= s.centre && s.centre <= s.hi));
     }
 
-    #[test]
-    fn the_fraction_counts_only_certified_admissible_segments() {
+    fn segment(lo: f64, hi: f64, outcome: SegmentOutcome, admissible: Option<Verdict>) -> Segment {
         let bp = BranchPoint {
-            kappa: 0.0,
+            kappa: lo,
             root: [0.0; 2],
             tangent: [0.0; 2],
             dh: [[1.0, 0.0], [0.0, 1.0]],
         };
-        let mut a = Segment::unproved(0.0, 0.5, &bp, SegmentOutcome::Certified, String::new());
-        a.admissible = Some(true);
-        let mut b = Segment::unproved(0.5, 0.75, &bp, SegmentOutcome::Certified, String::new());
-        b.admissible = Some(false);
-        let c = Segment::unproved(0.75, 1.0, &bp, SegmentOutcome::NotCertified, String::new());
+        let mut s = Segment::unproved(lo, hi, &bp, outcome, String::new());
+        s.admissible = admissible;
+        s
+    }
+
+    #[test]
+    fn the_fraction_counts_only_certified_admissible_segments() {
+        let a = segment(0.0, 0.5, SegmentOutcome::Certified, Some(Verdict::Holds));
+        let b = segment(
+            0.5,
+            0.75,
+            SegmentOutcome::Certified,
+            Some(Verdict::Violated),
+        );
+        let c = segment(0.75, 1.0, SegmentOutcome::NotCertified, None);
         assert_eq!(certified_fraction(&[a, b, c], 0.0, 1.0), 0.5);
+    }
+
+    #[test]
+    fn coverage_is_exact_a_one_double_gap_is_a_gap() {
+        use SegmentOutcome::Certified;
+        let h = Some(Verdict::Holds);
+        let gap = 0.5f64.next_up();
+        let with_gap = [
+            segment(0.0, 0.5, Certified, h),
+            segment(gap, 1.0, Certified, h),
+        ];
+        let cov = Coverage::of(&with_gap, 0.0, 1.0);
+        assert_eq!(cov.admissible, vec![[0.0, 0.5], [gap, 1.0]]);
+        assert!(!cov.admissible_everywhere(0.0, 1.0));
+        let adjacent = [
+            segment(0.5, 1.0, Certified, h),
+            segment(0.0, 0.5, Certified, h),
+        ];
+        let cov = Coverage::of(&adjacent, 0.0, 1.0);
+        assert_eq!(cov.admissible, vec![[0.0, 1.0]]);
+        assert!(cov.admissible_everywhere(0.0, 1.0));
+        let mixed = [
+            segment(0.0, 0.25, Certified, Some(Verdict::Violated)),
+            segment(0.25, 0.5, Certified, Some(Verdict::Undecided)),
+            segment(0.5, 1.0, Certified, h),
+        ];
+        let cov = Coverage::of(&mixed, 0.0, 1.0);
+        assert_eq!(cov.certified, vec![[0.0, 1.0]]);
+        assert_eq!(cov.admissible, vec![[0.5, 1.0]]);
+        assert_eq!(cov.inadmissible, vec![[0.0, 0.25]]);
+    }
+
+    #[test]
+    fn a_sample_holds_every_verdict_boundary_and_depends_on_the_seed() {
+        use SegmentOutcome::Certified;
+        let v = |i: usize| {
+            if i < 10 {
+                Verdict::Violated
+            } else {
+                Verdict::Holds
+            }
+        };
+        let segs: Vec<Segment> = (0..40)
+            .map(|i| segment(i as f64, i as f64 + 1.0, Certified, Some(v(i))))
+            .collect();
+        let pick = |seed: &str| {
+            selected(
+                &segs,
+                &Selection::Sample {
+                    count: 3,
+                    seed: seed.into(),
+                },
+            )
+        };
+        let a = pick("commit-a");
+        for i in [0, 9, 10, 39] {
+            assert!(a[i], "boundary segment {i} is re-proved");
+        }
+        assert_eq!(a.iter().filter(|p| **p).count(), 4 + 3);
+        assert_eq!(a, pick("commit-a"), "deterministic");
+        assert_ne!(a, pick("commit-b"), "another commit, another sample");
+        assert!(selected(&segs, &Selection::All).iter().all(|p| *p));
     }
 }
 
 /// The continuation document's format name and version.
 pub const FORMAT: &str = "walker-prove continuation";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The settings that make a segment's recomputation deterministic.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct SettingsRecord {
     pub order: usize,
     pub jacobian_order: usize,
@@ -825,6 +975,7 @@ impl SettingsRecord {
 /// `verify`. Each certified segment is a certificate of its own: [`verify_segment`] re-proves it
 /// from `params_toml` and the stored steering data.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct ContinuationDoc {
     pub format: String,
     pub format_version: u32,
@@ -848,6 +999,8 @@ pub struct ContinuationDoc {
     pub settings: SettingsRecord,
     pub threads: usize,
     pub seconds: f64,
+    /// What the re-proved segments cover: exact unions.
+    pub coverage: Coverage,
     /// The part of `range` covered by segments that are certified and admissible.
     pub certified_fraction: f64,
     pub certified_length: f64,
@@ -862,27 +1015,57 @@ impl ContinuationDoc {
         self.segments
             .sort_by(|a, b| a.lo.partial_cmp(&b.lo).unwrap_or(std::cmp::Ordering::Equal));
         let [lo, hi] = self.range;
-        self.certified_fraction = certified_fraction(&self.segments, lo, hi);
-        self.certified_length = self.certified_fraction * (hi - lo);
-        self.segments_total = self.segments.len();
-        self.segments_certified = self
-            .segments
-            .iter()
-            .filter(|s| s.outcome == SegmentOutcome::Certified)
-            .count();
+        let summary = Summary::of(&self.segments, lo, hi);
+        self.coverage = summary.coverage;
+        self.certified_fraction = summary.certified_fraction;
+        self.certified_length = summary.certified_length;
+        self.segments_total = summary.segments_total;
+        self.segments_certified = summary.segments_certified;
     }
 
-    /// Whether every part of the range is certified and admissible.
+    /// The stored summary, for comparison with a recomputed one.
+    pub fn summary(&self) -> Summary {
+        Summary {
+            coverage: self.coverage.clone(),
+            certified_fraction: self.certified_fraction,
+            certified_length: self.certified_length,
+            segments_total: self.segments_total,
+            segments_certified: self.segments_certified,
+        }
+    }
+
+    /// Whether every part of the range is certified and admissible (as the segments claim).
     pub fn complete(&self) -> bool {
         let [lo, hi] = self.range;
-        let mut at = lo;
-        for s in &self.segments {
-            if !s.counts() || s.lo > at {
-                return false;
-            }
-            at = at.max(s.hi);
+        Coverage::of(&self.segments, lo, hi).admissible_everywhere(lo, hi)
+    }
+}
+
+/// Everything a document states about its segments as a whole; each field follows from the
+/// segments (see [`Summary::of`]), and `verify` recomputes it from the re-proved ones.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    pub coverage: Coverage,
+    pub certified_fraction: f64,
+    pub certified_length: f64,
+    pub segments_total: usize,
+    pub segments_certified: usize,
+}
+
+impl Summary {
+    /// The summary of `segments` over `[lo, hi]`.
+    pub fn of(segments: &[Segment], lo: f64, hi: f64) -> Self {
+        let coverage = Coverage::of(segments, lo, hi);
+        Summary {
+            certified_fraction: fraction_of(&coverage.admissible, lo, hi),
+            certified_length: length_of(&coverage.admissible),
+            segments_total: segments.len(),
+            segments_certified: segments
+                .iter()
+                .filter(|s| s.outcome == SegmentOutcome::Certified)
+                .count(),
+            coverage,
         }
-        at >= hi
     }
 }
 
@@ -949,21 +1132,66 @@ pub fn merge(docs: &[ContinuationDoc]) -> Result<ContinuationDoc, String> {
     Ok(out)
 }
 
-/// One checked claim of a continuation document.
-#[derive(Clone, Debug, Serialize)]
-pub struct Check {
-    pub claim: String,
-    pub holds: bool,
-    pub detail: String,
+/// Which certified segments `verify` re-proves.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Selection {
+    /// Every one.
+    All,
+    /// Every certified segment at a verdict boundary (a verdict differs from the previous or
+    /// next certified segment's, and the first and last), plus `count` others chosen deterministically from
+    /// `seed` (CI passes the commit, so successive commits cover different segments). The
+    /// others are taken as they claim.
+    Sample { count: usize, seed: String },
 }
 
-/// Re-check a continuation document: every certified segment re-proved (in parallel), the
-/// segments inside the range and disjoint, and the claimed fraction no larger than what the
-/// re-proved segments cover. `Err` means the document is malformed.
+/// The indices of `sorted` (certified or not) that `selection` re-proves.
+pub fn selected(sorted: &[Segment], selection: &Selection) -> Vec<bool> {
+    let n = sorted.len();
+    let certified = |i: usize| sorted[i].outcome == SegmentOutcome::Certified;
+    match selection {
+        Selection::All => (0..n).map(certified).collect(),
+        Selection::Sample { count, seed } => {
+            // Boundaries among the certified segments, in order: where a verdict changes.
+            let cert: Vec<usize> = (0..n).filter(|&i| certified(i)).collect();
+            let key = |i: usize| (sorted[i].admissible, sorted[i].unilateral);
+            let mut pick = vec![false; n];
+            for (j, &i) in cert.iter().enumerate() {
+                let first_or_last = j == 0 || j + 1 == cert.len();
+                let changes = (j > 0 && key(cert[j - 1]) != key(i))
+                    || (j + 1 < cert.len() && key(cert[j + 1]) != key(i));
+                pick[i] = first_or_last || changes;
+            }
+            // FNV-1a of the seed, then splitmix64 steps: the same seed, the same sample.
+            let mut state = seed.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+                (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+            });
+            let mut next = || {
+                state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+                let mut z = state;
+                z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+                z ^ (z >> 31)
+            };
+            let mut rest: Vec<usize> = (0..n).filter(|&i| certified(i) && !pick[i]).collect();
+            for k in 0..(*count).min(rest.len()) {
+                let j = k + (next() % (rest.len() - k) as u64) as usize;
+                rest.swap(k, j);
+                pick[rest[k]] = true;
+            }
+            pick
+        }
+    }
+}
+
+/// Re-check a continuation document: the selected certified segments re-proved (in parallel),
+/// the segments inside the range and disjoint, and every summary (the exact unions of
+/// [`Coverage`], the fraction, the counts) equal to the one that follows from the re-proved
+/// segments (and, with a sample, the others as claimed). `Err` means the document is malformed.
 pub fn verify_doc(
     doc: &ContinuationDoc,
     params: &Params<I>,
     index: usize,
+    selection: &Selection,
     progress: impl Fn() + Sync,
 ) -> Result<Vec<Check>, String> {
     use rayon::prelude::*;
@@ -986,65 +1214,303 @@ pub fn verify_doc(
         Some(_) => return Err("a malformed shard".into()),
         None => full,
     };
-    checks.push(Check {
-        claim: format!("the range is [{}, {}]", doc.from, doc.to),
-        holds: doc.full_range == full && doc.range == expected,
-        detail: format!(
+    checks.push(Check::new(
+        format!("the range is [{}, {}]", doc.from, doc.to),
+        doc.full_range == full && doc.range == expected,
+        format!(
             "document range {:?} (whole {:?}); the decimals give {expected:?} (whole {full:?})",
             doc.range, doc.full_range
         ),
-    });
+    ));
     let mut sorted = doc.segments.clone();
-    sorted.sort_by(|a, b| a.lo.partial_cmp(&b.lo).unwrap_or(std::cmp::Ordering::Equal));
+    sorted.sort_by(|a, b| a.lo.total_cmp(&b.lo));
     let disjoint = sorted.windows(2).all(|w| w[0].hi <= w[1].lo);
     let inside = sorted
         .iter()
         .all(|s| s.lo >= lo && s.hi <= hi && s.lo < s.hi);
-    checks.push(Check {
-        claim: "the segments are disjoint and inside the range".into(),
-        holds: disjoint && inside,
-        detail: format!("{} segments in [{lo}, {hi}]", sorted.len()),
-    });
+    checks.push(Check::new(
+        "the segments are disjoint and inside the range",
+        disjoint && inside,
+        format!("{} segments in [{lo}, {hi}]", sorted.len()),
+    ));
+    let pick = selected(&sorted, selection);
     let results: Vec<(usize, Result<(), String>)> = sorted
         .par_iter()
         .enumerate()
-        .filter(|(_, s)| s.outcome == SegmentOutcome::Certified)
+        .filter(|(i, _)| pick[*i])
         .map(|(i, s)| {
             let r = verify_segment(params, index, s, &settings);
             progress();
             (i, r)
         })
         .collect();
-    let mut reproved = vec![false; sorted.len()];
+    // A segment counts as claimed when it was not re-proved by choice (a sample), and not at
+    // all when its re-proof failed.
+    let mut counted: Vec<bool> = sorted
+        .iter()
+        .map(|s| s.outcome == SegmentOutcome::Certified)
+        .collect();
     for (i, r) in &results {
         let s = &sorted[*i];
-        reproved[*i] = r.is_ok();
-        checks.push(Check {
-            claim: format!(
+        counted[*i] = r.is_ok();
+        checks.push(Check::new(
+            format!(
                 "segment [{}, {}] holds a unique gait in its tube",
                 s.lo, s.hi
             ),
-            holds: r.is_ok(),
-            detail: match r {
+            r.is_ok(),
+            match r {
                 Ok(()) => format!(
                     "re-proved; admissible {:?}, unilateral {:?}",
                     s.admissible, s.unilateral
                 ),
                 Err(e) => e.clone(),
             },
-        });
+        ));
     }
+    let reproved = results.len();
+    let taken = counted
+        .iter()
+        .zip(&pick)
+        .filter(|(c, p)| **c && !**p)
+        .count();
     let proved: Vec<Segment> = sorted
         .iter()
-        .zip(&reproved)
+        .zip(&counted)
         .filter(|(_, ok)| **ok)
         .map(|(s, _)| s.clone())
         .collect();
-    let fraction = certified_fraction(&proved, lo, hi);
-    checks.push(Check {
-        claim: format!("certified_fraction = {}", doc.certified_fraction),
-        holds: disjoint && doc.certified_fraction <= fraction * (1.0 + 1e-12) + 1e-300,
-        detail: format!("the re-proved admissible segments cover {fraction}"),
-    });
+    let mut recomputed = Summary::of(&proved, lo, hi);
+    // The counts speak of all segments, certified or not; only the coverage needs re-proof.
+    recomputed.segments_total = sorted.len();
+    recomputed.segments_certified = sorted
+        .iter()
+        .filter(|s| s.outcome == SegmentOutcome::Certified)
+        .count();
+    let stored = doc.summary();
+    let basis = if taken == 0 {
+        format!("{reproved} re-proved segments")
+    } else {
+        format!("{reproved} re-proved segments and {taken} sampled out (taken as claimed)")
+    };
+    let same = |a: &[[f64; 2]], b: &[[f64; 2]]| a == b;
+    for (name, a, b) in [
+        (
+            "certified",
+            &stored.coverage.certified,
+            &recomputed.coverage.certified,
+        ),
+        (
+            "admissible",
+            &stored.coverage.admissible,
+            &recomputed.coverage.admissible,
+        ),
+        (
+            "inadmissible",
+            &stored.coverage.inadmissible,
+            &recomputed.coverage.inadmissible,
+        ),
+    ] {
+        checks.push(Check::new(
+            format!("coverage.{name} is the exact union of its segments"),
+            disjoint && same(a, b),
+            format!(
+                "stored {} parts, recomputed {} from {basis}: {}",
+                a.len(),
+                b.len(),
+                describe_parts(b)
+            ),
+        ));
+    }
+    checks.push(Check::new(
+        format!(
+            "certified_fraction = {}, certified_length = {}, {} segments, {} certified",
+            doc.certified_fraction,
+            doc.certified_length,
+            doc.segments_total,
+            doc.segments_certified
+        ),
+        stored == recomputed,
+        format!(
+            "recomputed {}, {}, {}, {} from {basis}",
+            recomputed.certified_fraction,
+            recomputed.certified_length,
+            recomputed.segments_total,
+            recomputed.segments_certified
+        ),
+    ));
     Ok(checks)
 }
+
+/// `[a, b] ∪ [c, d] …`, for messages (at most a few parts).
+pub fn describe_parts(parts: &[[f64; 2]]) -> String {
+    if parts.is_empty() {
+        return "∅".into();
+    }
+    let mut s: Vec<String> = parts
+        .iter()
+        .take(4)
+        .map(|[a, b]| format!("[{a}, {b}]"))
+        .collect();
+    if parts.len() > 4 {
+        s.push(format!("… ({} parts)", parts.len()));
+    }
+    s.join(" ∪ ")
+}
+
+/// The fields of a continuation document (see [`crate::prove::document`]).
+pub const FIELDS: &[Field] = &[
+    field("format", Kind::Input, "must name this format"),
+    field("format_version", Kind::Input, "must be this version"),
+    field("tool_version", Kind::Record, "kept"),
+    field("parameter", Kind::Input, "the parameter continued, re-run"),
+    field("from", Kind::Input, "the range asked for, enclosed exactly"),
+    field("to", Kind::Input, "the range asked for, enclosed exactly"),
+    field(
+        "full_range",
+        Kind::Claim,
+        "must equal the doubles enclosing `from`, `to`",
+    ),
+    field(
+        "range",
+        Kind::Claim,
+        "must equal `full_range`, or the shard's part of it",
+    ),
+    field(
+        "shard",
+        Kind::Input,
+        "which part of the range this document covers",
+    ),
+    field(
+        "survey",
+        Kind::Record,
+        "kept (a survey certifies spots by design)",
+    ),
+    field(
+        "params_toml",
+        Kind::Input,
+        "the parameter file, re-parsed and re-run",
+    ),
+    field("settings", Kind::Input, "the integrator's settings, re-run"),
+    field("settings.order", Kind::Input, "re-run"),
+    field("settings.jacobian_order", Kind::Input, "re-run"),
+    field("settings.point_jacobian_order", Kind::Input, "re-run"),
+    field("settings.step_tolerance", Kind::Input, "re-run"),
+    field("settings.max_steps", Kind::Input, "re-run"),
+    field("settings.t_max", Kind::Input, "re-run"),
+    field("threads", Kind::Record, "kept"),
+    field("seconds", Kind::Record, "kept"),
+    field(
+        "coverage",
+        Kind::Claim,
+        "exact unions, recomputed from the re-proved segments",
+    ),
+    field(
+        "coverage.certified",
+        Kind::Claim,
+        "must equal the union of re-proved segments",
+    ),
+    field(
+        "coverage.admissible",
+        Kind::Claim,
+        "must equal the union of re-proved segments whose conditions hold",
+    ),
+    field(
+        "coverage.inadmissible",
+        Kind::Claim,
+        "must equal the union of re-proved segments whose conditions are proved to fail",
+    ),
+    field(
+        "certified_fraction",
+        Kind::Claim,
+        "must equal |coverage.admissible| / |range|",
+    ),
+    field(
+        "certified_length",
+        Kind::Claim,
+        "must equal |coverage.admissible|",
+    ),
+    field(
+        "segments_total",
+        Kind::Claim,
+        "must equal the number of segments",
+    ),
+    field(
+        "segments_certified",
+        Kind::Claim,
+        "must equal the number of certified segments",
+    ),
+    field("segments", Kind::Claim, "each certified one re-proved"),
+    field(
+        "segments[].lo",
+        Kind::Claim,
+        "the parameter interval of the segment's theorem",
+    ),
+    field(
+        "segments[].hi",
+        Kind::Claim,
+        "the parameter interval of the segment's theorem",
+    ),
+    field("segments[].centre", Kind::Steering, "the tube's centre κ0"),
+    field(
+        "segments[].root",
+        Kind::Steering,
+        "the tube's f64 point at κ0",
+    ),
+    field(
+        "segments[].tangent",
+        Kind::Steering,
+        "the tube's f64 tangent",
+    ),
+    field(
+        "segments[].outcome",
+        Kind::Claim,
+        "`certified` is re-proved; the others claim nothing",
+    ),
+    field(
+        "segments[].reason",
+        Kind::Record,
+        "kept (why a segment is not certified)",
+    ),
+    field(
+        "segments[].y",
+        Kind::Claim,
+        "the offset box: K(Y) ⊂ int Y recomputed",
+    ),
+    field(
+        "segments[].contraction",
+        Kind::Record,
+        "kept: ‖I − C·DH‖∞ of the proving run; it depends on C (steering), which verify rebuilds",
+    ),
+    field(
+        "segments[].admissible",
+        Kind::Claim,
+        "verdict, must equal the recomputed one",
+    ),
+    field(
+        "segments[].unilateral",
+        Kind::Claim,
+        "verdict, must equal the recomputed one",
+    ),
+    field(
+        "segments[].lift_off_acceleration",
+        Kind::Claim,
+        "must contain the recomputed enclosure",
+    ),
+    field(
+        "segments[].normal_force_min",
+        Kind::Claim,
+        "must contain the recomputed enclosure",
+    ),
+    field(
+        "segments[].half_phi",
+        Kind::Claim,
+        "the tube's hull: must contain the recomputed one",
+    ),
+    field(
+        "segments[].torso_rate",
+        Kind::Claim,
+        "the tube's hull: must contain the recomputed one",
+    ),
+    field("segments[].seconds", Kind::Record, "kept"),
+];

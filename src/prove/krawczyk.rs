@@ -41,6 +41,15 @@ impl KrawczykOutcome {
             | KrawczykOutcome::Inconclusive { k, .. } => *k,
         }
     }
+
+    /// The box the operator was applied to.
+    pub fn x(&self) -> [I; 2] {
+        match self {
+            KrawczykOutcome::Unique { x, .. }
+            | KrawczykOutcome::NoZero { x, .. }
+            | KrawczykOutcome::Inconclusive { x, .. } => *x,
+        }
+    }
 }
 
 /// `‖I − C·DH‖∞` as an upper bound.

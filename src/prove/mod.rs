@@ -4,6 +4,26 @@
 pub mod certificate;
 pub mod certify;
 pub mod continuation;
+pub mod document;
 pub mod krawczyk;
 pub mod stability;
 pub mod theorem;
+
+/// The field tables of every document `verify` reads, as Markdown (`verify --fields`).
+pub fn fields_tables() -> String {
+    [
+        document::markdown(
+            "### Gait certificate (`walker-prove certificate`)",
+            certificate::FIELDS,
+        ),
+        document::markdown(
+            "### Continuation document (`walker-prove continuation`)",
+            continuation::FIELDS,
+        ),
+        document::markdown(
+            "### Theorem certificate (`walker-prove theorem certificate`)",
+            theorem::FIELDS,
+        ),
+    ]
+    .join("\n")
+}

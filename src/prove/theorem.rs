@@ -114,6 +114,84 @@ use toml_edit::{ImDocument, Item, Value};
 /// The certificate format's name and version.
 pub const FORMAT: &str = "walker-prove theorem certificate";
 pub const FORMAT_VERSION: u64 = 1;
+
+/// How `tree` encodes the bisection.
+pub const ENCODING: &str = "preorder, one character per box: '0'-'6' = split along that coordinate at the double 0.5*lo + 0.5*hi, left half first; P = pull, N = no-lift, S = split leaf; U = undecided";
+
+/// The fields of a theorem certificate (see [`crate::prove::document`]).
+pub const FIELDS: &[crate::prove::document::Field] = {
+    use crate::prove::document::{field, Kind};
+    &[
+        field("format", Kind::Input, "must name this format"),
+        field("format_version", Kind::Input, "must be this version"),
+        field("theorem", Kind::Input, "must name this theorem"),
+        field("statement", Kind::Claim, "must be this theorem's statement"),
+        field("tool_version", Kind::Record, "kept"),
+        field(
+            "region_text",
+            Kind::Input,
+            "the region, re-parsed and enclosed exactly",
+        ),
+        field(
+            "region",
+            Kind::Claim,
+            "must equal the region parsed from region_text",
+        ),
+        field(
+            "coordinates",
+            Kind::Claim,
+            "must equal this theorem's coordinates",
+        ),
+        field(
+            "encoding",
+            Kind::Claim,
+            "must equal this tool's encoding of the tree",
+        ),
+        field(
+            "evidence",
+            Kind::Input,
+            "which facts each leaf is checked with, re-run",
+        ),
+        field(
+            "tree",
+            Kind::Claim,
+            "replayed: every split re-done, every leaf re-checked",
+        ),
+        field("proved", Kind::Claim, "must equal: no undecided leaf"),
+        field(
+            "boxes",
+            Kind::Claim,
+            "must equal the count in the replayed tree",
+        ),
+        field(
+            "leaves",
+            Kind::Claim,
+            "must equal the count in the replayed tree",
+        ),
+        field(
+            "leaves_by_kind",
+            Kind::Claim,
+            "must equal the counts in the replayed tree",
+        ),
+        field(
+            "undecided_boxes",
+            Kind::Claim,
+            "must equal the count in the replayed tree",
+        ),
+        field(
+            "max_depth",
+            Kind::Claim,
+            "must equal the replayed tree's depth",
+        ),
+        field(
+            "weakest_pull_bound",
+            Kind::Record,
+            "kept (the proving run's diagnostic); never printed by verify",
+        ),
+        field("elapsed_seconds", Kind::Record, "kept"),
+        field("threads", Kind::Record, "kept"),
+    ]
+};
 /// The theorem's name.
 pub const THEOREM: &str = "pull-at-liftoff";
 
@@ -1024,7 +1102,7 @@ pub fn certificate(p: &Proof) -> Json {
         "region_text": p.region.text,
         "region": p.region.bounds_json(),
         "coordinates": COORDS,
-        "encoding": "preorder, one character per box: '0'-'6' = split along that coordinate at the double 0.5*lo + 0.5*hi, left half first; P = pull, N = no-lift, S = split leaf; U = undecided",
+        "encoding": ENCODING,
         "evidence": p.evidence.name(),
         "tree": p.tree,
         "proved": p.proved(),
@@ -1047,13 +1125,7 @@ fn finite_or_null(x: f64) -> Json {
     }
 }
 
-/// One re-checked claim of a certificate.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Check {
-    pub claim: String,
-    pub holds: bool,
-    pub detail: String,
-}
+pub use crate::prove::document::Check;
 
 /// The outcome of [`verify`].
 #[derive(Clone, Debug)]
@@ -1088,6 +1160,7 @@ const MAX_TREE_DEPTH: usize = 400;
 /// text that does not parse, a tree string that is not a complete bisection tree).
 pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
     let start = Instant::now();
+    crate::prove::document::check_fields(cert, FIELDS)?;
     let field = |k: &str| cert.get(k).ok_or_else(|| format!("missing field `{k}`"));
     if field("format")?.as_str() != Some(FORMAT) {
         return Err(format!("`format` is not \"{FORMAT}\""));
@@ -1250,6 +1323,23 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
         Some(undecided),
         Some(undecided == 0),
     );
+    let by_kind =
+        [b'P', b'N', b'S'].map(|k| leaves.iter().filter(|(c, _)| *c as u8 == k).count() as u64);
+    let descriptive = [
+        ("statement", json!(STATEMENT)),
+        ("region", region.bounds_json()),
+        ("coordinates", json!(COORDS)),
+        ("encoding", json!(ENCODING)),
+        ("leaves_by_kind", kinds_json(&by_kind)),
+        ("max_depth", json!(max_depth)),
+    ];
+    for (key, want) in descriptive {
+        checks.push(Check {
+            claim: format!("`{key}` is the one the tree and the region give"),
+            holds: cert.get(key) == Some(&want),
+            detail: format!("recomputed {want}"),
+        });
+    }
     checks.push(Check {
         claim: "the stated counts match the tree".into(),
         holds: stated == recomputed,

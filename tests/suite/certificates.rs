@@ -12,8 +12,9 @@
 //! * A theorem certificate (`walker-prove theorem certificate`) sits beside its `region.toml`,
 //!   and its `region_text` is that file verbatim.
 //! * A continuation document (`walker-prove continuation`, e.g.
-//!   `certificate-continuation-spring.json`) sits beside the `params.toml` it was made from; every
-//!   certified segment is re-proved, and a shipped one must cover its whole range (a survey,
+//!   `certificate-continuation-spring.json`) sits beside the `params.toml` it was made from; a
+//!   sample of its certified segments is re-proved here (every verdict boundary and two more;
+//!   `.ci/run` re-proves more), and a shipped one must cover its whole range (a survey,
 //!   `--survey N`, certifies spots by design).
 
 use serde_json::Value;
@@ -21,6 +22,7 @@ use std::path::{Path, PathBuf};
 use walker_prove::arith::interval::Interval as I;
 use walker_prove::models::gomes_ruina::params::ParamFile;
 use walker_prove::prove::certificate::{self, Certificate};
+use walker_prove::prove::certify::Verdict;
 use walker_prove::prove::continuation;
 use walker_prove::prove::theorem;
 
@@ -136,7 +138,13 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
         }
         let index = continuation::parameter_index(&doc.parameter).ok_or("unknown parameter")?;
         let pf = ParamFile::parse("params.toml", &params).map_err(|e| e.to_string())?;
-        let checks = continuation::verify_doc(&doc, &pf.params_interval(), index, || {})?;
+        // The default run re-proves a sample (every verdict boundary and two more); `.ci/run`
+        // re-proves more, and `walker-prove verify DOC` all of it.
+        let sample = continuation::Selection::Sample {
+            count: 2,
+            seed: "the default test run".into(),
+        };
+        let checks = continuation::verify_doc(&doc, &pf.params_interval(), index, &sample, || {})?;
         if checks.len() < 2 {
             return Err("verify checked nothing".into());
         }
@@ -203,7 +211,7 @@ fn the_papers_certificate_holds_the_true_root() {
     // certified box, and the box is at least as tight as CAPD 6.1's (radius 3.4e-11).
     let path = proofs_dir().join("gomes-ruina-2005/certificate.json");
     let c = Certificate::read(path.to_str().unwrap()).unwrap();
-    assert!(c.claims.certified && c.claims.admissible);
+    assert!(c.claims.certified && c.claims.admissible == Verdict::Holds);
     let root = ["0.71674972838629400515", "-7.4312060195342806689"];
     for (b, root) in c.claims.box_.iter().zip(root) {
         let (lo, hi): (f64, f64) = (b[0].parse().unwrap(), b[1].parse().unwrap());

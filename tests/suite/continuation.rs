@@ -74,7 +74,7 @@ fn a_short_range_is_certified_verified_and_tampering_is_refused() {
     assert!(segments.len() >= 2, "both sides of the file's value");
     for s in segments {
         assert_eq!(s["outcome"], "certified");
-        assert_eq!(s["admissible"], true);
+        assert_eq!(s["admissible"], "holds");
         // The published gait's ground pulls, all along the branch near it.
         assert_eq!(s["unilateral"], "violated");
     }
@@ -138,6 +138,41 @@ fn a_short_range_is_certified_verified_and_tampering_is_refused() {
         t["certified_fraction"] = Value::from(1.0);
     });
     assert_eq!(inflated, 1, "a claimed fraction beyond the segments");
+    // A gap of one double between two segments: the reals in it are unproved, so the claimed
+    // coverage (one part, fraction 1) no longer follows from the segments.
+    let gap = tamper("gap", &|t| {
+        let lo = t["segments"][1]["lo"].as_f64().unwrap();
+        t["segments"][1]["lo"] = Value::from(lo.next_up());
+    });
+    assert_eq!(gap, 1, "a one-double gap between segments");
+    // The same gap with every summary made consistent with it except the fraction.
+    let gap_summarised = tamper("gap-summarised", &|t| {
+        let lo = t["segments"][1]["lo"].as_f64().unwrap();
+        t["segments"][1]["lo"] = Value::from(lo.next_up());
+        let end = t["range"][1].clone();
+        let start = t["range"][0].clone();
+        t["coverage"]["certified"] = serde_json::json!([[start, lo], [lo.next_up(), end]]);
+        t["coverage"]["admissible"] = t["coverage"]["certified"].clone();
+    });
+    assert_eq!(gap_summarised, 1, "a gap with a fraction of 1");
+    // A summary count changed.
+    let recounted = tamper("recounted", &|t| {
+        t["segments_certified"] = Value::from(t["segments_certified"].as_u64().unwrap() + 1);
+    });
+    assert_eq!(
+        recounted, 1,
+        "a segment count that does not follow from the segments"
+    );
+    // A claimed normal force the recomputation does not give.
+    let force = tamper("force", &|t| {
+        t["segments"][0]["normal_force_min"] = serde_json::json!([5.0, 6.0]);
+    });
+    assert_eq!(force, 1, "a normal force enclosure that is not recomputed");
+    // An unknown field is refused as malformed.
+    let unknown = tamper("unknown", &|t| {
+        t["segments"][0]["proved_by"] = Value::from("hand");
+    });
+    assert_eq!(unknown, 2, "an unknown field");
     // A narrower range than the one asked for, with the fraction still 1.
     let narrowed = tamper("narrowed", &|t| {
         let s = t["segments"].as_array_mut().unwrap();
@@ -213,7 +248,10 @@ fn the_loss_of_admissibility_is_reported_not_hidden() {
     assert_eq!(doc["certified_fraction"].as_f64(), Some(0.0));
     let s = &doc["segments"][0];
     assert_eq!(s["outcome"], "certified");
-    assert_eq!(s["admissible"], false);
+    assert_eq!(
+        s["admissible"], "violated",
+        "a proved failure, not undecided"
+    );
     let lift = s["lift_off_acceleration"].as_array().unwrap();
     assert!(lift[1].as_f64().unwrap() < 0.0, "lift-off {lift:?}");
     assert!(s["reason"].as_str().unwrap().contains("conditions"));
@@ -318,7 +356,7 @@ fn a_survey_certifies_spots_and_accounts_for_the_gaps() {
         .collect();
     assert_eq!(spots.len(), 3);
     for s in &spots {
-        assert_eq!(s["admissible"], true);
+        assert_eq!(s["admissible"], "holds");
         assert_eq!(s["unilateral"], "violated");
     }
     // The gaps tile the rest of the range.

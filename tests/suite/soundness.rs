@@ -12,7 +12,7 @@ use walker_prove::flow::enclose::{EncloseSettings, FlowEncloser};
 use walker_prove::flow::taylor::WalkerSeries;
 use walker_prove::models::gomes_ruina::params::ParamFile;
 use walker_prove::prove::certificate::{self, Certificate, IText, Verification};
-use walker_prove::prove::certify::{self, BoxPolicy, Unilateral};
+use walker_prove::prove::certify::{self, BoxPolicy, Verdict};
 use walker_prove::prove::krawczyk::{self, KrawczykOutcome};
 use walker_prove::studies::search::{self, TaylorControl};
 
@@ -41,7 +41,7 @@ fn paper_certificate() -> &'static Certificate {
     C.get_or_init(|| {
         let c = certificate_of(&paper());
         assert!(
-            c.claims.certified && c.claims.admissible,
+            c.claims.certified && c.claims.admissible == Verdict::Holds,
             "the paper's gait certifies"
         );
         c
@@ -60,9 +60,11 @@ fn failing(v: &Verification) -> Vec<String> {
         .collect()
 }
 
-/// The verification fails, and every failing check's name mentions one of `keywords`.
+/// The verification fails, and every failing check's name mentions one of `keywords`. The
+/// statement is regenerated from the tampered claims first, as a forger would do, so that the
+/// check that fails is the one about the claim itself.
 fn assert_fails_on(c: &Certificate, keywords: &[&str]) -> Verification {
-    let v = verify(c);
+    let v = verify(&c.clone().with_statement());
     let f = failing(&v);
     assert!(
         !v.all_hold() && !f.is_empty(),
@@ -387,7 +389,7 @@ fn narrowed_claims_fail_second_components() {
 #[test]
 fn flipped_verdicts_fail() {
     let base = paper_certificate();
-    assert_eq!(base.claims.unilateral, Unilateral::Violated);
+    assert_eq!(base.claims.unilateral, Verdict::Violated);
     // The double-precision box is wider than the published digits' rounding intervals.
     assert_eq!(
         base.claims.digits_proved,
@@ -395,7 +397,7 @@ fn flipped_verdicts_fail() {
         "double precision cannot prove the digits"
     );
     let mut c = base.clone();
-    c.claims.unilateral = Unilateral::Holds;
+    c.claims.unilateral = Verdict::Holds;
     c.claims.digits_proved = [true, true];
     let v = assert_fails_on(&c, &["unilateral", "rounding interval"]);
     assert_each_fails(
@@ -407,7 +409,7 @@ fn flipped_verdicts_fail() {
         ],
     );
     let mut c = base.clone();
-    c.claims.unilateral = Unilateral::Undecided;
+    c.claims.unilateral = Verdict::Undecided;
     assert_fails_on(&c, &["unilateral"]);
 }
 
@@ -420,7 +422,7 @@ fn non_admissible_gait_claimed_admissible_fails() {
         .replace("torso_rate = -7.43120601953", "torso_rate = -10.54");
     let pf = ParamFile::parse("spring 4", &text).unwrap();
     let honest = certificate_of(&pf);
-    assert!(honest.claims.certified && !honest.claims.admissible);
+    assert!(honest.claims.certified && honest.claims.admissible == Verdict::Violated);
     assert!(num(&honest.claims.lift_off_acceleration[1]) < 0.0);
     let v = verify(&honest);
     assert!(
@@ -429,7 +431,7 @@ fn non_admissible_gait_claimed_admissible_fails() {
         failing(&v)
     );
     let mut c = honest.clone();
-    c.claims.admissible = true;
+    c.claims.admissible = Verdict::Holds;
     assert_fails_on(&c, &["paper's conditions"]);
 }
 
