@@ -1333,6 +1333,39 @@ pub fn decimal_to_f64(text: &str) -> Result<f64, DecimalError> {
 }
 
 impl Interval {
+    /// The interval as two decimals of `digits` significant digits, rounded outward: the
+    /// printed interval contains this one (each end is checked against the exact value of the
+    /// decimal printed, and moved one unit in the last digit outward until it does).
+    pub fn outward_decimals(self, digits: usize) -> (String, String) {
+        let digits = digits.clamp(1, 17);
+        let end = |x: f64, up: bool| -> String {
+            if !x.is_finite() {
+                return format!("{x}");
+            }
+            let mut text = format!("{:.*e}", digits - 1, x);
+            for _ in 0..4 {
+                let ok = Interval::from_decimal(&text).is_ok_and(|d| {
+                    if up {
+                        d.inf() >= x
+                    } else {
+                        d.sup() <= x
+                    }
+                });
+                if ok {
+                    break;
+                }
+                // One unit in the last printed digit outward.
+                let (mantissa, exp) = text.split_once('e').unwrap_or((&text, "0"));
+                let m: f64 = mantissa.parse().unwrap_or(0.0);
+                let unit = 10f64.powi(-(digits as i32 - 1));
+                let m2 = if up { m + unit } else { m - unit };
+                text = format!("{:.*}e{exp}", digits - 1, m2);
+            }
+            text
+        };
+        (end(self.inf(), false), end(self.sup(), true))
+    }
+
     /// The enclosure of the decimal a setting means: the shortest decimal that rounds to `x`
     /// (what `{x}` prints, so `0.6` for the double nearest 0.6), enclosed exactly. A threshold
     /// written as an f64 literal then enters a proof as the real number written, not as its

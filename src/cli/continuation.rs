@@ -164,7 +164,7 @@ fn bad(msg: String) -> ExitCode {
 }
 
 /// `i/n` with `0 ≤ i < n`.
-fn parse_shard(s: &str) -> Option<[usize; 2]> {
+pub(crate) fn parse_shard(s: &str) -> Option<[usize; 2]> {
     let (i, n) = s.split_once('/')?;
     let (i, n): (usize, usize) = (i.trim().parse().ok()?, n.trim().parse().ok()?);
     (n > 0 && i < n).then_some([i, n])
@@ -679,7 +679,7 @@ pub fn verify_if_continuation(
             doc.range[0],
             doc.range[1],
             if sampled {
-                " (a sample: the others are taken as claimed)"
+                " (a sample or a shard: the others are taken as claimed)"
             } else {
                 ""
             }
@@ -700,7 +700,7 @@ pub fn verify_if_continuation(
             "{} ({:.2} s)",
             match (holds, sampled) {
                 (true, false) => "all claims hold",
-                (true, true) => "all re-proved claims hold (a sample)",
+                (true, true) => "all re-proved claims hold (the others are taken as claimed)",
                 _ => "A CLAIM FAILS",
             },
             started.elapsed().as_secs_f64()

@@ -69,6 +69,10 @@ pub enum ProofCommand {
         /// The seed of --sample (CI passes the commit).
         #[arg(long, default_value = "", requires = "sample")]
         seed: String,
+        /// Continuation documents: re-prove part i of n of the certified segments (the rest
+        /// are taken as claimed); the n parts together re-prove all of them.
+        #[arg(long, value_name = "i/n", conflicts_with = "sample")]
+        shard: Option<String>,
         /// Print the kind of every field of every document (input, claim, steering, record)
         /// as Markdown tables, and exit.
         #[arg(long)]
@@ -135,15 +139,23 @@ pub fn run(c: ProofCommand) -> ExitCode {
             json,
             sample,
             seed,
+            shard,
             fields,
         } => {
             if fields {
                 print!("{}", walker_prove::prove::fields_tables());
                 return ExitCode::SUCCESS;
             }
-            let selection = match sample {
-                Some(count) => Selection::Sample { count, seed },
-                None => Selection::All,
+            let selection = match (sample, shard) {
+                (Some(count), _) => Selection::Sample { count, seed },
+                (None, Some(text)) => match crate::cli::continuation::parse_shard(&text) {
+                    Some([index, count]) => Selection::Shard { index, count },
+                    None => {
+                        eprintln!("error: --shard {text}: expected i/n with 0 ≤ i < n");
+                        return ExitCode::from(BAD_INPUT);
+                    }
+                },
+                (None, None) => Selection::All,
             };
             cmd_verify(cert.as_deref().unwrap_or_default(), json, &selection)
         }

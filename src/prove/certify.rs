@@ -575,8 +575,17 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
 
 /// Default settings from the parameter file's `[certify]` section.
 pub fn settings_from(pf: &ParamFile) -> EncloseSettings {
+    settings_for_order(pf.certify.order)
+}
+
+/// The settings for Taylor order `order` of the state: the Jacobians' orders rise with it (half
+/// of it for the C¹ run, three tenths for the point's mean-value form: 10 and 6 at the default
+/// order 20), so that the larger steps a higher order takes keep the Jacobian's remainder small.
+pub fn settings_for_order(order: usize) -> EncloseSettings {
     EncloseSettings {
-        order: pf.certify.order,
+        order,
+        jacobian_order: (order / 2).clamp(4, order),
+        point_jacobian_order: (3 * order / 10).clamp(4, order),
         ..EncloseSettings::default()
     }
 }

@@ -1142,6 +1142,13 @@ pub enum Selection {
     /// `seed` (CI passes the commit, so successive commits cover different segments). The
     /// others are taken as they claim.
     Sample { count: usize, seed: String },
+    /// Part `index` of `count`: the certified segments whose rank among the certified ones is
+    /// `index` modulo `count`; the others are taken as claimed. All parts together re-prove
+    /// every segment.
+    Shard { index: usize, count: usize },
+    /// The certified segments at these positions (in the order of `lo`); the others are taken
+    /// as claimed. For re-proving only what an edit touched.
+    Segments(Vec<usize>),
 }
 
 /// The indices of `sorted` (certified or not) that `selection` re-proves.
@@ -1150,6 +1157,18 @@ pub fn selected(sorted: &[Segment], selection: &Selection) -> Vec<bool> {
     let certified = |i: usize| sorted[i].outcome == SegmentOutcome::Certified;
     match selection {
         Selection::All => (0..n).map(certified).collect(),
+        Selection::Segments(which) => (0..n).map(|i| certified(i) && which.contains(&i)).collect(),
+        Selection::Shard { index, count } => {
+            let mut rank = 0usize;
+            (0..n)
+                .map(|i| {
+                    let c = certified(i);
+                    let mine = c && rank % (*count).max(1) == *index;
+                    rank += c as usize;
+                    mine
+                })
+                .collect()
+        }
         Selection::Sample { count, seed } => {
             // Boundaries among the certified segments, in order: where a verdict changes.
             let cert: Vec<usize> = (0..n).filter(|&i| certified(i)).collect();

@@ -869,6 +869,11 @@ pub struct CertifiedJump {
     pub foot_ahead: I,
     pub impact_velocity: [I; 2],
     pub impact_speed: I,
+    /// The speed into the ground at the landing, `−v_y` (most of the impact speed is tangential).
+    pub normal_approach_speed: I,
+    /// The ground's impulse on the landing foot; `P_y < 0` means the landing itself needs an
+    /// adhesive (pulling) impulse.
+    pub impulse: [I; 2],
     pub energy_lost: I,
     pub post_state: IVec,
     /// `max_i mig(x⁺_i − x*_i)` over the root box: a lower bound of `‖x⁺ − x*‖∞`.
@@ -956,6 +961,8 @@ pub fn certify_jump(
         landing_state,
         foot_ahead,
         impact_speed: (v[0].sqr() + v[1].sqr()).sqrt(),
+        normal_approach_speed: -v[1],
+        impulse: imp.impulse,
         impact_velocity: v,
         energy_lost: imp.energy_lost,
         post_state: imp.post,
@@ -1069,8 +1076,10 @@ pub struct Statement {
     pub claim: String,
 }
 
+/// An enclosure printed with 10 significant digits, rounded outward.
 fn iv(x: I) -> String {
-    format!("[{:.10e}, {:.10e}]", x.inf(), x.sup())
+    let (lo, hi) = x.outward_decimals(10);
+    format!("[{lo}, {hi}]")
 }
 
 /// The labelled statements of a study.
@@ -1132,15 +1141,22 @@ pub fn statements(
             }
             match &c.jump {
                 Ok(j) => out.push(cert(format!(
-                    "on the other side the foot misses the tangency: the continued orbit lands at 2t* + s_J, s_J ∈ {}, with impact speed ∈ {}, energy lost ∈ {}, and the post-collision state is at distance ≥ {:.4e} from x*: the step-to-step map jumps at the gait",
-                    iv(j.landing_delay), iv(j.impact_speed), iv(j.energy_lost), j.deviation_lower
+                    "on the other side the foot misses the tangency: the continued orbit lands at 2t* + s_J, s_J ∈ {}, with impact speed ∈ {} (normal approach speed only {}, the rest tangential) and ground impulse P = ({}, {}){}, energy lost ∈ {}, and the post-collision state is at distance ≥ {:.4e} from x*: the step-to-step map jumps at the gait",
+                    iv(j.landing_delay), iv(j.impact_speed), iv(j.normal_approach_speed),
+                    iv(j.impulse[0]), iv(j.impulse[1]),
+                    if j.impulse[1].is_certainly_negative() {
+                        ": P_y < 0, so the landing itself needs an adhesive impulse at the new foot"
+                    } else {
+                        ""
+                    },
+                    iv(j.energy_lost), j.deviation_lower
                 ))),
                 Err(e) => out.push(cert(format!("the jump is NOT proved: {e}"))),
             }
             if c.instability_certified() {
                 let d = c.jump.as_ref().map(|j| j.deviation_lower).unwrap_or(0.0);
                 out.push(cert(format!(
-                    "the gait is not Lyapunov stable: in each of the four directions, perturbations of arbitrarily small size on the missing side leave every ball of radius below {d:.3e} around x* after one step (continuity argument over certified strict inequalities)"
+                    "the gait is not Lyapunov stable: in each of the four directions, perturbations of arbitrarily small size on the missing side leave every ball of radius below {d:.3e} around x* after one step (continuity argument over certified strict inequalities). This assumes, as the model does, that the floor does not act on the swing foot except at a heelstrike with the foot 0.6 or more in front: in the leg_rates and stance_rate directions on the missing side the trailing foot starts by moving into the floor"
                 )));
             }
         }
@@ -1351,6 +1367,8 @@ impl Study {
                         "landing_delay": ij(j.landing_delay),
                         "impact_speed": ij(j.impact_speed),
                         "impact_velocity": [ij(j.impact_velocity[0]), ij(j.impact_velocity[1])],
+                        "normal_approach_speed": ij(j.normal_approach_speed),
+                        "impulse": [ij(j.impulse[0]), ij(j.impulse[1])],
                         "energy_lost": ij(j.energy_lost),
                         "foot_ahead": ij(j.foot_ahead),
                         "post_state": j.post_state.iter().map(|x| ij(*x)).collect::<Vec<_>>(),

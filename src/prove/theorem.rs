@@ -613,8 +613,10 @@ pub fn lift_off_at_rest(x: &Cube, cf: &ClosedForms<I>) -> RestLiftOff {
 pub enum Evidence {
     /// The closed forms `−sin(a) Q/(J S)` and `S`, intersected with the model's enclosures.
     ClosedForm,
-    /// The model's own interval code only: `L0` from [`model::accelerations`] (with the second
-    /// identity) and `det M > 0` from [`model::mass_matrix_and_rhs`].
+    /// The model's own interval code for the facts at rest: `L0` from [`model::accelerations`]
+    /// (with the second identity) and `det M > 0` from [`model::mass_matrix_and_rhs`]. The
+    /// w-elimination (the identities of `MODEL.md`) and the pull bound `−P X cos²a / (D sin a)`
+    /// still come from the closed forms in both modes.
     Model,
 }
 
@@ -1280,7 +1282,7 @@ pub fn verify(cert: &Json, threads: usize) -> Result<Verification, String> {
             leaves.len(),
             match evidence {
                 Evidence::ClosedForm => "closed forms (with the model's enclosures)",
-                Evidence::Model => "model's own interval code",
+                Evidence::Model => "model's own interval code for the facts at rest (L0, det M); the w-elimination and the pull bound from the closed forms",
             }
         ),
     }];

@@ -11,6 +11,7 @@ mod containment;
 mod continuation;
 mod energy;
 mod extended_precision;
+mod forgeries;
 mod hybrid;
 mod interval_jets;
 mod interval_props;

@@ -105,6 +105,9 @@ impl Default for SearchSettings {
     }
 }
 
+/// The Taylor orders `[certify] order` accepts: the ones with which the paper's gait certifies.
+pub const CERTIFY_ORDERS: std::ops::RangeInclusive<usize> = 10..=28;
+
 /// Settings of the validated integrator and the certifier.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CertifySettings {
@@ -250,10 +253,15 @@ impl ParamFile {
             )?;
             if let Some(i) = t.get("order") {
                 certify.order = positive_integer(i, "certify.order", 60, source, &err)?;
-                if certify.order < 4 {
+                if !CERTIFY_ORDERS.contains(&certify.order) {
                     return Err(err(format!(
-                        "`certify.order` must be at least 4 (line {})",
-                        item_line(i, source)
+                        "`certify.order` (line {}) must be in {}..={}: below, the half step needs \
+                         more than 2000 steps; above, the steps grow so long that H(m) widens until \
+                         Krawczyk fails (the box radius is 1.7e-12 at order 20, 3.9e-10 at 28, and \
+                         certification fails from 30)",
+                        item_line(i, source),
+                        CERTIFY_ORDERS.start(),
+                        CERTIFY_ORDERS.end()
                     )));
                 }
             }
