@@ -419,7 +419,7 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
 
 pub(crate) fn read_doc(path: &str) -> Result<ContinuationDoc, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
-    serde_json::from_str(&text).map_err(|e| format!("{path}: not a continuation document: {e}"))
+    ContinuationDoc::parse(&text).map_err(|e| format!("{path}: not a continuation document: {e}"))
 }
 
 /// Write the outputs, print the summary, and choose the exit code.
@@ -616,10 +616,7 @@ pub fn verify_if_continuation(
     if value.get("format").and_then(|f| f.as_str()) != Some(cont::FORMAT) {
         return None;
     }
-    if let Err(e) = walker_prove::prove::document::check_fields(&value, cont::FIELDS) {
-        return Some(bad(format!("malformed continuation document {path}: {e}")));
-    }
-    let doc: ContinuationDoc = match serde_json::from_value(value) {
+    let doc = match ContinuationDoc::parse(&text) {
         Ok(d) => d,
         Err(e) => return Some(bad(format!("malformed continuation document {path}: {e}"))),
     };

@@ -576,6 +576,9 @@ fn cmd_certify(
             "unilateral": cond.unilateral,
             "stance_normal_force_min": cond.stance_normal_force_min,
             "friction_ratio_max": cond.friction_ratio_max,
+            "clearance": cond.clearance,
+            "scuff": cond.scuff.as_ref().map(|w| json!({"time": ijson(w.time), "height": ijson(w.height)})),
+            "swing_foot_height_min": cond.swing_height_min,
             "energy_initial": ijson(cond.energy_initial),
             "energy_at_section": ijson(cond.energy_at_section),
             "digits_proved": run.digits.inside,
@@ -733,6 +736,16 @@ the ground must pull on the stance foot (minimum ∈ [{lo:.4}, {hi:.4}], body we
         Verdict::Undecided => {
             println!("  Unilateral contact undecided (normal force minimum ∈ [{lo:.4}, {hi:.4}])")
         }
+    }
+    let [h_lo, h_hi] = cond.swing_height_min;
+    match &cond.scuff {
+        Some(w) => println!(
+            "  Clearance FAILS (proved): the swing foot is below the ground, height in {} < 0, for t ∈ {} (scuffing, which the paper ignores; minimum height ∈ [{h_lo:.4}, {h_hi:.4}])",
+            w.height, w.time
+        ),
+        None => println!(
+            "  Clearance undecided (minimum swing-foot height ∈ [{h_lo:.4}, {h_hi:.4}])"
+        ),
     }
     for i in 0..2 {
         let (name, x, r) = (

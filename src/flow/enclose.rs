@@ -234,6 +234,10 @@ pub struct StepRecord {
     pub normal_force_start: I,
     /// θ1's lower bound over the step.
     pub theta1: I,
+    /// Swing-foot height over the step (from `Y`).
+    pub swing_height: I,
+    /// Swing-foot height at the step's start (from the narrow hull).
+    pub swing_height_start: I,
 }
 
 /// The enclosure of the shooting map over a box.
@@ -1047,6 +1051,8 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             tangential_force: fx,
             normal_force_start: fy0,
             theta1: y[0],
+            swing_height: model::swing_foot_height(self.params, y),
+            swing_height_start: model::swing_foot_height(self.params, hull),
         }
     }
 

@@ -87,6 +87,13 @@ pub struct Claims {
     pub pull_time: Option<IText>,
     pub pull_force: Option<IText>,
     pub friction_ratio_max: Option<String>,
+    /// Whether the swing foot stays above the ground over the half step (violated: scuffing).
+    pub clearance: Verdict,
+    /// Where the swing foot is certainly below the ground, when clearance is violated.
+    pub scuff_time: Option<IText>,
+    pub scuff_height: Option<IText>,
+    /// An enclosure of the minimum swing-foot height over the half step.
+    pub swing_foot_height_min: [String; 2],
     /// The box lies inside the rounding intervals of the guess's digits.
     pub digits_proved: [bool; 2],
     pub digits_intervals: [IText; 2],
@@ -175,6 +182,18 @@ negative (in pull_force) over pull_time, so the ground must pull."
 (its minimum in stance_normal_force_min)."
         }
     };
+    s += match cl.clearance {
+        Verdict::Holds => " The swing foot stays above the ground over the step.",
+        Verdict::Violated => {
+            " The swing foot passes below the ground (scuffing): its height is \
+certainly negative (in scuff_height) over scuff_time; its minimum over the half step lies in \
+swing_foot_height_min."
+        }
+        Verdict::Undecided => {
+            " Whether the swing foot stays above the ground is not decided (its \
+minimum height over the half step in swing_foot_height_min)."
+        }
+    };
     let names = ["half_phi", "torso_rate"];
     for (i, name) in names.iter().enumerate() {
         if cl.digits_proved[i] {
@@ -243,6 +262,10 @@ impl Certificate {
                 pull_time: cond.pull.as_ref().map(|p| i2t(p.time)),
                 pull_force: cond.pull.as_ref().map(|p| i2t(p.force)),
                 friction_ratio_max: cond.friction_ratio_max.map(f2s),
+                clearance: cond.clearance,
+                scuff_time: cond.scuff.as_ref().map(|w| i2t(w.time)),
+                scuff_height: cond.scuff.as_ref().map(|w| i2t(w.height)),
+                swing_foot_height_min: cond.swing_height_min.map(f2s),
                 digits_proved: run.digits.inside,
                 digits_intervals: run.digits.intervals.map(i2t),
             },
@@ -265,14 +288,20 @@ impl Certificate {
             path: path.into(),
             message: e.to_string(),
         })?;
+        Self::parse(path, &text)
+    }
+
+    /// Parse a certificate's text (`path` names it in messages). Unknown fields are refused.
+    pub fn parse(path: &str, text: &str) -> Result<Self, CertificateError> {
         let malformed = |message: String| CertificateError::Malformed {
             path: path.into(),
             message,
         };
         let value: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| malformed(e.to_string()))?;
+            serde_json::from_str(text).map_err(|e| malformed(e.to_string()))?;
         crate::prove::document::check_fields(&value, FIELDS).map_err(malformed)?;
-        let c: Certificate = serde_json::from_value(value).map_err(|e| malformed(e.to_string()))?;
+        // Typed from the text (not the value) so that an error names its line and column.
+        let c: Certificate = serde_json::from_str(text).map_err(|e| malformed(e.to_string()))?;
         if c.format != FORMAT || c.format_version != FORMAT_VERSION {
             return Err(CertificateError::Malformed {
                 path: path.into(),
@@ -398,6 +427,9 @@ pub fn verify(
     }
     if cl.pull_time.is_some() != cl.pull_force.is_some() {
         return Err("pull_time and pull_force must come together".into());
+    }
+    if cl.scuff_time.is_some() != cl.scuff_height.is_some() {
+        return Err("scuff_time and scuff_height must come together".into());
     }
     let x = parse_box(&cl.box_, "box")?;
     let dh_box = parse_box(&cl.dh_box, "dh_box")?;
@@ -604,6 +636,40 @@ pub fn verify(
             format!("claimed {f} over {t}"),
         );
     }
+    check(
+        "clearance verdict",
+        cond.clearance == cl.clearance
+            && cl.scuff_time.is_some() == (cl.clearance == Verdict::Violated),
+        format!(
+            "recomputed {}, claimed {}, witness claimed: {}",
+            cond.clearance,
+            cl.clearance,
+            cl.scuff_time.is_some()
+        ),
+    );
+    if let (Some(t), Some(hgt)) = (&cl.scuff_time, &cl.scuff_height) {
+        let (t, hgt) = (parse_i(t, "scuff_time")?, parse_i(hgt, "scuff_height")?);
+        let holds = hgt.is_certainly_negative()
+            && cond
+                .scuff
+                .as_ref()
+                .is_some_and(|w| w.height.subset(hgt) && w.time.subset(t));
+        check(
+            "the swing foot is below the ground (height < 0) where claimed",
+            holds,
+            format!("claimed {hgt} over {t}"),
+        );
+    }
+    let hmin_claim = [
+        parse_f(&cl.swing_foot_height_min[0], "swing_foot_height_min")?,
+        parse_f(&cl.swing_foot_height_min[1], "swing_foot_height_min")?,
+    ];
+    let [h_lo, h_hi] = cond.swing_height_min;
+    check(
+        "minimum swing-foot height ⊆ claimed",
+        hmin_claim[0] <= h_lo && h_hi <= hmin_claim[1],
+        format!("recomputed [{h_lo}, {h_hi}]"),
+    );
     let digits = certify::digits_check(&pf, x);
     for i in 0..2 {
         check(
@@ -661,24 +727,13 @@ pub fn verify(
 }
 
 /// The fields of a gait certificate (see [`crate::prove::document`]).
+#[rustfmt::skip]
 pub const FIELDS: &[Field] = &[
     field("format", Kind::Input, "must name this format"),
     field("format_version", Kind::Input, "must be this version"),
-    field(
-        "tool_version",
-        Kind::Record,
-        "kept; a mismatch is reported, never a failure",
-    ),
-    field(
-        "statement",
-        Kind::Claim,
-        "must be the one generated from the claims",
-    ),
-    field(
-        "params_text",
-        Kind::Input,
-        "the parameter file, re-parsed and re-run",
-    ),
+    field("tool_version", Kind::Record, "kept; a mismatch is reported, never a failure"),
+    field("statement", Kind::Claim, "must be the one generated from the claims"),
+    field("params_text", Kind::Input, "the parameter file, re-parsed and re-run"),
     field("settings", Kind::Input, "the integrator's settings, re-run"),
     field("settings.order", Kind::Input, "re-run"),
     field("settings.jacobian_order", Kind::Input, "re-run"),
@@ -691,99 +746,31 @@ pub const FIELDS: &[Field] = &[
     field("settings.precision", Kind::Input, "re-run"),
     field("settings.precision_order", Kind::Input, "re-run"),
     field("settings.precision_step_tolerance", Kind::Input, "re-run"),
-    field(
-        "m",
-        Kind::Steering,
-        "the Krawczyk centre: used, the proof holds for any m in box",
-    ),
-    field(
-        "c",
-        Kind::Steering,
-        "the preconditioner: used, the proof holds for any C",
-    ),
+    field("m", Kind::Steering, "the Krawczyk centre: used, the proof holds for any m in box"),
+    field("c", Kind::Steering, "the preconditioner: used, the proof holds for any C"),
     field("claims", Kind::Claim, "every entry recomputed"),
-    field(
-        "claims.certified",
-        Kind::Claim,
-        "must be true (a document that proves nothing is refused)",
-    ),
-    field(
-        "claims.admissible",
-        Kind::Claim,
-        "verdict, must equal the recomputed one",
-    ),
+    field("claims.certified", Kind::Claim, "must be true (a document that proves nothing is refused)"),
+    field("claims.admissible", Kind::Claim, "verdict, must equal the recomputed one"),
     field("claims.box", Kind::Claim, "K(box) ⊂ int box recomputed"),
-    field(
-        "claims.krawczyk_image",
-        Kind::Claim,
-        "must contain the recomputed K(box)",
-    ),
-    field(
-        "claims.h_at_m",
-        Kind::Claim,
-        "must contain the recomputed H(m)",
-    ),
-    field(
-        "claims.dh_box",
-        Kind::Claim,
-        "must contain box; DH re-enclosed over it",
-    ),
+    field("claims.krawczyk_image", Kind::Claim, "must contain the recomputed K(box)"),
+    field("claims.h_at_m", Kind::Claim, "must contain the recomputed H(m)"),
+    field("claims.dh_box", Kind::Claim, "must contain box; DH re-enclosed over it"),
     field("claims.isolating_box", Kind::Claim, "K ⊂ int recomputed"),
-    field(
-        "claims.isolating_krawczyk_image",
-        Kind::Claim,
-        "must contain the recomputed K",
-    ),
-    field(
-        "claims.half_period",
-        Kind::Claim,
-        "must contain the recomputed enclosure",
-    ),
-    field(
-        "claims.lift_off_acceleration",
-        Kind::Claim,
-        "must contain the recomputed enclosure",
-    ),
-    field(
-        "claims.transversal_rate",
-        Kind::Claim,
-        "must contain the recomputed enclosure",
-    ),
-    field(
-        "claims.unilateral",
-        Kind::Claim,
-        "verdict, must equal the recomputed one",
-    ),
-    field(
-        "claims.stance_normal_force_min",
-        Kind::Claim,
-        "must contain the recomputed enclosure",
-    ),
-    field(
-        "claims.pull_time",
-        Kind::Claim,
-        "must contain the recomputed witness's time",
-    ),
-    field(
-        "claims.pull_force",
-        Kind::Claim,
-        "must contain the recomputed witness's force, < 0",
-    ),
-    field(
-        "claims.friction_ratio_max",
-        Kind::Claim,
-        "must bound the recomputed ratio",
-    ),
-    field(
-        "claims.digits_proved",
-        Kind::Claim,
-        "verdicts, must equal the recomputed ones",
-    ),
-    field(
-        "claims.digits_intervals",
-        Kind::Claim,
-        "must equal the recomputed rounding intervals",
-    ),
+    field("claims.isolating_krawczyk_image", Kind::Claim, "must contain the recomputed K"),
+    field("claims.half_period", Kind::Claim, "must contain the recomputed enclosure"),
+    field("claims.lift_off_acceleration", Kind::Claim, "must contain the recomputed enclosure"),
+    field("claims.transversal_rate", Kind::Claim, "must contain the recomputed enclosure"),
+    field("claims.unilateral", Kind::Claim, "verdict, must equal the recomputed one"),
+    field("claims.stance_normal_force_min", Kind::Claim, "must contain the recomputed enclosure"),
+    field("claims.pull_time", Kind::Claim, "must contain the recomputed witness's time"),
+    field("claims.pull_force", Kind::Claim, "must contain the recomputed witness's force, < 0"),
+    field("claims.friction_ratio_max", Kind::Claim, "must bound the recomputed ratio"),
+    field("claims.clearance", Kind::Claim, "verdict, must equal the recomputed one"),
+    field("claims.scuff_time", Kind::Claim, "must contain the recomputed witness's time"),
+    field("claims.scuff_height", Kind::Claim, "must contain the recomputed witness's height, < 0"),
+    field("claims.swing_foot_height_min", Kind::Claim, "must contain the recomputed enclosure"),
+    field("claims.digits_proved", Kind::Claim, "verdicts, must equal the recomputed ones"),
+    field("claims.digits_intervals", Kind::Claim, "must equal the recomputed rounding intervals"),
     field("point_steps", Kind::Record, "kept"),
     field("box_steps", Kind::Record, "kept"),
     field("seconds", Kind::Record, "kept"),

@@ -73,6 +73,16 @@ impl std::fmt::Display for Verdict {
     }
 }
 
+/// Where the swing foot was proved below the ground (scuffing).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScuffWitness {
+    /// A time interval over which the swing-foot height is certainly negative (a whole step,
+    /// or a step's start).
+    pub time: I,
+    /// The height's enclosure there (`sup < 0`).
+    pub height: I,
+}
+
 /// Where the normal force was proved negative.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PullWitness {
@@ -98,6 +108,16 @@ pub struct Conditions {
     pub pull: Option<PullWitness>,
     /// `max |F_x/F_y|` upper bound, when unilateral contact holds.
     pub friction_ratio_max: Option<f64>,
+    /// Whether the swing foot stays above the ground over the half step: `Violated` with a
+    /// witness where it is certainly below (scuffing, which the paper ignores), else
+    /// `Undecided` (the midstance double zero of the height is not handled, so `Holds` is never
+    /// claimed).
+    pub clearance: Verdict,
+    pub scuff: Option<ScuffWitness>,
+    /// An enclosure of the minimum swing-foot height over the half step: below, the least
+    /// lower bound over the steps' a-priori boxes; above, the least upper bound at a step's start
+    /// or over a step (any enclosure of the height at some time bounds the minimum from above).
+    pub swing_height_min: [f64; 2],
     pub energy_initial: I,
     pub energy_at_section: I,
     pub energy_conserved: bool,
@@ -551,6 +571,38 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
     } else {
         Verdict::Undecided
     };
+    // The witness is a whole step where possible (the deepest), else a step's start.
+    let mut scuff_step: Option<ScuffWitness> = None;
+    let mut scuff_point: Option<ScuffWitness> = None;
+    let (mut h_lo, mut h_hi) = (f64::INFINITY, f64::INFINITY);
+    for s in &e.steps {
+        h_lo = h_lo.min(s.swing_height.inf());
+        h_hi = h_hi
+            .min(s.swing_height.sup())
+            .min(s.swing_height_start.sup());
+        for (slot, time, height) in [
+            (
+                &mut scuff_step,
+                s.t + I::new(0.0, s.h).expect("h ≥ 0"),
+                s.swing_height,
+            ),
+            (&mut scuff_point, s.t, s.swing_height_start),
+        ] {
+            let deeper = slot.as_ref().is_none_or(|w| height.sup() < w.height.sup());
+            if height.is_certainly_negative() && deeper {
+                *slot = Some(ScuffWitness { time, height });
+            }
+        }
+    }
+    let scuff = scuff_step.or(scuff_point);
+    let at_section = model::swing_foot_height(params, &e.state_at_section);
+    h_lo = h_lo.min(at_section.inf());
+    h_hi = h_hi.min(at_section.sup());
+    let clearance = if scuff.is_some() {
+        Verdict::Violated
+    } else {
+        Verdict::Undecided
+    };
     Conditions {
         lift_off_acceleration: lift,
         lift_off_positive: lift.is_certainly_positive(),
@@ -567,6 +619,9 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
         } else {
             None
         },
+        clearance,
+        scuff,
+        swing_height_min: [h_lo, h_hi],
         energy_initial: e.energy_initial,
         energy_at_section: e.energy_at_section,
         energy_conserved: e.energy_initial.intersect(e.energy_at_section).is_some(),

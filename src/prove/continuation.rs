@@ -205,6 +205,12 @@ pub struct Segment {
     pub lift_off_acceleration: Option<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub normal_force_min: Option<[f64; 2]>,
+    /// Whether the swing foot stays above the ground (violated: scuffing), and an enclosure of
+    /// its minimum height over the half step. Absent in documents written before the claim.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clearance: Option<Verdict>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swing_foot_height_min: Option<[f64; 2]>,
     /// The tube's hull in each unknown over the segment.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub half_phi: Option<[f64; 2]>,
@@ -236,6 +242,8 @@ impl Segment {
             unilateral: None,
             lift_off_acceleration: None,
             normal_force_min: None,
+            clearance: None,
+            swing_foot_height_min: None,
             half_phi: None,
             torso_rate: None,
             seconds: 0.0,
@@ -259,6 +267,17 @@ impl Segment {
 
 fn pair(x: I) -> [f64; 2] {
     [x.inf(), x.sup()]
+}
+
+/// `Ok` when the claimed `[a, b]` contains the recomputed `[lo, hi]`.
+fn inside_pair(name: &str, got: [f64; 2], claimed: Option<[f64; 2]>) -> Result<(), String> {
+    match claimed {
+        Some([a, b]) if a <= got[0] && got[1] <= b => Ok(()),
+        _ => Err(format!(
+            "{name}: the recomputed [{}, {}] is not inside the claimed {claimed:?}",
+            got[0], got[1]
+        )),
+    }
 }
 
 /// The interval parameters of a segment: `params` with parameter `index` = `[lo, hi]`.
@@ -422,6 +441,8 @@ pub fn certify_segment(
                 unilateral: Some(cond.unilateral),
                 lift_off_acceleration: Some(pair(cond.lift_off_acceleration)),
                 normal_force_min: Some(cond.stance_normal_force_min),
+                clearance: Some(cond.clearance),
+                swing_foot_height_min: Some(cond.swing_height_min),
                 half_phi: Some(pair(proof.tube[0])),
                 torso_rate: Some(pair(proof.tube[1])),
                 seconds: start.elapsed().as_secs_f64(),
@@ -779,6 +800,21 @@ pub fn verify_segment(
         cond.lift_off_acceleration,
         seg.lift_off_acceleration,
     )?;
+    if let Some(c) = seg.clearance {
+        if c != cond.clearance {
+            return Err(format!(
+                "clearance is claimed {c} but recomputes to {}",
+                cond.clearance
+            ));
+        }
+        inside_pair(
+            "minimum swing-foot height",
+            cond.swing_height_min,
+            seg.swing_foot_height_min,
+        )?;
+    } else if seg.swing_foot_height_min.is_some() {
+        return Err("swing_foot_height_min without a clearance verdict".into());
+    }
     let [f_lo, f_hi] = cond.stance_normal_force_min;
     match seg.normal_force_min {
         Some([a, b]) if a <= f_lo && f_hi <= b => {}
@@ -1010,6 +1046,27 @@ pub struct ContinuationDoc {
 }
 
 impl ContinuationDoc {
+    /// Parse a document's text: unknown fields are refused, and so is another format.
+    ///
+    /// # Errors
+    /// A message naming the place (a field's path, or serde's line and column).
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        if value.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
+            return Err(format!("`format` is not \"{FORMAT}\""));
+        }
+        crate::prove::document::check_fields(&value, FIELDS)?;
+        // Typed from the text (not the value) so that an error names its line and column.
+        let doc: ContinuationDoc = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        if doc.format_version != FORMAT_VERSION {
+            return Err(format!(
+                "`format_version` {} is not {FORMAT_VERSION}",
+                doc.format_version
+            ));
+        }
+        Ok(doc)
+    }
+
     /// Recompute the summary fields from the segments.
     pub fn summarise(&mut self) {
         self.segments
@@ -1378,6 +1435,7 @@ pub fn describe_parts(parts: &[[f64; 2]]) -> String {
 }
 
 /// The fields of a continuation document (see [`crate::prove::document`]).
+#[rustfmt::skip]
 pub const FIELDS: &[Field] = &[
     field("format", Kind::Input, "must name this format"),
     field("format_version", Kind::Input, "must be this version"),
@@ -1385,31 +1443,11 @@ pub const FIELDS: &[Field] = &[
     field("parameter", Kind::Input, "the parameter continued, re-run"),
     field("from", Kind::Input, "the range asked for, enclosed exactly"),
     field("to", Kind::Input, "the range asked for, enclosed exactly"),
-    field(
-        "full_range",
-        Kind::Claim,
-        "must equal the doubles enclosing `from`, `to`",
-    ),
-    field(
-        "range",
-        Kind::Claim,
-        "must equal `full_range`, or the shard's part of it",
-    ),
-    field(
-        "shard",
-        Kind::Input,
-        "which part of the range this document covers",
-    ),
-    field(
-        "survey",
-        Kind::Record,
-        "kept (a survey certifies spots by design)",
-    ),
-    field(
-        "params_toml",
-        Kind::Input,
-        "the parameter file, re-parsed and re-run",
-    ),
+    field("full_range", Kind::Claim, "must equal the doubles enclosing `from`, `to`"),
+    field("range", Kind::Claim, "must equal `full_range`, or the shard's part of it"),
+    field("shard", Kind::Input, "which part of the range this document covers"),
+    field("survey", Kind::Record, "kept (a survey certifies spots by design)"),
+    field("params_toml", Kind::Input, "the parameter file, re-parsed and re-run"),
     field("settings", Kind::Input, "the integrator's settings, re-run"),
     field("settings.order", Kind::Input, "re-run"),
     field("settings.jacobian_order", Kind::Input, "re-run"),
@@ -1419,117 +1457,31 @@ pub const FIELDS: &[Field] = &[
     field("settings.t_max", Kind::Input, "re-run"),
     field("threads", Kind::Record, "kept"),
     field("seconds", Kind::Record, "kept"),
-    field(
-        "coverage",
-        Kind::Claim,
-        "exact unions, recomputed from the re-proved segments",
-    ),
-    field(
-        "coverage.certified",
-        Kind::Claim,
-        "must equal the union of re-proved segments",
-    ),
-    field(
-        "coverage.admissible",
-        Kind::Claim,
-        "must equal the union of re-proved segments whose conditions hold",
-    ),
-    field(
-        "coverage.inadmissible",
-        Kind::Claim,
-        "must equal the union of re-proved segments whose conditions are proved to fail",
-    ),
-    field(
-        "certified_fraction",
-        Kind::Claim,
-        "must equal |coverage.admissible| / |range|",
-    ),
-    field(
-        "certified_length",
-        Kind::Claim,
-        "must equal |coverage.admissible|",
-    ),
-    field(
-        "segments_total",
-        Kind::Claim,
-        "must equal the number of segments",
-    ),
-    field(
-        "segments_certified",
-        Kind::Claim,
-        "must equal the number of certified segments",
-    ),
+    field("coverage", Kind::Claim, "exact unions, recomputed from the re-proved segments"),
+    field("coverage.certified", Kind::Claim, "must equal the union of re-proved segments"),
+    field("coverage.admissible", Kind::Claim, "must equal the union of re-proved segments whose conditions hold"),
+    field("coverage.inadmissible", Kind::Claim, "must equal the union of re-proved segments whose conditions are proved to fail"),
+    field("certified_fraction", Kind::Claim, "must equal |coverage.admissible| / |range|"),
+    field("certified_length", Kind::Claim, "must equal |coverage.admissible|"),
+    field("segments_total", Kind::Claim, "must equal the number of segments"),
+    field("segments_certified", Kind::Claim, "must equal the number of certified segments"),
     field("segments", Kind::Claim, "each certified one re-proved"),
-    field(
-        "segments[].lo",
-        Kind::Claim,
-        "the parameter interval of the segment's theorem",
-    ),
-    field(
-        "segments[].hi",
-        Kind::Claim,
-        "the parameter interval of the segment's theorem",
-    ),
+    field("segments[].lo", Kind::Claim, "the parameter interval of the segment's theorem"),
+    field("segments[].hi", Kind::Claim, "the parameter interval of the segment's theorem"),
     field("segments[].centre", Kind::Steering, "the tube's centre κ0"),
-    field(
-        "segments[].root",
-        Kind::Steering,
-        "the tube's f64 point at κ0",
-    ),
-    field(
-        "segments[].tangent",
-        Kind::Steering,
-        "the tube's f64 tangent",
-    ),
-    field(
-        "segments[].outcome",
-        Kind::Claim,
-        "`certified` is re-proved; the others claim nothing",
-    ),
-    field(
-        "segments[].reason",
-        Kind::Record,
-        "kept (why a segment is not certified)",
-    ),
-    field(
-        "segments[].y",
-        Kind::Claim,
-        "the offset box: K(Y) ⊂ int Y recomputed",
-    ),
-    field(
-        "segments[].contraction",
-        Kind::Record,
-        "kept: ‖I − C·DH‖∞ of the proving run; it depends on C (steering), which verify rebuilds",
-    ),
-    field(
-        "segments[].admissible",
-        Kind::Claim,
-        "verdict, must equal the recomputed one",
-    ),
-    field(
-        "segments[].unilateral",
-        Kind::Claim,
-        "verdict, must equal the recomputed one",
-    ),
-    field(
-        "segments[].lift_off_acceleration",
-        Kind::Claim,
-        "must contain the recomputed enclosure",
-    ),
-    field(
-        "segments[].normal_force_min",
-        Kind::Claim,
-        "must contain the recomputed enclosure",
-    ),
-    field(
-        "segments[].half_phi",
-        Kind::Claim,
-        "the tube's hull: must contain the recomputed one",
-    ),
-    field(
-        "segments[].torso_rate",
-        Kind::Claim,
-        "the tube's hull: must contain the recomputed one",
-    ),
+    field("segments[].root", Kind::Steering, "the tube's f64 point at κ0"),
+    field("segments[].tangent", Kind::Steering, "the tube's f64 tangent"),
+    field("segments[].outcome", Kind::Claim, "`certified` is re-proved; the others claim nothing"),
+    field("segments[].reason", Kind::Record, "kept (why a segment is not certified)"),
+    field("segments[].y", Kind::Claim, "the offset box: K(Y) ⊂ int Y recomputed"),
+    field("segments[].contraction", Kind::Record, "kept: ‖I − C·DH‖∞ of the proving run; it depends on C (steering), which verify rebuilds"),
+    field("segments[].admissible", Kind::Claim, "verdict, must equal the recomputed one"),
+    field("segments[].unilateral", Kind::Claim, "verdict, must equal the recomputed one"),
+    field("segments[].lift_off_acceleration", Kind::Claim, "must contain the recomputed enclosure"),
+    field("segments[].normal_force_min", Kind::Claim, "must contain the recomputed enclosure"),
+    field("segments[].clearance", Kind::Claim, "verdict, must equal the recomputed one (absent: not claimed)"),
+    field("segments[].swing_foot_height_min", Kind::Claim, "must contain the recomputed enclosure"),
+    field("segments[].half_phi", Kind::Claim, "the tube's hull: must contain the recomputed one"),
+    field("segments[].torso_rate", Kind::Claim, "the tube's hull: must contain the recomputed one"),
     field("segments[].seconds", Kind::Record, "kept"),
 ];

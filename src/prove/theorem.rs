@@ -119,6 +119,7 @@ pub const FORMAT_VERSION: u64 = 1;
 pub const ENCODING: &str = "preorder, one character per box: '0'-'6' = split along that coordinate at the double 0.5*lo + 0.5*hi, left half first; P = pull, N = no-lift, S = split leaf; U = undecided";
 
 /// The fields of a theorem certificate (see [`crate::prove::document`]).
+#[rustfmt::skip]
 pub const FIELDS: &[crate::prove::document::Field] = {
     use crate::prove::document::{field, Kind};
     &[
@@ -127,67 +128,19 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("theorem", Kind::Input, "must name this theorem"),
         field("statement", Kind::Claim, "must be this theorem's statement"),
         field("tool_version", Kind::Record, "kept"),
-        field(
-            "region_text",
-            Kind::Input,
-            "the region, re-parsed and enclosed exactly",
-        ),
-        field(
-            "region",
-            Kind::Claim,
-            "must equal the region parsed from region_text",
-        ),
-        field(
-            "coordinates",
-            Kind::Claim,
-            "must equal this theorem's coordinates",
-        ),
-        field(
-            "encoding",
-            Kind::Claim,
-            "must equal this tool's encoding of the tree",
-        ),
-        field(
-            "evidence",
-            Kind::Input,
-            "which facts each leaf is checked with, re-run",
-        ),
-        field(
-            "tree",
-            Kind::Claim,
-            "replayed: every split re-done, every leaf re-checked",
-        ),
+        field("region_text", Kind::Input, "the region, re-parsed and enclosed exactly"),
+        field("region", Kind::Claim, "must equal the region parsed from region_text"),
+        field("coordinates", Kind::Claim, "must equal this theorem's coordinates"),
+        field("encoding", Kind::Claim, "must equal this tool's encoding of the tree"),
+        field("evidence", Kind::Input, "which facts each leaf is checked with, re-run"),
+        field("tree", Kind::Claim, "replayed: every split re-done, every leaf re-checked"),
         field("proved", Kind::Claim, "must equal: no undecided leaf"),
-        field(
-            "boxes",
-            Kind::Claim,
-            "must equal the count in the replayed tree",
-        ),
-        field(
-            "leaves",
-            Kind::Claim,
-            "must equal the count in the replayed tree",
-        ),
-        field(
-            "leaves_by_kind",
-            Kind::Claim,
-            "must equal the counts in the replayed tree",
-        ),
-        field(
-            "undecided_boxes",
-            Kind::Claim,
-            "must equal the count in the replayed tree",
-        ),
-        field(
-            "max_depth",
-            Kind::Claim,
-            "must equal the replayed tree's depth",
-        ),
-        field(
-            "weakest_pull_bound",
-            Kind::Record,
-            "kept (the proving run's diagnostic); never printed by verify",
-        ),
+        field("boxes", Kind::Claim, "must equal the count in the replayed tree"),
+        field("leaves", Kind::Claim, "must equal the count in the replayed tree"),
+        field("leaves_by_kind", Kind::Claim, "must equal the counts in the replayed tree"),
+        field("undecided_boxes", Kind::Claim, "must equal the count in the replayed tree"),
+        field("max_depth", Kind::Claim, "must equal the replayed tree's depth"),
+        field("weakest_pull_bound", Kind::Record, "kept (the proving run's diagnostic); never printed by verify"),
         field("elapsed_seconds", Kind::Record, "kept"),
         field("threads", Kind::Record, "kept"),
     ]

@@ -236,6 +236,71 @@ fn shards_merge_into_the_whole_range() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// The verdicts `(outcome, admissible, unilateral, clearance)` of the segment holding `k`.
+fn verdicts_at(doc: &Value, k: f64) -> Option<(Value, Value, Value, Value)> {
+    doc["segments"].as_array().unwrap().iter().find_map(|s| {
+        let (lo, hi) = (s["lo"].as_f64().unwrap(), s["hi"].as_f64().unwrap());
+        (lo <= k && k <= hi).then(|| {
+            (
+                s["outcome"].clone(),
+                s["admissible"].clone(),
+                s["unilateral"].clone(),
+                s["clearance"].clone(),
+            )
+        })
+    })
+}
+
+/// Issue 11: shards run as separate processes (`xargs -P`, as a lab's scheduler would run a job
+/// array), merged, give a document that verifies, with the same coverage and the same verdicts at
+/// every parameter value as a single run (the segments themselves differ).
+#[test]
+fn shards_as_separate_processes_merge_to_the_single_run() {
+    let d = scratch("xargs");
+    let (from, to) = ("1.4999997", "1.5000003");
+    let single = d.join("single.json");
+    let o = continue_spring(from, to, &single, &["--threads", "1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let bin = env!("CARGO_BIN_EXE_walker-prove");
+    let script = format!(
+        "seq 0 2 | xargs -P 2 -I{{}} '{bin}' continue '{PAPER}' --param spring --from {from} \
+         --to {to} --threads 1 --shard {{}}/3 -o '{dir}/shard{{}}.json'",
+        dir = d.display()
+    );
+    let o = Command::new("sh").args(["-c", &script]).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let parts: Vec<String> = (0..3)
+        .map(|i| d.join(format!("shard{i}.json")).display().to_string())
+        .collect();
+    let merged = d.join("merged.json");
+    let merged_arg = merged.display().to_string();
+    let mut args = vec!["continue-merge"];
+    args.extend(parts.iter().map(String::as_str));
+    args.extend(["-o", &merged_arg]);
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let o = run(&["verify", &merged_arg]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (a, b) = (read(&single), read(&merged));
+    assert_eq!(a["coverage"], b["coverage"], "the same coverage");
+    assert_eq!(a["certified_fraction"], b["certified_fraction"]);
+    // Every parameter value: the midpoints of the pieces cut by both documents' segment ends.
+    let mut cuts: Vec<f64> = [&a, &b]
+        .iter()
+        .flat_map(|doc| doc["segments"].as_array().unwrap().iter())
+        .flat_map(|s| [s["lo"].as_f64().unwrap(), s["hi"].as_f64().unwrap()])
+        .collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    assert!(cuts.len() > 3);
+    for w in cuts.windows(2) {
+        let k = 0.5 * (w[0] + w[1]);
+        assert_eq!(verdicts_at(&a, k), verdicts_at(&b, k), "verdicts at {k}");
+        assert!(verdicts_at(&a, k).is_some());
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn the_loss_of_admissibility_is_reported_not_hidden() {
     // Near spring = 3.4 the branch still exists (certified) but the new stance foot would have to

@@ -257,6 +257,17 @@ fn gait_mutations() -> Vec<Mutation> {
         m("claims.pull_force moved above 0", |c| {
             c["claims"]["pull_force"] = json!(["1.0", "2.0"])
         }),
+        m("claims.clearance = holds", |c| {
+            c["claims"]["clearance"] = json!("holds");
+            c["claims"]["scuff_time"] = Value::Null;
+            c["claims"]["scuff_height"] = Value::Null;
+        }),
+        m("claims.clearance = undecided", |c| {
+            c["claims"]["clearance"] = json!("undecided")
+        }),
+        m("claims.scuff_height moved above 0", |c| {
+            c["claims"]["scuff_height"] = json!(["0.01", "0.02"])
+        }),
         m("claims.pull removed", |c| {
             c["claims"]["pull_time"] = Value::Null;
             c["claims"]["pull_force"] = Value::Null;
@@ -297,6 +308,9 @@ fn gait_mutations() -> Vec<Mutation> {
         "pull_time",
         "pull_force",
         "digits_intervals",
+        "scuff_time",
+        "scuff_height",
+        "swing_foot_height_min",
     ] {
         out.push((
             Box::leak(format!("claims.{key} narrowed").into_boxed_str()),

@@ -17,6 +17,7 @@ mod interval_jets;
 mod interval_props;
 mod lagrangian;
 mod mp_interval;
+mod parsers;
 mod reference_root;
 mod rk4_method;
 mod soundness;

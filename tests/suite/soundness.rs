@@ -129,6 +129,11 @@ fn weaken(c: &mut Certificate) {
         cl.pull_force = Some(itext(-1e6, -1e-300));
         cl.pull_time = Some(itext(0.0, 100.0));
     }
+    cl.swing_foot_height_min = [text(-1e6), text(1e6)];
+    if cl.scuff_height.is_some() {
+        cl.scuff_height = Some(itext(-1e6, -1e-300));
+        cl.scuff_time = Some(itext(0.0, 100.0));
+    }
 }
 
 fn replace_once(haystack: &str, from: &str, to: &str) -> String {
