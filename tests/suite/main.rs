@@ -4,6 +4,7 @@
 
 #![allow(clippy::excessive_precision)]
 
+mod arith_full_range;
 mod certificates;
 mod certify_cli;
 mod cli;
