@@ -15,6 +15,7 @@ mod extended_precision;
 mod hybrid;
 mod interval_jets;
 mod interval_props;
+mod itf1788;
 mod lagrangian;
 mod mp_interval;
 mod reference_root;
