@@ -18,6 +18,7 @@ mod interval_props;
 mod itf1788;
 mod lagrangian;
 mod mp_interval;
+mod oracle_dashu;
 mod reference_root;
 mod rk4_method;
 mod soundness;
