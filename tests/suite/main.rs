@@ -4,6 +4,7 @@
 
 #![allow(clippy::excessive_precision)]
 
+mod arith_full_range;
 mod certificates;
 mod certify_cli;
 mod cli;
@@ -15,8 +16,10 @@ mod forgeries;
 mod hybrid;
 mod interval_jets;
 mod interval_props;
+mod itf1788;
 mod lagrangian;
 mod mp_interval;
+mod oracle_dashu;
 mod parsers;
 mod reference_root;
 mod rk4_method;
