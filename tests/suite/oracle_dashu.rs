@@ -20,15 +20,16 @@
 //! one unit by Leibniz); it is cross-checked against dashu-float's own π (Chudnovsky). The
 //! argument is reduced exactly, `r = x − kπ/2` with `k` the nearest integer, at 96 guard bits
 //! beyond the target scale, and `sin r`, `cos r` are Taylor series in fixed point whose truncation
-//! errors are bounded term by term (at most 2 units per term, see [`taylor`]) plus the Leibniz
+//! errors are bounded term by term (below 2.2 units per term, see [`taylor`]) plus the Leibniz
 //! tail. The oracle is cross-checked against dashu-float's own (correctly rounded) `sin`/`cos`.
 //!
 //! For a double `x ≠ 0`, `sin x` and `cos x` are transcendental (Lindemann–Weierstrass), so they
 //! are never doubles and the tightest enclosure is `[d, succ d]` with `d = RD(sin x)`. The
 //! oracle's enclosure is refined (Ziv's strategy, doubling the scale) until it lies between two
-//! consecutive doubles; the scale starts at `256 + 3·max(0, −log₂|x|)` bits, so the oracle's error
-//! is below 2⁻²⁴⁰ relative, far below an ulp, even where `sin x` differs from `x` only in its
-//! `x³/6` term (subnormal `x`).
+//! consecutive doubles; the scale starts at `256 + 3·max(0, −log₂|x|)` bits (absolute error
+//! about `2^(10−s)`), so the oracle's enclosure is narrower than an ulp of the result by a factor
+//! above 2¹⁸⁰ (checked against dashu), also where `sin x` differs from `x` only in its `x³/6`
+//! term (subnormal `x`).
 
 use dashu_float::round::mode::HalfEven;
 use dashu_float::FBig;
