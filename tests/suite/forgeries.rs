@@ -664,7 +664,7 @@ fn a_certificate_that_proves_nothing_is_refused_through_the_binary() {
 fn invented_statements_friction_and_rounding_intervals_are_refused() {
     let d = scratch("invented");
     let honest = read(&proofs().join("gomes-ruina-2005/certificate.json"));
-    let cases: [(&str, Box<dyn Fn(&mut Value)>); 3] = [
+    let cases: [Mutation; 3] = [
         (
             "statement",
             Box::new(|c| c["statement"] = json!("The ground never pulls.")),
@@ -799,5 +799,22 @@ fn every_accepted_taylor_order_certifies() {
             err.contains("certify.order") && err.contains("line"),
             "{err}"
         );
+    }
+}
+
+/// Issue 10, hole 6: a threshold written as a decimal enters a proof as the decimal, not as its
+/// nearest double (the double nearest 0.6 lies below 0.6).
+#[test]
+fn thresholds_enclose_the_decimal_written() {
+    use walker_prove::arith::interval::Interval;
+    let real = Interval::from_decimal("0.6").unwrap();
+    assert!(!real.subset(Interval::point(0.6)), "0.6 is not a double");
+    assert!(real.subset(Interval::of_shortest_decimal(0.6)));
+    for x in [0.6, 0.1, 1.0 / 3.0, 1e-300, 2.5, 0.0] {
+        let text = format!("{x:e}");
+        assert!(Interval::from_decimal(&text)
+            .unwrap()
+            .subset(Interval::of_shortest_decimal(x)));
+        assert!(Interval::of_shortest_decimal(x).contains(x));
     }
 }
