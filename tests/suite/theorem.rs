@@ -267,70 +267,76 @@ fn identities_hold_exactly_in_the_models_own_equations() {
         let it = Q::r(rng.int(1, 100), 100);
         let k = Q::r(rng.int(0, 500), 10);
         let w = Q::r(rng.int(-200, 200), 7);
-        let x = [alpha.clone(), pl, s, mt.clone(), pt.clone(), it, k];
-        let params = theorem::model_params(&x);
-        let state = model::symmetric_initial_state(alpha.clone(), w.clone());
-        let rest = model::symmetric_initial_state(alpha.clone(), Q::zero());
-        let acc = model::accelerations(&params, &state);
-        let acc0 = model::accelerations(&params, &rest);
-        let [_, fy] = model::ground_reaction(&params, &state);
-        let lift = model::lift_off_acceleration(&params, alpha.clone(), w.clone());
-        let lift0 = model::lift_off_acceleration(&params, alpha.clone(), Q::zero());
-        let df = defs(&x, &sa, &ca);
-        let schur = det_m(&params, &state) / (df.j.clone() * df.i3.clone());
-        let sum = acc[0].clone() + acc[1].clone();
+        let x = [alpha, pl, s, mt, pt, it, k];
+        check_identities(x, w, sa, ca, case);
+    }
+}
 
-        // The identities of MODEL.md, exactly.
-        assert_eq!(
-            df.j.clone() * sa.clone() * fy.clone(),
-            df.n.clone() * acc[0].clone() + df.a2.clone() * df.p.clone(),
-            "case {case}: J sin(a) F_y = N θ̈1 + A2 P"
-        );
-        assert_eq!(
-            df.j.clone() * sum.clone(),
-            df.d.clone() * acc[0].clone() + df.p.clone(),
-            "case {case}: J (θ̈1 + θ̈2) = D θ̈1 + P"
-        );
-        assert_eq!(lift, -(sa.clone() * sum), "case {case}: lift-off");
-        // The torso's spin only lowers θ̈1, linearly in w².
-        assert_eq!(
-            acc[0].clone() - acc0[0].clone(),
-            -(mt.clone() * pt.clone() * sa.clone() * w.clone() * w.clone()) / schur.clone(),
-            "case {case}: θ̈1(w) − θ̈1(0)"
-        );
+/// The identities of `MODEL.md` and the prover's rewritten forms, as equalities in `S`.
+fn check_identities<S: Scalar + PartialEq>(x: [S; 7], w: S, sa: S, ca: S, case: usize) {
+    let [alpha, _, _, mt, pt, _, _] = x.clone();
+    let params = theorem::model_params(&x);
+    let state = model::symmetric_initial_state(alpha.clone(), w.clone());
+    let rest = model::symmetric_initial_state(alpha.clone(), S::zero());
+    let acc = model::accelerations(&params, &state);
+    let acc0 = model::accelerations(&params, &rest);
+    let [_, fy] = model::ground_reaction(&params, &state);
+    let lift = model::lift_off_acceleration(&params, alpha.clone(), w.clone());
+    let lift0 = model::lift_off_acceleration(&params, alpha.clone(), S::zero());
+    let df = defs(&x, &sa, &ca);
+    let schur = det_m(&params, &state) / (df.j.clone() * df.i3.clone());
+    let sum = acc[0].clone() + acc[1].clone();
 
-        // The prover's rewritten forms, exactly equal to the definitions.
-        let cf = theorem::closed_forms(&x, sa.clone(), ca.clone());
-        let v = sa.clone() * sa.clone();
-        let u = ca.clone() * ca.clone();
-        assert_eq!(cf.j, df.j, "case {case}: J");
-        assert_eq!(cf.i3, df.i3, "case {case}: I3");
-        assert_eq!(cf.d, df.d, "case {case}: D");
-        assert_eq!(cf.a2, df.a2, "case {case}: A2");
-        assert_eq!(cf.x, df.x, "case {case}: X");
-        assert_eq!(cf.p, df.p, "case {case}: P");
-        assert_eq!(cf.n, df.n, "case {case}: N");
-        let pl = x[1].clone();
+    // The identities of MODEL.md, exactly.
+    assert_eq!(
+        df.j.clone() * sa.clone() * fy.clone(),
+        df.n.clone() * acc[0].clone() + df.a2.clone() * df.p.clone(),
+        "case {case}: J sin(a) F_y = N θ̈1 + A2 P"
+    );
+    assert_eq!(
+        df.j.clone() * sum.clone(),
+        df.d.clone() * acc[0].clone() + df.p.clone(),
+        "case {case}: J (θ̈1 + θ̈2) = D θ̈1 + P"
+    );
+    assert_eq!(lift, -(sa.clone() * sum), "case {case}: lift-off");
+    // The torso's spin only lowers θ̈1, linearly in w².
+    assert_eq!(
+        acc[0].clone() - acc0[0].clone(),
+        -(mt.clone() * pt.clone() * sa.clone() * w.clone() * w.clone()) / schur.clone(),
+        "case {case}: θ̈1(w) − θ̈1(0)"
+    );
+
+    // The prover's rewritten forms, exactly equal to the definitions.
+    let cf = theorem::closed_forms(&x, sa.clone(), ca.clone());
+    let v = sa.clone() * sa.clone();
+    let u = ca.clone() * ca.clone();
+    assert_eq!(cf.j, df.j, "case {case}: J");
+    assert_eq!(cf.i3, df.i3, "case {case}: I3");
+    assert_eq!(cf.d, df.d, "case {case}: D");
+    assert_eq!(cf.a2, df.a2, "case {case}: A2");
+    assert_eq!(cf.x, df.x, "case {case}: X");
+    assert_eq!(cf.p, df.p, "case {case}: P");
+    assert_eq!(cf.n, df.n, "case {case}: N");
+    let pl = x[1].clone();
+    assert_eq!(
+        cf.n_plus,
+        df.n.clone() - pl.clone() * v.clone() * df.d.clone(),
+        "case {case}: N⁺"
+    );
+    assert_eq!(cf.schur, schur, "case {case}: S = det M / (J I3)");
+    let m = mt.clone() * x[5].clone() / df.i3.clone();
+    let weight = S::from_exact(2.0) + mt.clone();
+    let q_def = df.d.clone() * weight * sa.clone()
+        + df.p.clone()
+            * (S::from_exact(2.0) * (S::one() - pl) + mt.clone() * v.clone() + m * u.clone());
+    assert_eq!(cf.q_rest, q_def, "case {case}: Q");
+    assert_eq!(cf.lift_off_rest, lift0, "case {case}: lift-off at w = 0");
+    if !df.d.is_zero() {
         assert_eq!(
-            cf.n_plus,
-            df.n.clone() - pl.clone() * v.clone() * df.d.clone(),
-            "case {case}: N⁺"
+            cf.bound,
+            -(df.p.clone() * df.x.clone() * u) / (df.d.clone() * sa.clone()),
+            "case {case}: B"
         );
-        assert_eq!(cf.schur, schur, "case {case}: S = det M / (J I3)");
-        let m = mt.clone() * x[5].clone() / df.i3.clone();
-        let weight = Q::r(2, 1) + mt.clone();
-        let q_def = df.d.clone() * weight * sa.clone()
-            + df.p.clone()
-                * (Q::r(2, 1) * (Q::one() - pl) + mt.clone() * v.clone() + m * u.clone());
-        assert_eq!(cf.q_rest, q_def, "case {case}: Q");
-        assert_eq!(cf.lift_off_rest, lift0, "case {case}: lift-off at w = 0");
-        if !df.d.is_zero() {
-            assert_eq!(
-                cf.bound,
-                -(df.p.clone() * df.x.clone() * u) / (df.d.clone() * sa.clone()),
-                "case {case}: B"
-            );
-        }
     }
 }
 
