@@ -1342,17 +1342,14 @@ impl Interval {
             if !x.is_finite() {
                 return format!("{x}");
             }
+            let outward = |text: &str| {
+                Interval::from_decimal(text)
+                    .is_ok_and(|d| if up { d.inf() >= x } else { d.sup() <= x })
+            };
             let mut text = format!("{:.*e}", digits - 1, x);
             for _ in 0..4 {
-                let ok = Interval::from_decimal(&text).is_ok_and(|d| {
-                    if up {
-                        d.inf() >= x
-                    } else {
-                        d.sup() <= x
-                    }
-                });
-                if ok {
-                    break;
+                if outward(&text) {
+                    return text;
                 }
                 // One unit in the last printed digit outward.
                 let (mantissa, exp) = text.split_once('e').unwrap_or((&text, "0"));
@@ -1361,7 +1358,16 @@ impl Interval {
                 let m2 = if up { m + unit } else { m - unit };
                 text = format!("{:.*}e{exp}", digits - 1, m2);
             }
-            text
+            if outward(&text) {
+                return text;
+            }
+            // Never reached in practice; the double's exact decimal expansion is always outward.
+            let exact = format!("{x:.1100e}");
+            let (mantissa, exp) = exact.split_once('e').unwrap_or((&exact, "0"));
+            format!(
+                "{}e{exp}",
+                mantissa.trim_end_matches('0').trim_end_matches('.')
+            )
         };
         (end(self.inf(), false), end(self.sup(), true))
     }

@@ -1229,7 +1229,10 @@ pub fn selected(sorted: &[Segment], selection: &Selection) -> Vec<bool> {
         Selection::Sample { count, seed } => {
             // Boundaries among the certified segments, in order: where a verdict changes.
             let cert: Vec<usize> = (0..n).filter(|&i| certified(i)).collect();
-            let key = |i: usize| (sorted[i].admissible, sorted[i].unilateral);
+            let key = |i: usize| {
+                let s = &sorted[i];
+                (s.admissible, s.unilateral, s.clearance)
+            };
             let mut pick = vec![false; n];
             for (j, &i) in cert.iter().enumerate() {
                 let first_or_last = j == 0 || j + 1 == cert.len();

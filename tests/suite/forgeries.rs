@@ -818,3 +818,39 @@ fn thresholds_enclose_the_decimal_written() {
         assert!(Interval::of_shortest_decimal(x).contains(x));
     }
 }
+
+/// Printed enclosures are rounded outward: the decimals printed contain the interval, at every
+/// number of digits, at the ends of the range and next to a decimal.
+#[test]
+fn printed_enclosures_contain_the_interval() {
+    use walker_prove::arith::interval::Interval;
+    let mut x = 0x9e37_79b9_7f4a_7c15u64;
+    let mut ends = vec![
+        0.02152767433608306,
+        0.021527833505061638,
+        -0.1,
+        0.1,
+        1.0,
+        -1.0,
+    ];
+    ends.extend([5e-324, -5e-324, f64::MAX, -f64::MAX, 0.0, 9.9999999999e-3]);
+    for _ in 0..2000 {
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let v = f64::from_bits(x >> 1);
+        if v.is_finite() {
+            ends.push(if x & 1 == 0 { v } else { -v });
+        }
+    }
+    for w in ends.windows(2) {
+        let iv = Interval::new(w[0].min(w[1]), w[0].max(w[1])).unwrap();
+        for digits in [1, 3, 10, 17] {
+            let (lo, hi) = iv.outward_decimals(digits);
+            let printed = Interval::from_decimal(&lo)
+                .unwrap()
+                .hull(Interval::from_decimal(&hi).unwrap());
+            assert!(iv.subset(printed), "{iv} ⊄ [{lo}, {hi}] at {digits} digits");
+        }
+    }
+}
