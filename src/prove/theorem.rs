@@ -30,10 +30,11 @@
 //!
 //! The first two eliminate `w`; the third says that the torso's spin only ever lowers `θ̈1`
 //! (`S > 0`, the Schur complement of the positive definite `M`); the last is the second at `w = 0`
-//! with `θ̈1(0)` solved from the equations. `tests/theorem.rs` checks all of them against the
-//! model's own code ([`crate::models::gomes_ruina`]: `accelerations`, `ground_reaction`,
-//! `lift_off_acceleration`, `mass_matrix_and_rhs`) *exactly*, by running that generic code on
-//! rational numbers at angles with rational sine and cosine, and also in `f64` and in intervals.
+//! with `θ̈1(0)` solved from the equations. `tests/suite/symbolic.rs` checks all of them against
+//! the model's own code ([`crate::models::gomes_ruina`]: `accelerations`, `ground_reaction`,
+//! `lift_off_acceleration`, `mass_matrix_and_rhs`) *as identities*, by running that generic code
+//! on rational functions of `sin a`, `cos a` (modulo `sin² + cos² = 1`), `a`, the parameters and
+//! `w`; `tests/suite/theorem.rs` also checks them in rationals, `f64` and intervals.
 //!
 //! # The rewritten forms used for enclosures
 //!

@@ -26,5 +26,6 @@ mod rk4_method;
 mod soundness;
 mod spring_family;
 mod stability;
+mod symbolic;
 mod symmetry;
 mod theorem;

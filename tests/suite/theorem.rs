@@ -273,7 +273,7 @@ fn identities_hold_exactly_in_the_models_own_equations() {
 }
 
 /// The identities of `MODEL.md` and the prover's rewritten forms, as equalities in `S`.
-fn check_identities<S: Scalar + PartialEq>(x: [S; 7], w: S, sa: S, ca: S, case: usize) {
+pub(crate) fn check_identities<S: Scalar + PartialEq>(x: [S; 7], w: S, sa: S, ca: S, case: usize) {
     let [alpha, _, _, mt, pt, _, _] = x.clone();
     let params = theorem::model_params(&x);
     let state = model::symmetric_initial_state(alpha.clone(), w.clone());
