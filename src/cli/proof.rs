@@ -55,9 +55,11 @@ pub enum ProofCommand {
         #[arg(long, value_enum)]
         require: Vec<Requirement>,
     },
-    /// Re-check a certificate from its stored parameters and boxes with the current code.
+    /// Re-prove a document (gait certificate, continuation document or theorem certificate):
+    /// re-run its inputs, recompute its claims, and refuse unknown fields.
     Verify {
-        #[arg(required_unless_present = "fields")]
+        /// The document (JSON) to re-prove.
+        #[arg(required_unless_present = "fields", value_name = "DOCUMENT")]
         cert: Option<String>,
         /// Print one JSON object on stdout.
         #[arg(long)]
@@ -528,7 +530,7 @@ fn cmd_certify(
             if json_out {
                 println!(
                     "{}",
-                    json!({"certified": false, "admissible": false, "reason": e.to_string()})
+                    json!({"certified": false, "admissible": Verdict::Undecided, "reason": e.to_string()})
                 );
             }
             eprintln!("certify: NOT certified: {e}");
@@ -538,6 +540,12 @@ fn cmd_certify(
     let cond = &run.conditions;
     let certified = run.certified();
     let admissible = certified && cond.admissible();
+    // Without a certified root nothing about the gait is proved, so nothing is violated either.
+    let admissibility = if certified {
+        cond.admissibility()
+    } else {
+        Verdict::Undecided
+    };
     let cert = Certificate::from_run(&pf, &run);
     if let Some(path) = out {
         if let Err(e) = cert.write(path) {
@@ -557,7 +565,7 @@ fn cmd_certify(
     if json_out {
         let mut o = json!({
             "certified": certified,
-            "admissible": admissible,
+            "admissible": admissibility,
             "box": [ijson(x[0]), ijson(x[1])],
             "krawczyk_image": [ijson(k[0]), ijson(k[1])],
             "box_radius": [x[0].rad(), x[1].rad()],
@@ -615,7 +623,17 @@ fn cmd_certify(
         return ExitCode::from(NEGATIVE);
     }
     if !admissible {
-        eprintln!("certify: a root exists, but the gait is NOT admissible");
+        match admissibility {
+            Verdict::Violated => eprintln!(
+                "certify: a root exists, but the gait is NOT admissible (proved: the lift-off \
+                 acceleration is not positive)"
+            ),
+            _ => eprintln!(
+                "certify: a root exists, but the gait is NOT admissible as far as proved \
+                 (admissibility undecided: {})",
+                cond.admissibility_gap()
+            ),
+        }
         return ExitCode::from(NEGATIVE);
     }
     if !required_ok {

@@ -129,6 +129,21 @@ impl Conditions {
         self.lift_off_positive && self.transversal && self.first_crossing
     }
 
+    /// Which of the paper's conditions is not proved, for a message (empty when all are).
+    pub fn admissibility_gap(&self) -> String {
+        let mut gaps = Vec::new();
+        if !self.lift_off_positive {
+            gaps.push("lift-off acceleration not certainly positive");
+        }
+        if !self.transversal {
+            gaps.push("crossing not certainly transversal");
+        }
+        if !self.first_crossing {
+            gaps.push("first crossing not proved");
+        }
+        gaps.join("; ")
+    }
+
     /// The paper's conditions as a verdict: `Violated` only when the lift-off acceleration is
     /// certainly not positive (a proved failure), `Undecided` when nothing is proved.
     pub fn admissibility(&self) -> Verdict {

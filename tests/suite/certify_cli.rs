@@ -114,7 +114,7 @@ fn certify_the_paper() {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let j = json(&o);
     assert_eq!(j["certified"], true);
-    assert_eq!(j["admissible"], true);
+    assert_eq!(j["admissible"], "holds");
     assert_eq!(j["unilateral"], "violated");
 
     // The box holds the true root, and is at least as tight as CAPD's.
@@ -259,7 +259,10 @@ fn certify_a_root_whose_gait_is_not_admissible_exits_1() {
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let j = json(&o);
     assert_eq!(j["certified"], true, "the root is proved");
-    assert_eq!(j["admissible"], false);
+    assert_eq!(
+        j["admissible"], "violated",
+        "a proved failure, not an undecided one"
+    );
     let lift = interval_exact(&j["lift_off_acceleration"]);
     assert!(lift.is_certainly_negative(), "lift-off {lift}");
     let e = stderr(&o).to_lowercase();
@@ -283,7 +286,10 @@ fn certify_without_a_root_exits_1_with_the_reason() {
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let j = json(&o);
     assert_eq!(j["certified"], false);
-    assert_eq!(j["admissible"], false);
+    assert_eq!(
+        j["admissible"], "undecided",
+        "nothing is proved about a gait with no root"
+    );
     let reason = j["reason"].as_str().expect("a reason");
     assert!(reason.contains("section"), "{reason}");
     assert!(stderr(&o).contains("NOT certified"), "{}", stderr(&o));

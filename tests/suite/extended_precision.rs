@@ -277,7 +277,7 @@ fn cli_enclose_and_certify_with_precision() {
     );
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["certified"], true);
-    assert_eq!(j["admissible"], true);
+    assert_eq!(j["admissible"], "holds");
     assert_eq!(j["precision"], 128);
     assert_eq!(j["digits_proved"], serde_json::json!([true, true]));
 }
