@@ -147,6 +147,141 @@ impl<S: Scalar, const N: usize> Scalar for Dual<S, N> {
     }
 }
 
+/// A value with a run-time number of partial derivatives, for models whose dimension is read
+/// from a file. The rules are those of [`Dual`]; operands must carry the same number of
+/// directions, except constants (no directions), which act as zero derivatives.
+#[derive(Clone, Debug)]
+pub struct DualVec<S> {
+    /// The value.
+    pub v: S,
+    /// Partial derivatives; empty for a constant.
+    pub d: Vec<S>,
+}
+
+impl<S: Scalar> DualVec<S> {
+    /// The `i`-th of `n` independent variables with value `v`.
+    pub fn variable(v: S, i: usize, n: usize) -> Self {
+        DualVec {
+            v,
+            d: (0..n)
+                .map(|j| if j == i { S::one() } else { S::zero() })
+                .collect(),
+        }
+    }
+
+    /// A constant (no derivatives).
+    pub fn constant(v: S) -> Self {
+        DualVec { v, d: Vec::new() }
+    }
+
+    /// The `i`-th partial derivative (zero for a constant).
+    pub fn partial(&self, i: usize) -> S {
+        self.d.get(i).cloned().unwrap_or_else(S::zero)
+    }
+
+    fn zip(a: &[S], b: &[S], f: impl Fn(S, S) -> S) -> Vec<S> {
+        let n = a.len().max(b.len());
+        let at = |v: &[S], i: usize| v.get(i).cloned().unwrap_or_else(S::zero);
+        (0..n).map(|i| f(at(a, i), at(b, i))).collect()
+    }
+}
+
+impl<S: Scalar> Add for DualVec<S> {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        DualVec {
+            d: Self::zip(&self.d, &o.d, |a, b| a + b),
+            v: self.v + o.v,
+        }
+    }
+}
+
+impl<S: Scalar> Sub for DualVec<S> {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        DualVec {
+            d: Self::zip(&self.d, &o.d, |a, b| a - b),
+            v: self.v - o.v,
+        }
+    }
+}
+
+impl<S: Scalar> Mul for DualVec<S> {
+    type Output = Self;
+    #[allow(clippy::suspicious_arithmetic_impl)]
+    fn mul(self, o: Self) -> Self {
+        let d = if o.d.is_empty() {
+            self.d.iter().map(|a| a.clone() * o.v.clone()).collect()
+        } else if self.d.is_empty() {
+            o.d.iter().map(|b| self.v.clone() * b.clone()).collect()
+        } else {
+            Self::zip(&self.d, &o.d, |a, b| a * o.v.clone() + self.v.clone() * b)
+        };
+        DualVec { v: self.v * o.v, d }
+    }
+}
+
+impl<S: Scalar> Div for DualVec<S> {
+    type Output = Self;
+    #[allow(clippy::suspicious_arithmetic_impl)]
+    fn div(self, o: Self) -> Self {
+        let q = self.v.clone() / o.v.clone();
+        let d = if o.d.is_empty() {
+            self.d.iter().map(|a| a.clone() / o.v.clone()).collect()
+        } else {
+            Self::zip(&self.d, &o.d, |a, b| (a - q.clone() * b) / o.v.clone())
+        };
+        DualVec { v: q, d }
+    }
+}
+
+impl<S: Scalar> Neg for DualVec<S> {
+    type Output = Self;
+    fn neg(self) -> Self {
+        DualVec {
+            v: -self.v,
+            d: self.d.into_iter().map(|x| -x).collect(),
+        }
+    }
+}
+
+impl<S: Scalar> Zero for DualVec<S> {
+    fn zero() -> Self {
+        DualVec::constant(S::zero())
+    }
+    fn is_zero(&self) -> bool {
+        self.v.is_zero() && self.d.iter().all(Zero::is_zero)
+    }
+}
+
+impl<S: Scalar> One for DualVec<S> {
+    fn one() -> Self {
+        DualVec::constant(S::one())
+    }
+}
+
+impl<S: Scalar> Scalar for DualVec<S> {
+    fn from_exact(x: f64) -> Self {
+        DualVec::constant(S::from_exact(x))
+    }
+    fn sin_cos(&self) -> (Self, Self) {
+        let (s, c) = self.v.sin_cos();
+        let ds = self.d.iter().map(|d| c.clone() * d.clone()).collect();
+        let dc = self.d.iter().map(|d| -(s.clone() * d.clone())).collect();
+        (DualVec { v: s, d: ds }, DualVec { v: c, d: dc })
+    }
+    fn sqr(&self) -> Self {
+        let two_v = self.v.clone() + self.v.clone();
+        DualVec {
+            v: self.v.sqr(),
+            d: self.d.iter().map(|d| two_v.clone() * d.clone()).collect(),
+        }
+    }
+    fn mag(&self) -> f64 {
+        self.v.mag()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -193,5 +328,19 @@ mod tests {
         assert_eq!((o.v, o.d[0]), (1.0, 1.0));
         let n = -(x.clone() / Dual::constant(2.0));
         assert_eq!((n.v, n.d[0]), (-1.5, -0.5));
+    }
+
+    #[test]
+    fn dual_vec_agrees_with_dual() {
+        let (x, y) = (0.7, 1.3);
+        let r = f(D2::variable(x, 0), D2::variable(y, 1));
+        let rv = f(DualVec::variable(x, 0, 2), DualVec::variable(y, 1, 2));
+        assert_eq!(rv.v, r.v);
+        assert_eq!(rv.d, r.d.to_vec());
+        // Constants mix with variables as zero derivatives.
+        let c = DualVec::variable(2.0, 1, 2) * DualVec::constant(3.0) + DualVec::from_exact(1.0);
+        assert_eq!((c.v, c.partial(0), c.partial(1)), (7.0, 0.0, 3.0));
+        let q = DualVec::constant(1.0) / DualVec::variable(2.0, 0, 1);
+        assert_eq!((q.v, q.partial(0)), (0.5, -0.25));
     }
 }

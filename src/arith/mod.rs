@@ -5,3 +5,4 @@ pub mod dual;
 pub mod interval;
 pub mod mp_interval;
 pub mod scalar;
+pub mod tape;

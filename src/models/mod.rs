@@ -1,3 +1,4 @@
 //! The models, each written once over [`crate::arith::scalar::Scalar`].
 
 pub mod gomes_ruina;
+pub mod model;

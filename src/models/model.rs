@@ -1,0 +1,128 @@
+//! The model interface: what a system supplies for its periodic orbits to be proved.
+//!
+//! A model is an autonomous ODE `ẋ = f(p, x)` of any dimension, a section `g(x) = 0` crossed with
+//! `g` increasing, an optional rule a crossing must satisfy to count, an optional reset applied at
+//! the section, and a chart from the unknowns of the fixed-point problem to a state. The periodic
+//! orbit is a zero of
+//!
+//! ```text
+//! F(u) = unchart(reset(P(chart(u)))) − u,
+//! ```
+//!
+//! with `P` the flow to the first counting crossing. Every method is written once over
+//! [`Scalar`] and recorded into a [`Tape`] ([`ModelTapes::record`]); the validated pipeline
+//! ([`crate::flow::poincare`], [`crate::prove::fixed_point`]) replays the tapes over intervals,
+//! duals of intervals and Taylor coefficients.
+//!
+//! # What a model must guarantee for the proofs to be sound
+//! - Each method is one function of its arguments, the same for every scalar: no branch on
+//!   values (a branch would be recorded for the recording point only), no state, no `mag()` in a
+//!   formula.
+//! - Constants are exact (`S::from_exact` of a double, or a parameter enclosed from its decimal).
+//! - `unchart(chart(u)) = u` where the orbit is sought, and `unchart` after `reset` reads the
+//!   unknowns of the next step; the proof is of the map as written, so a wrong chart proves a
+//!   different map, never a false theorem about the one written.
+
+use crate::arith::scalar::Scalar;
+use crate::arith::tape::{Rec, Tape};
+
+/// A model written once over [`Scalar`]. See the module documentation for what it must guarantee.
+pub trait Model: Sync {
+    /// The names of the state variables (their number is the dimension).
+    fn variables(&self) -> Vec<String>;
+
+    /// The names of the unknowns of the fixed-point problem.
+    fn unknowns(&self) -> Vec<String>;
+
+    /// The names of the parameters, in the order of the `p` slices.
+    fn parameters(&self) -> Vec<String>;
+
+    /// The vector field `f(p, x)`.
+    fn field<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S>;
+
+    /// The section function; a crossing is a zero at which it increases.
+    fn section<S: Scalar>(&self, p: &[S], x: &[S]) -> S;
+
+    /// Quantities that must all be positive for a zero of the section to count (for example the
+    /// swing foot ahead). Zeros where one is certainly not positive are passed over.
+    fn counting_rule<S: Scalar>(&self, _p: &[S], _x: &[S]) -> Vec<S> {
+        Vec::new()
+    }
+
+    /// The reset applied at the counted crossing (identity by default).
+    fn reset<S: Scalar>(&self, _p: &[S], x: &[S]) -> Vec<S> {
+        x.to_vec()
+    }
+
+    /// The state the unknowns `u` stand for.
+    fn chart<S: Scalar>(&self, p: &[S], u: &[S]) -> Vec<S>;
+
+    /// The unknowns read from a state (after the reset).
+    fn unchart<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S>;
+}
+
+/// A model's methods recorded once, the form every validated computation uses.
+#[derive(Clone, Debug)]
+pub struct ModelTapes {
+    /// `f`: `n` outputs over the `n` state variables.
+    pub field: Tape,
+    /// `g`: one output.
+    pub section: Tape,
+    /// The counting rule: its quantities as outputs (possibly none).
+    pub rule: Tape,
+    /// The reset: `n` outputs.
+    pub reset: Tape,
+    /// The chart: `n` outputs over the `m` unknowns.
+    pub chart: Tape,
+    /// The inverse chart: `m` outputs over the state.
+    pub unchart: Tape,
+    /// State variable names.
+    pub variables: Vec<String>,
+    /// Unknown names.
+    pub unknowns: Vec<String>,
+    /// Parameter names.
+    pub parameters: Vec<String>,
+}
+
+impl ModelTapes {
+    /// Record every method of `model`.
+    ///
+    /// # Panics
+    /// If a method returns the wrong number of outputs (a programming error in the model).
+    pub fn record<M: Model>(model: &M) -> ModelTapes {
+        let variables = model.variables();
+        let unknowns = model.unknowns();
+        let parameters = model.parameters();
+        let (n, m, np) = (variables.len(), unknowns.len(), parameters.len());
+        let tape = |inputs: usize, outputs: usize, f: &dyn Fn(&[Rec], &[Rec]) -> Vec<Rec>| {
+            let t = Tape::record_with(np, inputs, |p, x| f(p, x));
+            assert!(
+                outputs == usize::MAX || t.outputs.len() == outputs,
+                "model method returned {} values, expected {outputs}",
+                t.outputs.len()
+            );
+            t
+        };
+        ModelTapes {
+            field: tape(n, n, &|p, x| model.field(p, x)),
+            section: tape(n, 1, &|p, x| vec![model.section(p, x)]),
+            rule: tape(n, usize::MAX, &|p, x| model.counting_rule(p, x)),
+            reset: tape(n, n, &|p, x| model.reset(p, x)),
+            chart: tape(m, n, &|p, u| model.chart(p, u)),
+            unchart: tape(n, m, &|p, x| model.unchart(p, x)),
+            variables,
+            unknowns,
+            parameters,
+        }
+    }
+
+    /// The state dimension.
+    pub fn dim(&self) -> usize {
+        self.variables.len()
+    }
+
+    /// The number of unknowns.
+    pub fn n_unknowns(&self) -> usize {
+        self.unknowns.len()
+    }
+}
