@@ -8,6 +8,7 @@
 
 mod beyond;
 mod continuation;
+mod models;
 mod proof;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -216,6 +217,9 @@ pub(crate) fn read_params(file: &str) -> Result<ParamFile, ExitCode> {
 }
 
 fn cmd_search(file: &str, method: MethodArg, step: Option<f64>, json: bool) -> ExitCode {
+    if let Some(code) = models::search_if_model(file, json) {
+        return code;
+    }
     let pf = match read_params(file) {
         Ok(p) => p,
         Err(c) => return c,

@@ -481,6 +481,10 @@ fn cmd_certify(
     require: &[Requirement],
     policy: &walker_prove::prove::certify::BoxPolicy,
 ) -> ExitCode {
+    if let Some(code) = crate::cli::models::certify_if_model(file, json_out, out, precision, order)
+    {
+        return code;
+    }
     let start = Instant::now();
     let pf = match read_params(file) {
         Ok(p) => p,
@@ -812,6 +816,9 @@ fn cmd_verify(path: &str, json_out: bool, selection: &Selection) -> ExitCode {
     }
     if let Some(code) = crate::cli::continuation::verify_if_continuation(path, json_out, selection)
     {
+        return code;
+    }
+    if let Some(code) = crate::cli::models::verify_if_model(path, json_out) {
         return code;
     }
     let cert = match Certificate::read(path) {

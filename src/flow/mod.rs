@@ -4,5 +4,6 @@
 pub mod dynamics;
 pub mod enclose;
 pub mod enclose_mp;
+pub mod poincare;
 pub mod step;
 pub mod taylor;

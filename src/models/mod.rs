@@ -2,3 +2,5 @@
 
 pub mod gomes_ruina;
 pub mod model;
+pub mod model_file;
+pub mod simplest_walker;

@@ -61,6 +61,9 @@ pub trait Model: Sync {
     fn unchart<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S>;
 }
 
+/// A model method as the recorder calls it: parameters and inputs to outputs.
+type Method<'a> = dyn Fn(&[Rec], &[Rec]) -> Vec<Rec> + 'a;
+
 /// A model's methods recorded once, the form every validated computation uses.
 #[derive(Clone, Debug)]
 pub struct ModelTapes {
@@ -94,7 +97,7 @@ impl ModelTapes {
         let unknowns = model.unknowns();
         let parameters = model.parameters();
         let (n, m, np) = (variables.len(), unknowns.len(), parameters.len());
-        let tape = |inputs: usize, outputs: usize, f: &dyn Fn(&[Rec], &[Rec]) -> Vec<Rec>| {
+        let tape = |inputs: usize, outputs: usize, f: &Method| {
             let t = Tape::record_with(np, inputs, |p, x| f(p, x));
             assert!(
                 outputs == usize::MAX || t.outputs.len() == outputs,

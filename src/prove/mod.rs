@@ -5,7 +5,9 @@ pub mod certificate;
 pub mod certify;
 pub mod continuation;
 pub mod document;
+pub mod fixed_point;
 pub mod krawczyk;
+pub mod model_certificate;
 pub mod stability;
 pub mod theorem;
 

@@ -326,12 +326,12 @@ impl ParamFile {
     }
 }
 
-fn line_of(source: &str, offset: usize) -> usize {
+pub(crate) fn line_of(source: &str, offset: usize) -> usize {
     source[..offset.min(source.len())].matches('\n').count() + 1
 }
 
 /// The line of a table's header.
-fn table_line(t: &toml_edit::Table, source: &str) -> usize {
+pub(crate) fn table_line(t: &toml_edit::Table, source: &str) -> usize {
     t.span().map(|s| line_of(source, s.start)).unwrap_or(0)
 }
 
@@ -343,7 +343,7 @@ fn value_span(v: &Value) -> Option<Range<usize>> {
     v.span()
 }
 
-fn check_keys(
+pub(crate) fn check_keys(
     t: &toml_edit::Table,
     section: &str,
     allowed: &[&str],
@@ -407,7 +407,7 @@ fn number_from_value(
     Ok(Number { text, value, line })
 }
 
-fn number(
+pub(crate) fn number(
     item: &Item,
     key: &str,
     source: &str,
@@ -464,7 +464,7 @@ fn positive_number(
     Ok(n.value)
 }
 
-fn positive_integer(
+pub(crate) fn positive_integer(
     item: &Item,
     key: &str,
     max: usize,

@@ -1,0 +1,210 @@
+//! `search`, `certify` and `verify` for models other than the Gomes–Ruina walker (files with
+//! `[model] kind`, documents with the model-certificate format).
+
+use crate::cli::{BAD_INPUT, NEGATIVE};
+use serde_json::{json, Value};
+use std::process::ExitCode;
+use walker_prove::arith::interval::Interval as I;
+use walker_prove::flow::poincare::{MapSettings, PoincareMap};
+use walker_prove::models::model_file::{peek_kind, ModelFile, ORDERS};
+use walker_prove::prove::fixed_point::{self, Stability};
+use walker_prove::prove::model_certificate::{self as mc, ModelCertificate};
+
+fn ij(x: I) -> Value {
+    json!([x.inf(), x.sup()])
+}
+
+/// The model file at `path`, if it declares a `kind` (other than the walker's); exit 2 on a
+/// malformed one.
+fn model_file(path: &str) -> Option<Result<ModelFile, ExitCode>> {
+    let source = std::fs::read_to_string(path).ok()?;
+    let kind = peek_kind(&source)?;
+    if kind == "gomes-ruina" {
+        return None;
+    }
+    Some(ModelFile::parse(path, &source).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(BAD_INPUT)
+    }))
+}
+
+/// `search` on a model file; `None` if the file is the walker's.
+pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
+    let file = match model_file(path)? {
+        Ok(f) => f,
+        Err(c) => return Some(c),
+    };
+    let tapes = file.tapes();
+    let map = PoincareMap::new(&tapes, file.params_interval(), MapSettings::default());
+    Some(match fixed_point::search(&map, &file.guess_f64()) {
+        Ok(s) => {
+            if json_out {
+                println!(
+                    "{}",
+                    json!({"converged": true, "kind": file.kind, "point": s.point,
+                           "unknowns": tapes.unknowns, "residual": s.residual,
+                           "iterations": s.iterations, "return_time": s.time})
+                );
+            } else {
+                println!(
+                    "{} ({}): converged in {} Newton iterations",
+                    file.kind, path, s.iterations
+                );
+                for (n, v) in tapes.unknowns.iter().zip(&s.point) {
+                    println!("  {n} = {v:.15}");
+                }
+                println!(
+                    "  return time = {:.12}, residual {:.1e}",
+                    s.time, s.residual
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            if json_out {
+                println!("{}", json!({"converged": false, "reason": e.to_string()}));
+            }
+            eprintln!("search: {e}");
+            ExitCode::from(NEGATIVE)
+        }
+    })
+}
+
+/// `certify` on a model file; `None` if the file is the walker's.
+pub fn certify_if_model(
+    path: &str,
+    json_out: bool,
+    out: Option<&str>,
+    precision: Option<u32>,
+    order: Option<usize>,
+) -> Option<ExitCode> {
+    let mut file = match model_file(path)? {
+        Ok(f) => f,
+        Err(c) => return Some(c),
+    };
+    if precision.is_some_and(|p| p != 53) {
+        eprintln!(
+            "error: --precision above 53 bits is not available for `{}` models yet",
+            file.kind
+        );
+        return Some(ExitCode::from(BAD_INPUT));
+    }
+    if let Some(o) = order {
+        if !ORDERS.contains(&o) {
+            eprintln!(
+                "error: --order must be in {}..={}",
+                ORDERS.start(),
+                ORDERS.end()
+            );
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+        file.order = o;
+    }
+    let run = match mc::certify(&file) {
+        Ok(r) => r,
+        Err(e) => {
+            if json_out {
+                println!(
+                    "{}",
+                    json!({"certified": false, "kind": file.kind, "reason": e.to_string()})
+                );
+            }
+            eprintln!("certify: NOT certified: {e}");
+            return Some(ExitCode::from(NEGATIVE));
+        }
+    };
+    let cert = &run.certificate;
+    if let Some(o) = out {
+        let text = serde_json::to_string_pretty(cert).expect("serialisable") + "\n";
+        if let Err(e) = std::fs::write(o, text) {
+            eprintln!("error: cannot write {o}: {e}");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+    }
+    let p = &run.proof;
+    if json_out {
+        let c = &cert.claims;
+        println!(
+            "{}",
+            json!({
+                "certified": p.unique,
+                "kind": cert.kind,
+                "unknowns": file.tapes().unknowns,
+                "box": p.x.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
+                "krawczyk_image": p.k.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
+                "box_radius": p.x.iter().map(|v| v.rad()).collect::<Vec<_>>(),
+                "contraction": p.contraction,
+                "m": p.m,
+                "return_time": ij(p.over_box.time),
+                "transversality": ij(p.over_box.transversality),
+                "counting_rule": p.over_box.rule.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
+                "derivative": c.derivative,
+                "trace": c.trace,
+                "determinant": c.determinant,
+                "multipliers": c.multipliers,
+                "stability": c.stability,
+                "steps": p.over_box.steps,
+                "order": file.order,
+                "seconds": cert.seconds,
+            })
+        );
+    } else {
+        println!("THEOREM ({}): {}", path, cert.statement);
+        println!("  multipliers: {}", cert.claims.multipliers);
+        println!(
+            "  (search: {} Newton iterations; Krawczyk contraction {:.2e}; {} steps; {:.2} s)",
+            run.search.iterations, p.contraction, p.over_box.steps, cert.seconds
+        );
+    }
+    Some(if p.unique {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("certify: NOT certified");
+        ExitCode::from(NEGATIVE)
+    })
+}
+
+/// `verify` on a model certificate; `None` if the document is not one.
+pub fn verify_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let doc: Value = serde_json::from_str(&text).ok()?;
+    if !mc::is_model_certificate(&doc) {
+        return None;
+    }
+    let v = match mc::verify(&doc) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: malformed model certificate {path}: {e}");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+    };
+    if json_out {
+        println!("{}", json!({"holds": v.all_hold(), "checks": v.checks}));
+    } else {
+        for c in &v.checks {
+            println!(
+                "  [{}] {} — {}",
+                if c.holds { "ok" } else { "FAILS" },
+                c.claim,
+                c.detail
+            );
+        }
+    }
+    if !v.claims_a_theorem {
+        eprintln!("verify: {path} claims no theorem (unique: false): it proves nothing");
+        return Some(ExitCode::from(NEGATIVE));
+    }
+    if v.all_hold() {
+        let cert: Option<ModelCertificate> = serde_json::from_value(doc).ok();
+        if let Some(c) = cert.filter(|_| !json_out) {
+            println!("all claims hold: {}", c.statement);
+            if c.claims.stability == Stability::Undecided {
+                println!("(stability undecided)");
+            }
+        }
+        Some(ExitCode::SUCCESS)
+    } else {
+        eprintln!("verify: a claim FAILS");
+        Some(ExitCode::from(NEGATIVE))
+    }
+}

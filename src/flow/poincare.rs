@@ -1,0 +1,797 @@
+//! The validated map to a section for any model ([`ModelTapes`]): Taylor steps with a
+//! high-order a-priori enclosure, Lohner's QR sets for the state, the C¹ flow over a box, the
+//! first counting crossing of `g = 0`, the reset and the chart.
+//!
+//! One step from the set `x̂ + B r` (`x̂` a thin interval vector, `B` a double matrix, `r` an
+//! interval vector):
+//! 1. **A-priori enclosure** (Nedialkov, Jackson & Pryce 2001): a box `U` with
+//!    `Σ_{k<p} x_k(H) [0,h]^k + x_p(U) [0,h]^p ⊆ U`, `H` the set's hull, encloses every solution
+//!    from `H` over `[0, h]`, and `x_p(U) h^p` the Lagrange remainder.
+//! 2. **Mean value form**: `x(h) ∈ T(x̂, h) + x_p(U) h^p + J(H, h) B r`, with `T` the Taylor
+//!    polynomial of order `p − 1` and `J` its Jacobian over `H`, from the series over duals.
+//! 3. **QR** (Lohner 1988): `B' = Q` of `mid(J B)`, `r' = (B'⁻¹ J B) r + B'⁻¹ e`, with `B'⁻¹`
+//!    enclosed by a verified inverse, so the wrapping of rotations does not accumulate.
+//! 4. **C¹**: `V' = (J(H, h) + Dx_p(U) h^p) V`, the Jacobian of the flow over the whole set.
+//!
+//! The crossing: every step's `U` either has `g < 0`, or a counting-rule quantity certainly
+//! `≤ 0`, or is split into sub-intervals of time that do; in the last step the crossing time is an
+//! interval `T` with `g < 0` at its start, `g > 0` at its end, `∇g·f > 0` and the rule positive
+//! over it (exactly one zero, and it counts), narrowed by interval Newton. Then
+//! `DP = (I − f ∇gᵀ / (∇g·f)) V(T)`.
+//!
+//! Steering (step sizes, where the crossing is expected, the QR basis) comes from doubles and is
+//! never part of a claim.
+
+use crate::arith::dual::DualVec;
+use crate::arith::interval::Interval as I;
+use crate::arith::scalar::Scalar;
+use crate::arith::tape::{Tape, TapeEval};
+use crate::models::model::ModelTapes;
+use nalgebra::DMatrix;
+
+/// An interval matrix, row-major.
+pub type IMat = Vec<Vec<I>>;
+
+/// Settings of the validated map.
+#[derive(Clone, Copy, Debug)]
+pub struct MapSettings {
+    /// Taylor order `p` (the remainder is the `p`-th coefficient).
+    pub order: usize,
+    /// Largest step.
+    pub max_step: f64,
+    /// Time limit: the section must be reached before it.
+    pub max_time: f64,
+    /// Largest number of steps.
+    pub max_steps: usize,
+}
+
+impl Default for MapSettings {
+    fn default() -> Self {
+        MapSettings {
+            order: 20,
+            max_step: 0.5,
+            max_time: 100.0,
+            max_steps: 5000,
+        }
+    }
+}
+
+/// The enclosure of one application of the map.
+#[derive(Clone, Debug)]
+pub struct MapEnclosure {
+    /// The time of the counted crossing.
+    pub time: I,
+    /// The state at the crossing, before the reset.
+    pub crossing: Vec<I>,
+    /// The state after the reset.
+    pub after_reset: Vec<I>,
+    /// The unknowns read from it.
+    pub unknowns: Vec<I>,
+    /// `∇g · f` at the crossing (certainly positive).
+    pub transversality: I,
+    /// The counting rule's quantities at the crossing (certainly positive).
+    pub rule: Vec<I>,
+    /// The derivative of the unknowns with respect to the initial unknowns (with C¹ only).
+    pub jacobian: Option<IMat>,
+    /// Validated steps taken.
+    pub steps: usize,
+    /// Steps whose counting check needed sub-intervals of time.
+    pub split_steps: usize,
+}
+
+/// Why a map enclosure failed: an outcome with a reason, never a panic.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapFailure(pub String);
+
+impl std::fmt::Display for MapFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+fn fail<T>(msg: impl Into<String>) -> Result<T, MapFailure> {
+    Err(MapFailure(msg.into()))
+}
+
+/// Taylor coefficients `x_0..=x_order` of the solution through `x0`, over any coefficient type.
+pub fn series<C: Scalar>(field: &Tape, params: &[C], x0: &[C], order: usize) -> Vec<Vec<C>> {
+    let n = x0.len();
+    let mut ev = TapeEval::with_params(field, params, order);
+    let mut coef = vec![vec![C::zero(); n]; order + 1];
+    coef[0] = x0.to_vec();
+    for (i, v) in x0.iter().enumerate() {
+        ev.set_var(i, 0, v.clone());
+    }
+    for k in 0..order {
+        ev.eval_order(k);
+        let inv = C::one() / C::from_exact((k + 1) as f64);
+        for i in 0..n {
+            let next = ev.output(i)[k].clone() * inv.clone();
+            ev.set_var(i, k + 1, next.clone());
+            coef[k + 1][i] = next;
+        }
+    }
+    coef
+}
+
+/// The outputs of `tape` at `x` (plain evaluation).
+pub fn eval<C: Scalar>(tape: &Tape, params: &[C], x: &[C]) -> Vec<C> {
+    let mut ev = TapeEval::with_params(tape, params, 0);
+    for (i, v) in x.iter().enumerate() {
+        ev.set_var(i, 0, v.clone());
+    }
+    ev.eval_order(0);
+    (0..tape.outputs.len())
+        .map(|i| ev.output(i)[0].clone())
+        .collect()
+}
+
+/// The outputs of `tape` at `x` and their Jacobian (rows: outputs), by forward differentiation.
+pub fn eval_jacobian(tape: &Tape, params: &[I], x: &[I]) -> (Vec<I>, IMat) {
+    let n = x.len();
+    let p: Vec<DualVec<I>> = params.iter().map(|&v| DualVec::constant(v)).collect();
+    let xd: Vec<DualVec<I>> = x
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| DualVec::variable(v, i, n))
+        .collect();
+    let out = eval(tape, &p, &xd);
+    let values = out.iter().map(|d| d.v).collect();
+    let jac = out
+        .iter()
+        .map(|d| (0..n).map(|j| d.partial(j)).collect())
+        .collect();
+    (values, jac)
+}
+
+/// `Σ_k c_k t^k` by Horner's rule, componentwise.
+fn horner<C: Scalar>(coef: &[Vec<C>], upto: usize, t: &C) -> Vec<C> {
+    let n = coef[0].len();
+    let mut acc = coef[upto - 1].clone();
+    for k in (0..upto - 1).rev() {
+        for i in 0..n {
+            acc[i] = acc[i].clone() * t.clone() + coef[k][i].clone();
+        }
+    }
+    acc
+}
+
+/// `A B` for interval matrices.
+pub fn mat_mul(a: &IMat, b: &IMat) -> IMat {
+    let (n, m, q) = (a.len(), b.len(), b.first().map_or(0, Vec::len));
+    (0..n)
+        .map(|i| {
+            (0..q)
+                .map(|j| (0..m).fold(I::point(0.0), |s, k| s + a[i][k] * b[k][j]))
+                .collect()
+        })
+        .collect()
+}
+
+/// `A v` for an interval matrix and vector.
+pub fn mat_vec(a: &IMat, v: &[I]) -> Vec<I> {
+    a.iter()
+        .map(|row| {
+            row.iter()
+                .zip(v)
+                .fold(I::point(0.0), |s, (&x, &y)| s + x * y)
+        })
+        .collect()
+}
+
+fn point_mat(a: &DMatrix<f64>) -> IMat {
+    (0..a.nrows())
+        .map(|i| (0..a.ncols()).map(|j| I::point(a[(i, j)])).collect())
+        .collect()
+}
+
+fn mid_mat(a: &IMat) -> DMatrix<f64> {
+    let (n, m) = (a.len(), a.first().map_or(0, Vec::len));
+    DMatrix::from_fn(n, m, |i, j| a[i][j].mid())
+}
+
+/// An enclosure of `A⁻¹` for a double matrix `A`: with `X ≈ A⁻¹` and `δ = ‖I − X A‖∞ < 1`,
+/// `‖A⁻¹ − X‖∞ ≤ δ ‖X‖∞ / (1 − δ)`, added to every entry of `X`.
+pub fn verified_inverse(a: &DMatrix<f64>) -> Option<IMat> {
+    let n = a.nrows();
+    let x = a.clone().try_inverse()?;
+    let xi = point_mat(&x);
+    let xa = mat_mul(&xi, &point_mat(a));
+    let row_sum = |m: &IMat, i: usize| {
+        m[i].iter()
+            .fold(I::point(0.0), |s, &v| s + I::point(v.mag()))
+    };
+    let mut delta = 0.0f64;
+    let mut r = xa.clone();
+    for (i, row) in r.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            let id = if i == j { 1.0 } else { 0.0 };
+            *v = I::point(id) - *v;
+        }
+    }
+    for i in 0..n {
+        delta = delta.max(row_sum(&r, i).sup());
+    }
+    let norm_x = (0..n).map(|i| row_sum(&xi, i).sup()).fold(0.0, f64::max);
+    if delta.is_nan() || delta >= 1.0 {
+        return None;
+    }
+    let bound = (I::point(delta) * I::point(norm_x) / (I::point(1.0) - I::point(delta))).sup();
+    let pad = I::new(-bound, bound)?;
+    Some(
+        xi.into_iter()
+            .map(|row| row.into_iter().map(|v| v + pad).collect())
+            .collect(),
+    )
+}
+
+fn hull_of(c: &[I], b: &DMatrix<f64>, r: &[I]) -> Vec<I> {
+    let br = mat_vec(&point_mat(b), r);
+    c.iter().zip(br).map(|(&a, d)| a + d).collect()
+}
+
+fn subset(a: &[I], b: &[I]) -> bool {
+    a.iter().zip(b).all(|(x, y)| x.subset(*y))
+}
+
+/// A box `U` with `image(U) ⊆ U`, by inflation from `start`, or `None` after 30 tries.
+fn validate(start: &[I], image: impl Fn(&[I]) -> Vec<I>) -> Option<Vec<I>> {
+    let mut u = start.to_vec();
+    for _ in 0..30 {
+        let next = image(&u);
+        if next.iter().any(|v| v.is_empty() || !v.wid().is_finite()) {
+            return None;
+        }
+        if subset(&next, &u) {
+            return Some(next);
+        }
+        u = next
+            .iter()
+            .zip(&u)
+            .map(|(&a, &b)| {
+                let w = a.hull(b);
+                w.inflate(1e-300 + 0.1 * w.rad() + 1e-15 * w.mag(), 0.0)
+            })
+            .collect();
+    }
+    None
+}
+
+/// The state of one validated step: the a-priori box, the series it needs, and the set.
+struct Step {
+    h: f64,
+    /// Point-centre series (orders `0..p`), over the thin centre.
+    centre: Vec<Vec<I>>,
+    /// Series over the hull, with derivatives (orders `0..p`).
+    hull: Vec<Vec<DualVec<I>>>,
+    /// Remainder coefficient over the a-priori box (values only are used).
+    remainder: Vec<DualVec<I>>,
+    /// `Dx_p(U) W_U`: the remainder of the variational equations, with `W_U` an a-priori
+    /// enclosure of the flow Jacobian over `[0, h]`.
+    remainder_jacobian: IMat,
+}
+
+/// The validated map of `tapes` with parameters `params`.
+pub struct PoincareMap<'a> {
+    tapes: &'a ModelTapes,
+    params: Vec<I>,
+    settings: MapSettings,
+}
+
+impl<'a> PoincareMap<'a> {
+    /// The map with parameter enclosures `params`.
+    pub fn new(tapes: &'a ModelTapes, params: Vec<I>, settings: MapSettings) -> Self {
+        PoincareMap {
+            tapes,
+            params,
+            settings,
+        }
+    }
+
+    fn params_f64(&self) -> Vec<f64> {
+        self.params.iter().map(|p| p.mid()).collect()
+    }
+
+    /// Step size from the double series at the centre (Jorba & Zou 2005): steering only.
+    fn step_size(&self, centre: &[f64]) -> f64 {
+        let p = self.settings.order;
+        let c = series(&self.tapes.field, &self.params_f64(), centre, p);
+        let norm = |k: usize| c[k].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut rho = f64::INFINITY;
+        for k in [p - 1, p] {
+            let nk = norm(k);
+            if nk > 0.0 {
+                rho = rho.min((1.0 / nk).powf(1.0 / k as f64));
+            }
+        }
+        (rho / std::f64::consts::E.powi(2)).min(self.settings.max_step)
+    }
+
+    /// Where the double Taylor polynomial from `centre` first crosses the section in a way that
+    /// counts, within `(0, h]`: steering only.
+    fn predicted_crossing(&self, centre: &[f64], h: f64) -> Option<f64> {
+        let p = self.settings.order;
+        let pf = self.params_f64();
+        let c = series(&self.tapes.field, &pf, centre, p);
+        let g = |t: f64| eval(&self.tapes.section, &pf, &horner(&c, p + 1, &t))[0];
+        let counts = |t: f64| {
+            eval(&self.tapes.rule, &pf, &horner(&c, p + 1, &t))
+                .iter()
+                .all(|&v| v > 0.0)
+        };
+        let samples = 64;
+        let mut prev = g(0.0);
+        for j in 1..=samples {
+            let t = h * j as f64 / samples as f64;
+            let gt = g(t);
+            if prev < 0.0 && gt >= 0.0 {
+                let (mut lo, mut hi) = (t - h / samples as f64, t);
+                for _ in 0..60 {
+                    let m = 0.5 * (lo + hi);
+                    if g(m) < 0.0 {
+                        lo = m
+                    } else {
+                        hi = m
+                    }
+                }
+                let tc = 0.5 * (lo + hi);
+                if counts(tc) {
+                    return Some(tc);
+                }
+            }
+            prev = gt;
+        }
+        None
+    }
+
+    /// A validated step of length `h` from the set `c + B r` (hull `hull`).
+    fn step(&self, c: &[I], hull: &[I], h: f64) -> Result<Step, MapFailure> {
+        let p = self.settings.order;
+        let n = c.len();
+        let field = &self.tapes.field;
+        let pd: Vec<DualVec<I>> = self.params.iter().map(|&v| DualVec::constant(v)).collect();
+        let dual = |x: &[I]| -> Vec<DualVec<I>> {
+            x.iter()
+                .enumerate()
+                .map(|(i, &v)| DualVec::variable(v, i, n))
+                .collect()
+        };
+        let hull_series = series(field, &pd, &dual(hull), p);
+        let span = I::new(0.0, h).expect("h ≥ 0");
+        let poly_hull: Vec<Vec<I>> = hull_series[..p]
+            .iter()
+            .map(|row| row.iter().map(|d| d.v).collect())
+            .collect();
+        let base = horner(&poly_hull, p, &span);
+        // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
+        let spanp = (0..p).fold(I::point(1.0), |a, _| a * span);
+        let Some(u) = validate(&base, |u| {
+            let rem = series(field, &self.params, u, p).swap_remove(p);
+            base.iter()
+                .zip(&rem)
+                .map(|(&b, &r)| b + r * spanp)
+                .collect()
+        }) else {
+            return fail(format!("no a-priori enclosure for a step of {h:e}"));
+        };
+        let remainder = series(field, &pd, &dual(&u), p).swap_remove(p);
+        // The variational part: W_U ⊇ Σ_{k<p} Dx_k(H)[0,h]^k + Dx_p(U) W_U [0,h]^p, the same
+        // criterion for the augmented system (x, Dφ).
+        let dxp: IMat = (0..n)
+            .map(|i| (0..n).map(|k| remainder[i].partial(k)).collect())
+            .collect();
+        let base_w: Vec<DualVec<I>> = horner(&hull_series[..p], p, &DualVec::constant(span));
+        let base_w: Vec<I> = (0..n)
+            .flat_map(|i| (0..n).map(move |k| (i, k)))
+            .map(|(i, k)| base_w[i].partial(k))
+            .collect();
+        let as_mat = |flat: &[I]| -> IMat { flat.chunks(n).map(<[I]>::to_vec).collect() };
+        let Some(w) = validate(&base_w, |w| {
+            let prod = mat_mul(&dxp, &as_mat(w));
+            base_w
+                .iter()
+                .zip(prod.concat())
+                .map(|(&b, q)| b + q * spanp)
+                .collect()
+        }) else {
+            return fail(format!(
+                "no a-priori enclosure of the flow Jacobian for a step of {h:e}"
+            ));
+        };
+        let remainder_jacobian = mat_mul(&dxp, &as_mat(&w));
+        let centre = series(field, &self.params, c, p - 1);
+        Ok(Step {
+            h,
+            centre,
+            hull: hull_series[..p].to_vec(),
+            remainder,
+            remainder_jacobian,
+        })
+    }
+
+    /// `x(τ) ⊆ T(c, τ) + x_p(U) τ^p + J(H, τ) B r` for `τ ⊆ [0, h]`, and the flow Jacobian
+    /// `J(H, τ) + Dx_p(U) τ^p` over it.
+    fn at(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> (Vec<I>, IMat) {
+        let p = self.settings.order;
+        let n = r.len();
+        let taup = (0..p).fold(I::point(1.0), |a, _| a * tau);
+        let mut x = horner(&st.centre, p, &tau);
+        let jac_poly: Vec<Vec<DualVec<I>>> = st.hull.clone();
+        let j_t: Vec<DualVec<I>> = horner(&jac_poly, p, &DualVec::constant(tau));
+        let jt: IMat = (0..n)
+            .map(|i| (0..n).map(|k| j_t[i].partial(k)).collect())
+            .collect();
+        let br = mat_vec(&point_mat(b), r);
+        let jbr = mat_vec(&jt, &br);
+        for i in 0..n {
+            x[i] = x[i] + st.remainder[i].v * taup + jbr[i];
+        }
+        let flow_jac: IMat = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|k| jt[i][k] + st.remainder_jacobian[i][k] * taup)
+                    .collect()
+            })
+            .collect();
+        (x, flow_jac)
+    }
+
+    /// Whether no zero of the section that counts lies in the enclosure `x`.
+    fn no_counting_zero(&self, x: &[I]) -> bool {
+        let g = eval(&self.tapes.section, &self.params, x)[0];
+        if g.sup() < 0.0 {
+            return true;
+        }
+        let rule = eval(&self.tapes.rule, &self.params, x);
+        rule.iter().any(|q| q.sup() <= 0.0)
+    }
+
+    /// No counting zero for `τ ∈ [a, b]`, by splitting the time interval (up to `depth` halvings).
+    fn clear_over(
+        &self,
+        st: &Step,
+        (a, b): (f64, f64),
+        basis: &DMatrix<f64>,
+        r: &[I],
+        depth: u32,
+    ) -> bool {
+        let tau = I::new(a, b).expect("a ≤ b");
+        let (x, _) = self.at(st, tau, basis, r);
+        if self.no_counting_zero(&x) {
+            return true;
+        }
+        if depth == 0 {
+            return false;
+        }
+        let m = 0.5 * (a + b);
+        self.clear_over(st, (a, m), basis, r, depth - 1)
+            && self.clear_over(st, (m, b), basis, r, depth - 1)
+    }
+
+    /// The map in doubles (for searches; never part of a proof): the unknowns after one
+    /// application and the time of the counted crossing.
+    pub fn float_map(&self, u: &[f64]) -> Result<(Vec<f64>, f64), MapFailure> {
+        let t = self.tapes;
+        let pf = self.params_f64();
+        let p = self.settings.order;
+        let mut x = eval(&t.chart, &pf, u);
+        let mut time = 0.0;
+        for _ in 0..self.settings.max_steps {
+            if time > self.settings.max_time || x.iter().any(|v| !v.is_finite()) {
+                break;
+            }
+            let h = self.step_size(&x);
+            let c = series(&t.field, &pf, &x, p);
+            if let Some(tc) = self.predicted_crossing(&x, h) {
+                let xc = horner(&c, p + 1, &tc);
+                let y = eval(&t.reset, &pf, &xc);
+                return Ok((eval(&t.unchart, &pf, &y), time + tc));
+            }
+            x = horner(&c, p + 1, &h);
+            time += h;
+        }
+        fail("section not reached (double-precision map)")
+    }
+
+    /// Encloses the map from the unknowns `u` (a box; a thin box for a point). With `c1`, also
+    /// the derivative of the map over the box.
+    pub fn enclose(&self, u: &[I], c1: bool) -> Result<MapEnclosure, MapFailure> {
+        let t = self.tapes;
+        let n = t.dim();
+        let m = t.n_unknowns();
+        if u.len() != m {
+            return fail(format!("{} unknowns given, the model has {m}", u.len()));
+        }
+        // Initial set: chart(û) + Dchart(U)(u − û).
+        let u_mid: Vec<I> = u.iter().map(|v| I::point(v.mid())).collect();
+        let centre0 = eval(&t.chart, &self.params, &u_mid);
+        let (_, dchart) = eval_jacobian(&t.chart, &self.params, u);
+        let offsets: Vec<I> = u.iter().zip(&u_mid).map(|(&a, &b)| a - b).collect();
+        // As a Lohner set: B = Q of mid([Dchart | 0]), r = B⁻¹ (Dchart (u − û) + centre error).
+        let mut c: Vec<I> = centre0.iter().map(|v| I::point(v.mid())).collect();
+        let e0: Vec<I> = centre0.iter().zip(&c).map(|(&a, &b)| a - b).collect();
+        let mut m0: IMat = dchart
+            .iter()
+            .map(|row| {
+                let mut r = row.clone();
+                r.resize(n, I::point(0.0));
+                r
+            })
+            .collect();
+        let mut off = offsets.clone();
+        off.resize(n, I::point(0.0));
+        let (mut basis, mut r) = self.rebase(&m0, &off, &e0)?;
+        let mut v: IMat = dchart.clone(); // ∂x/∂u, n × m
+        let mut time = I::point(0.0);
+        let mut steps = 0;
+        let mut split_steps = 0;
+        loop {
+            if steps >= self.settings.max_steps || time.inf() > self.settings.max_time {
+                return fail(format!(
+                    "section not reached within {} steps / time {}",
+                    self.settings.max_steps, self.settings.max_time
+                ));
+            }
+            let hull: Vec<I> = hull_of(&c, &basis, &r)
+                .iter()
+                .zip(&c)
+                .map(|(&a, &b)| a.hull(b))
+                .collect();
+            let centre_f: Vec<f64> = c.iter().map(|x| x.mid()).collect();
+            if centre_f.iter().any(|x| !x.is_finite()) {
+                return fail("the state left the range of doubles");
+            }
+            let mut h = self.step_size(&centre_f);
+            let predicted = self.predicted_crossing(&centre_f, h);
+            if let Some(tc) = predicted {
+                if tc > 0.8 * h {
+                    h = 0.5 * tc; // let the crossing fall inside the next step
+                }
+            }
+            let final_step = matches!(predicted, Some(tc) if tc <= 0.8 * h);
+            // Steering: halve on failure, and shrink until the remainder is at the rounding level.
+            let scale = 1.0 + centre_f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let tol = 1e-16 * scale;
+            let mut st = self.step(&c, &hull, h);
+            let mut tries = 0;
+            while tries < 12 {
+                let shrink = match &st {
+                    Err(_) => 0.5,
+                    Ok(s) => {
+                        let hp = s.h.powi(self.settings.order as i32);
+                        let err = s.remainder.iter().fold(0.0f64, |a, r| a.max(r.v.mag())) * hp;
+                        if err <= tol {
+                            break;
+                        }
+                        (0.9 * (tol / err).powf(1.0 / self.settings.order as f64)).clamp(0.2, 0.9)
+                    }
+                };
+                h *= shrink;
+                tries += 1;
+                st = self.step(&c, &hull, h);
+            }
+            let st = st?;
+            let h = st.h;
+            let final_step = final_step && predicted.is_some_and(|tc| tc < h);
+            steps += 1;
+            if final_step {
+                let tc = predicted.expect("final step");
+                return self.resolve(&st, tc, &basis, &r, &v, time, c1, (steps, split_steps), m);
+            }
+            // No counting zero anywhere in this step.
+            let (whole, _) = self.at(&st, I::new(0.0, h).expect("h ≥ 0"), &basis, &r);
+            if !self.no_counting_zero(&whole) {
+                split_steps += 1;
+                if !self.clear_over(&st, (0.0, h), &basis, &r, 6) {
+                    return fail(format!(
+                        "a crossing that may count is not excluded in the step from t ≈ {:.6} \
+                         (length {h:.3e})",
+                        time.mid()
+                    ));
+                }
+            }
+            // Advance the set and the C¹ part: x(h) ∈ T(c, h) + x_p(U) h^p + J(H, h) B r.
+            let p = self.settings.order;
+            let hp = I::point(h);
+            let hpp = (0..p).fold(I::point(1.0), |a, _| a * hp);
+            let centre_end: Vec<I> = horner(&st.centre, p, &hp)
+                .iter()
+                .zip(&st.remainder)
+                .map(|(&x, rem)| x + rem.v * hpp)
+                .collect();
+            let j_t: Vec<DualVec<I>> = horner(&st.hull, p, &DualVec::constant(hp));
+            let jt: IMat = (0..n)
+                .map(|i| (0..n).map(|k| j_t[i].partial(k)).collect())
+                .collect();
+            m0 = mat_mul(&jt, &point_mat(&basis));
+            let new_c: Vec<I> = centre_end.iter().map(|x| I::point(x.mid())).collect();
+            let e: Vec<I> = centre_end
+                .iter()
+                .zip(&new_c)
+                .map(|(&a, &b)| a - b)
+                .collect();
+            let (nb, nr) = self.rebase(&m0, &r, &e)?;
+            basis = nb;
+            r = nr;
+            c = new_c;
+            if c1 {
+                let flow_jac: IMat = (0..n)
+                    .map(|i| {
+                        (0..n)
+                            .map(|k| jt[i][k] + st.remainder_jacobian[i][k] * hpp)
+                            .collect()
+                    })
+                    .collect();
+                v = mat_mul(&flow_jac, &v);
+            }
+            time += hp;
+        }
+    }
+
+    /// A new Lohner set for `e + M r`: `B = Q` of `mid(M)`, `r' = (B⁻¹M) r + B⁻¹ e`.
+    fn rebase(&self, m: &IMat, r: &[I], e: &[I]) -> Result<(DMatrix<f64>, Vec<I>), MapFailure> {
+        let mid = mid_mat(m);
+        // Order columns by norm so that the largest direction leads the QR (steering only).
+        let n = mid.nrows();
+        let mut q = mid.clone().qr().q();
+        if q.iter().any(|v| !v.is_finite()) || q.nrows() != n || q.ncols() != n {
+            q = DMatrix::identity(n, n);
+        }
+        let qinv = match verified_inverse(&q) {
+            Some(x) => x,
+            None => verified_inverse(&DMatrix::identity(n, n)).expect("identity"),
+        };
+        let qinv_m = mat_mul(&qinv, m);
+        let a = mat_vec(&qinv_m, r);
+        let b = mat_vec(&qinv, e);
+        let nr: Vec<I> = a.iter().zip(&b).map(|(&x, &y)| x + y).collect();
+        if nr
+            .iter()
+            .any(|v| !v.inf().is_finite() || !v.sup().is_finite())
+        {
+            return fail("the enclosure blew up");
+        }
+        Ok((q, nr))
+    }
+
+    /// The last step: the crossing time interval, the crossing state and its derivative.
+    #[allow(clippy::too_many_arguments)]
+    fn resolve(
+        &self,
+        st: &Step,
+        tc: f64,
+        basis: &DMatrix<f64>,
+        r: &[I],
+        v: &IMat,
+        time: I,
+        c1: bool,
+        (steps, split_steps): (usize, usize),
+        m: usize,
+    ) -> Result<MapEnclosure, MapFailure> {
+        let t = self.tapes;
+        let n = t.dim();
+        let g_at = |tau: I| {
+            let (x, _) = self.at(st, tau, basis, r);
+            eval(&t.section, &self.params, &x)[0]
+        };
+        let slope_over = |tt: I| -> (Vec<I>, I) {
+            let (xt, _) = self.at(st, tt, basis, r);
+            let (_, grad) = eval_jacobian(&t.section, &self.params, &xt);
+            let f = eval(&t.field, &self.params, &xt);
+            let slope = grad[0]
+                .iter()
+                .zip(&f)
+                .fold(I::point(0.0), |s, (&a, &b)| s + a * b);
+            (xt, slope)
+        };
+        // A time interval T = [lo, hi] around the predicted crossing with g(lo) < 0 < g(hi),
+        // ∇g·f > 0 and the counting rule positive over x(T), and no counting zero before it:
+        // then every solution has exactly one zero in T, and it is the first that counts.
+        let mut found = None;
+        let mut reasons = Vec::new();
+        for frac in [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8] {
+            let delta = frac * tc;
+            let (lo, hi) = (tc - delta, tc + delta);
+            if lo <= 0.0 || hi >= st.h {
+                continue;
+            }
+            if g_at(I::point(lo)).sup() >= 0.0 || g_at(I::point(hi)).inf() <= 0.0 {
+                reasons.push(format!(
+                    "±{delta:.1e}: the sign of g is not certain at the ends"
+                ));
+                continue;
+            }
+            let tt = I::new(lo, hi).expect("lo < hi");
+            let (xt, slope) = slope_over(tt);
+            if slope.inf() <= 0.0 {
+                reasons.push(format!(
+                    "±{delta:.1e}: ∇g·f ∈ {slope} is not certainly positive"
+                ));
+                continue;
+            }
+            let rule = eval(&t.rule, &self.params, &xt);
+            if rule.iter().any(|q| q.inf() <= 0.0) {
+                reasons.push(format!("±{delta:.1e}: the counting rule is not certain"));
+                continue;
+            }
+            if !self.clear_over(st, (0.0, lo), basis, r, 10) {
+                reasons.push(format!(
+                    "±{delta:.1e}: a zero that may count is not excluded before"
+                ));
+                continue;
+            }
+            found = Some(tt);
+            break;
+        }
+        let Some(mut tt) = found else {
+            return fail(format!(
+                "the crossing near t ≈ {:.9} is not proved: {}",
+                time.mid() + tc,
+                reasons.join("; ")
+            ));
+        };
+        // Interval Newton: t* ∈ t_m − g(x(t_m)) / (∇g·f)(T).
+        for _ in 0..12 {
+            let (_, slope) = slope_over(tt);
+            let tm = I::point(tt.mid());
+            let newton = tm - g_at(tm) / slope;
+            match newton.intersect(tt) {
+                Some(x) if x.wid() < 0.9 * tt.wid() => tt = x,
+                Some(x) => {
+                    tt = x;
+                    break;
+                }
+                None => return fail("interval Newton found no crossing (inconsistent)"),
+            }
+        }
+        // x* ∈ x(t_m) + f(x(T)) (T − t_m).
+        let tm = I::point(tt.mid());
+        let (xm, _) = self.at(st, tm, basis, r);
+        let (xt, jac_t) = self.at(st, tt, basis, r);
+        let f_t = eval(&t.field, &self.params, &xt);
+        let crossing: Vec<I> = (0..n)
+            .map(|i| {
+                let a = xm[i] + f_t[i] * (tt - tm);
+                a.intersect(xt[i]).unwrap_or(a)
+            })
+            .collect();
+        let (_, grad) = eval_jacobian(&t.section, &self.params, &xt);
+        let slope = grad[0]
+            .iter()
+            .zip(&f_t)
+            .fold(I::point(0.0), |s, (&a, &b)| s + a * b);
+        let (after_reset, dreset) = eval_jacobian(&t.reset, &self.params, &crossing);
+        let (unknowns, dunchart) = eval_jacobian(&t.unchart, &self.params, &after_reset);
+        let jacobian = if c1 {
+            // DP = (I − f ∇gᵀ / (∇g·f)) V(T).
+            let vt = mat_mul(&jac_t, v);
+            let proj: IMat = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|k| {
+                            let id = if i == k { 1.0 } else { 0.0 };
+                            I::point(id) - f_t[i] * grad[0][k] / slope
+                        })
+                        .collect()
+                })
+                .collect();
+            let dp = mat_mul(&proj, &vt);
+            let d = mat_mul(&dunchart, &mat_mul(&dreset, &dp));
+            debug_assert_eq!(d.len(), m);
+            Some(d)
+        } else {
+            None
+        };
+        Ok(MapEnclosure {
+            time: time + tt,
+            crossing,
+            after_reset,
+            unknowns,
+            transversality: slope,
+            rule: eval(&t.rule, &self.params, &xt),
+            jacobian,
+            steps,
+            split_steps,
+        })
+    }
+}

@@ -1,0 +1,218 @@
+//! The parameter file of a model other than the Gomes–Ruina walker: `[model] kind = "…"`, the
+//! model's parameters (decimal text kept exactly), `[guess]` with one key per unknown, and an
+//! optional `[certify] order`. A file without `kind` is the Gomes–Ruina walker's
+//! ([`crate::models::gomes_ruina::params`]).
+//!
+//! ```toml
+//! [model]
+//! kind = "simplest-walker"
+//! slope = 0.009
+//! [guess]
+//! stance_angle = 0.2003
+//! stance_rate = -0.1998
+//! ```
+
+use crate::arith::interval::Interval;
+use crate::models::gomes_ruina::params::{
+    check_keys, line_of, number, positive_integer, table_line, InputError, Number,
+};
+use crate::models::model::ModelTapes;
+use crate::models::simplest_walker::SimplestWalker;
+use toml_edit::{ImDocument, Item};
+
+/// The model kinds this tool ships, besides the Gomes–Ruina walker (`gomes-ruina`, the default).
+pub const KINDS: &[&str] = &["simplest-walker"];
+
+/// Taylor orders `[certify] order` accepts.
+pub const ORDERS: std::ops::RangeInclusive<usize> = 8..=32;
+
+/// The default Taylor order.
+pub const DEFAULT_ORDER: usize = 20;
+
+/// A parsed model file.
+#[derive(Clone, Debug)]
+pub struct ModelFile {
+    /// Where it was read from (for messages).
+    pub path: String,
+    /// The model kind.
+    pub kind: String,
+    /// The parameters as written, in the model's order.
+    pub parameters: Vec<(String, Number)>,
+    /// The guess, one number per unknown, in the model's order.
+    pub guess: Vec<Number>,
+    /// The Taylor order.
+    pub order: usize,
+}
+
+/// The `[model] kind` of a file, if it has one (`None` for the Gomes–Ruina walker's files and for
+/// text that is not TOML, which the walker's parser then reports).
+pub fn peek_kind(source: &str) -> Option<String> {
+    let doc = ImDocument::parse(source.to_string()).ok()?;
+    let kind = doc.get("model")?.get("kind")?;
+    Some(kind.as_str().unwrap_or("<not a string>").to_string())
+}
+
+/// The recorded model of a kind, or `None` for a kind this tool does not ship.
+pub fn tapes_of(kind: &str) -> Option<ModelTapes> {
+    match kind {
+        "simplest-walker" => Some(ModelTapes::record(&SimplestWalker)),
+        _ => None,
+    }
+}
+
+/// Physical ranges of a kind's parameters, checked on the exact enclosures: `(name, lo, hi)`.
+fn physical_ranges(kind: &str) -> &'static [(&'static str, f64, f64)] {
+    match kind {
+        // Downhill, and below the slope at which the stance leg could not stay on the ground.
+        "simplest-walker" => &[("slope", 0.0, 0.5)],
+        _ => &[],
+    }
+}
+
+impl ModelFile {
+    /// Read and parse `path`.
+    ///
+    /// # Errors
+    /// As [`ModelFile::parse`], or the file cannot be read.
+    pub fn read(path: &str) -> Result<Self, InputError> {
+        let source = std::fs::read_to_string(path).map_err(|e| InputError::Io {
+            path: path.to_string(),
+            message: e.to_string(),
+        })?;
+        Self::parse(path, &source)
+    }
+
+    /// Parse a model file.
+    ///
+    /// # Errors
+    /// Malformed TOML; an unknown kind; unknown, missing or non-numeric keys; a parameter whose
+    /// exact enclosure leaves its physical range; an order outside [`ORDERS`]. Each message
+    /// names the key and the line.
+    pub fn parse(path: &str, source: &str) -> Result<Self, InputError> {
+        let err = |message: String| InputError::Invalid {
+            path: path.to_string(),
+            message,
+        };
+        let doc = ImDocument::parse(source.to_string()).map_err(|e| {
+            let line = e.span().map(|s| line_of(source, s.start)).unwrap_or(0);
+            err(format!(
+                "malformed TOML at line {line}: {}",
+                e.message().trim()
+            ))
+        })?;
+        let root = doc.as_table();
+        for (key, item) in root.iter() {
+            if !["model", "guess", "certify"].contains(&key) {
+                let line = item.span().map(|s| line_of(source, s.start)).unwrap_or(0);
+                return Err(err(format!(
+                    "unknown section or key `{key}` (line {line}); expected [model], [guess], [certify]"
+                )));
+            }
+        }
+        let table = |name: &str| -> Result<Option<&toml_edit::Table>, InputError> {
+            match root.get(name) {
+                None => Ok(None),
+                Some(Item::Table(t)) => Ok(Some(t)),
+                Some(other) => {
+                    let line = other.span().map(|s| line_of(source, s.start)).unwrap_or(0);
+                    Err(err(format!("`{name}` must be a table (line {line})")))
+                }
+            }
+        };
+        let model_t = table("model")?.ok_or_else(|| err("missing section [model]".into()))?;
+        let kind = match model_t.get("kind").map(|k| (k.as_str(), k)) {
+            Some((Some(k), _)) => k.to_string(),
+            Some((None, item)) => {
+                let line = item.span().map(|s| line_of(source, s.start)).unwrap_or(0);
+                return Err(err(format!("`model.kind` (line {line}) must be a string")));
+            }
+            None => return Err(err("missing key `model.kind`".into())),
+        };
+        let Some(tapes) = tapes_of(&kind) else {
+            return Err(err(format!(
+                "unknown model kind `{kind}` (line {}); this tool ships: gomes-ruina (no kind), {}",
+                table_line(model_t, source),
+                KINDS.join(", ")
+            )));
+        };
+        let mut allowed: Vec<&str> = vec!["kind"];
+        allowed.extend(tapes.parameters.iter().map(String::as_str));
+        check_keys(model_t, "model", &allowed, source, &err)?;
+        let mut parameters = Vec::new();
+        for name in &tapes.parameters {
+            let item = model_t.get(name).ok_or_else(|| {
+                err(format!(
+                    "missing key `model.{name}` in [model] (line {})",
+                    table_line(model_t, source)
+                ))
+            })?;
+            let n = number(item, &format!("model.{name}"), source, &err)?;
+            parameters.push((name.clone(), n));
+        }
+        for &(name, lo, hi) in physical_ranges(&kind) {
+            let (_, n) = parameters
+                .iter()
+                .find(|(k, _)| k == name)
+                .expect("ranges name parameters");
+            let x = Interval::from_decimal(&n.text).expect("checked by number()");
+            if !(x.inf() >= lo && x.sup() <= hi) {
+                return Err(err(format!(
+                    "`model.{name}` (line {}) = {} is outside the physical range [{lo}, {hi}]",
+                    n.line, n.text
+                )));
+            }
+        }
+        let guess_t = table("guess")?.ok_or_else(|| err("missing section [guess]".into()))?;
+        let names: Vec<&str> = tapes.unknowns.iter().map(String::as_str).collect();
+        check_keys(guess_t, "guess", &names, source, &err)?;
+        let mut guess = Vec::new();
+        for name in &names {
+            let item = guess_t.get(name).ok_or_else(|| {
+                err(format!(
+                    "missing key `guess.{name}` in [guess] (line {})",
+                    table_line(guess_t, source)
+                ))
+            })?;
+            guess.push(number(item, &format!("guess.{name}"), source, &err)?);
+        }
+        let mut order = DEFAULT_ORDER;
+        if let Some(t) = table("certify")? {
+            check_keys(t, "certify", &["order"], source, &err)?;
+            if let Some(i) = t.get("order") {
+                order = positive_integer(i, "certify.order", *ORDERS.end(), source, &err)?;
+                if !ORDERS.contains(&order) {
+                    return Err(err(format!(
+                        "`certify.order` must be in {}..={}",
+                        ORDERS.start(),
+                        ORDERS.end()
+                    )));
+                }
+            }
+        }
+        Ok(ModelFile {
+            path: path.to_string(),
+            kind,
+            parameters,
+            guess,
+            order,
+        })
+    }
+
+    /// The recorded model.
+    pub fn tapes(&self) -> ModelTapes {
+        tapes_of(&self.kind).expect("checked by parse")
+    }
+
+    /// The parameters' exact enclosures.
+    pub fn params_interval(&self) -> Vec<Interval> {
+        self.parameters
+            .iter()
+            .map(|(_, n)| Interval::from_decimal(&n.text).expect("checked by parse"))
+            .collect()
+    }
+
+    /// The guess in doubles (steering).
+    pub fn guess_f64(&self) -> Vec<f64> {
+        self.guess.iter().map(|n| n.value).collect()
+    }
+}

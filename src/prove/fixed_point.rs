@@ -1,0 +1,345 @@
+//! Periodic orbits of any model ([`crate::models::model`]) as zeros of `F(u) = P(u) − u`: a
+//! double-precision Newton search, the Krawczyk operator in any dimension, and the stability
+//! verdict from an enclosure of `DP` over the isolating box.
+//!
+//! **Krawczyk** (Krawczyk 1969; Moore, Kearfott & Cloud 2009, §8.2): with `m ∈ X`, `C` any
+//! matrix, `K(X) = m − C F(m) + (I − C DF(X))(X − m)`. If `K(X) ⊆ int X`, `F` has exactly one
+//! zero in `X` (and it lies in `K(X)`). `m` and `C` are steering: any choice gives a valid proof.
+//!
+//! **Stability** of a fixed point of a map with `DP` enclosed over `X` (which contains the fixed
+//! point): for a 2 × 2 map with trace `τ` and determinant `δ`, both eigenvalues lie inside the
+//! unit circle iff `|δ| < 1` and `|τ| < 1 + δ` (the Jury conditions), and an eigenvalue lies
+//! outside if `p(1) = 1 − τ + δ < 0`, `p(−1) = 1 + τ + δ < 0` or `|δ| > 1`; for a 1 × 1 map the
+//! multiplier is `DP` itself.
+
+use crate::arith::interval::Interval as I;
+use crate::flow::poincare::{MapEnclosure, MapFailure, PoincareMap};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// The stability verdict of a fixed point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Stability {
+    /// Every multiplier certainly inside the unit circle.
+    #[serde(rename = "asymptotically stable")]
+    AsymptoticallyStable,
+    /// A multiplier certainly outside the unit circle.
+    #[serde(rename = "unstable")]
+    Unstable,
+    /// Neither is proved.
+    #[serde(rename = "undecided")]
+    Undecided,
+}
+
+impl std::fmt::Display for Stability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Stability::AsymptoticallyStable => "asymptotically stable",
+            Stability::Unstable => "unstable",
+            Stability::Undecided => "undecided",
+        })
+    }
+}
+
+/// Enclosures of the multipliers (eigenvalues of `DP`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Multipliers {
+    /// Real eigenvalues, each enclosed.
+    Real(Vec<I>),
+    /// A complex pair `re ± i·im`.
+    ComplexPair {
+        /// Real part.
+        re: I,
+        /// Imaginary part (positive).
+        im: I,
+    },
+    /// The discriminant's sign is not decided; no separate enclosures.
+    Unresolved,
+}
+
+/// What the stability verdict rests on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StabilityProof {
+    /// Trace of `DP` over the box (2 × 2) or `DP` itself (1 × 1).
+    pub trace: I,
+    /// Determinant of `DP` over the box (2 × 2); the multiplier itself (1 × 1).
+    pub determinant: I,
+    /// `1 + τ + δ`, the characteristic polynomial at −1 (2 × 2).
+    pub char_at_minus_one: I,
+    /// `1 − τ + δ`, the characteristic polynomial at +1 (2 × 2).
+    pub char_at_one: I,
+    /// The eigenvalue enclosures.
+    pub multipliers: Multipliers,
+    /// The verdict.
+    pub verdict: Stability,
+}
+
+/// The stability verdict from an enclosure of `DP` (1 × 1 or 2 × 2; larger maps are undecided).
+pub fn stability(dp: &[Vec<I>]) -> StabilityProof {
+    let one = I::point(1.0);
+    match dp.len() {
+        1 => {
+            let l = dp[0][0];
+            let verdict = if l.mag() < 1.0 {
+                Stability::AsymptoticallyStable
+            } else if l.mig() > 1.0 {
+                Stability::Unstable
+            } else {
+                Stability::Undecided
+            };
+            StabilityProof {
+                trace: l,
+                determinant: l,
+                char_at_minus_one: one + l,
+                char_at_one: one - l,
+                multipliers: Multipliers::Real(vec![l]),
+                verdict,
+            }
+        }
+        2 => {
+            let tr = dp[0][0] + dp[1][1];
+            let det = dp[0][0] * dp[1][1] - dp[0][1] * dp[1][0];
+            let pm1 = one + tr + det;
+            let p1 = one - tr + det;
+            let stable = det.mag() < 1.0 && tr.mag() < (one + det).inf();
+            let unstable = pm1.sup() < 0.0 || p1.sup() < 0.0 || det.mig() > 1.0;
+            let verdict = if stable {
+                Stability::AsymptoticallyStable
+            } else if unstable {
+                Stability::Unstable
+            } else {
+                Stability::Undecided
+            };
+            let disc = tr.sqr() - I::point(4.0) * det;
+            let half = I::point(0.5);
+            let multipliers = if disc.inf() > 0.0 {
+                let root = disc.sqrt();
+                Multipliers::Real(vec![(tr + root) * half, (tr - root) * half])
+            } else if disc.sup() < 0.0 {
+                Multipliers::ComplexPair {
+                    re: tr * half,
+                    im: (-disc).sqrt() * half,
+                }
+            } else {
+                Multipliers::Unresolved
+            };
+            StabilityProof {
+                trace: tr,
+                determinant: det,
+                char_at_minus_one: pm1,
+                char_at_one: p1,
+                multipliers,
+                verdict,
+            }
+        }
+        _ => StabilityProof {
+            trace: I::entire(),
+            determinant: I::entire(),
+            char_at_minus_one: I::entire(),
+            char_at_one: I::entire(),
+            multipliers: Multipliers::Unresolved,
+            verdict: Stability::Undecided,
+        },
+    }
+}
+
+/// A converged double-precision search.
+#[derive(Clone, Debug)]
+pub struct Search {
+    /// The approximate fixed point.
+    pub point: Vec<f64>,
+    /// `max |P(u) − u|` there.
+    pub residual: f64,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// The return time there.
+    pub time: f64,
+}
+
+/// Newton's method on `P(u) − u` in doubles, with a central-difference Jacobian. Steering only.
+pub fn search(map: &PoincareMap, guess: &[f64]) -> Result<Search, MapFailure> {
+    let m = guess.len();
+    let mut u = guess.to_vec();
+    let residual = |u: &[f64]| -> Result<(Vec<f64>, f64), MapFailure> {
+        let (pu, t) = map.float_map(u)?;
+        Ok((pu.iter().zip(u).map(|(a, b)| a - b).collect(), t))
+    };
+    for it in 0..40 {
+        let (f, t) = residual(&u)?;
+        let norm = f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if norm < 1e-13 * (1.0 + u.iter().fold(0.0f64, |a, v| a.max(v.abs()))) {
+            return Ok(Search {
+                point: u,
+                residual: norm,
+                iterations: it,
+                time: t,
+            });
+        }
+        let mut jac = DMatrix::zeros(m, m);
+        for j in 0..m {
+            let d = 1e-7 * (1.0 + u[j].abs());
+            let mut up = u.clone();
+            let mut um = u.clone();
+            up[j] += d;
+            um[j] -= d;
+            let (fp, _) = residual(&up)?;
+            let (fm, _) = residual(&um)?;
+            for i in 0..m {
+                jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * d);
+            }
+        }
+        let Some(inv) = jac.try_inverse() else {
+            return Err(MapFailure("Newton: singular Jacobian".into()));
+        };
+        let step = inv * nalgebra::DVector::from_column_slice(&f);
+        for i in 0..m {
+            u[i] -= step[i];
+        }
+        if u.iter().any(|v| !v.is_finite()) {
+            break;
+        }
+    }
+    Err(MapFailure(
+        "Newton diverged (no convergence in 40 iterations)".into(),
+    ))
+}
+
+/// A Krawczyk proof of one fixed point, with what it rests on.
+#[derive(Clone, Debug)]
+pub struct FixedPointProof {
+    /// The point `m` (steering).
+    pub m: Vec<f64>,
+    /// The box `X`.
+    pub x: Vec<I>,
+    /// `K(X)`; inside `int X` when `unique`.
+    pub k: Vec<I>,
+    /// Whether `K(X) ⊆ int X`: exactly one fixed point in `X`.
+    pub unique: bool,
+    /// `P(m) − m`.
+    pub f_m: Vec<I>,
+    /// `DP` over `X`.
+    pub dp: Vec<Vec<I>>,
+    /// The map over `X` (return time, transversality, counting rule at the crossing).
+    pub over_box: MapEnclosure,
+    /// The map at `m`.
+    pub at_m: MapEnclosure,
+    /// `‖I − C DF(X)‖∞` (a record).
+    pub contraction: f64,
+    /// The stability verdict from `dp`.
+    pub stability: StabilityProof,
+}
+
+/// `K(X)` for the box `x` around `m`, with `C` the inverse of `mid DF(X)`.
+pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof, MapFailure> {
+    let n = m.len();
+    let mi: Vec<I> = m.iter().map(|&v| I::point(v)).collect();
+    if !x.iter().zip(m).all(|(b, &v)| b.contains(v)) {
+        return Err(MapFailure("the box does not contain its centre m".into()));
+    }
+    let at_m = map.enclose(&mi, false)?;
+    let f_m: Vec<I> = at_m
+        .unknowns
+        .iter()
+        .zip(&mi)
+        .map(|(&a, &b)| a - b)
+        .collect();
+    let over_box = map.enclose(x, true)?;
+    let dp = over_box
+        .jacobian
+        .clone()
+        .ok_or_else(|| MapFailure("no derivative".into()))?;
+    let df: Vec<Vec<I>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| dp[i][j] - I::point(if i == j { 1.0 } else { 0.0 }))
+                .collect()
+        })
+        .collect();
+    let mid = DMatrix::from_fn(n, n, |i, j| df[i][j].mid());
+    let c = mid
+        .try_inverse()
+        .ok_or_else(|| MapFailure("DF(X) is singular at its midpoint".into()))?;
+    let ci = |i: usize, j: usize| I::point(c[(i, j)]);
+    let mut k = Vec::with_capacity(n);
+    let mut contraction = 0.0f64;
+    for i in 0..n {
+        let mut acc = mi[i];
+        for j in 0..n {
+            acc -= ci(i, j) * f_m[j];
+        }
+        let mut row_norm = I::point(0.0);
+        for j in 0..n {
+            // (I − C DF)_{ij}
+            let mut e = I::point(if i == j { 1.0 } else { 0.0 });
+            for l in 0..n {
+                e -= ci(i, l) * df[l][j];
+            }
+            row_norm += I::point(e.mag());
+            acc += e * (x[j] - mi[j]);
+        }
+        contraction = contraction.max(row_norm.sup());
+        k.push(acc);
+    }
+    let unique = k.iter().zip(x).all(|(a, b)| a.interior(*b));
+    let stability = stability(&dp);
+    Ok(FixedPointProof {
+        m: m.to_vec(),
+        x: x.to_vec(),
+        k,
+        unique,
+        f_m,
+        dp,
+        over_box,
+        at_m,
+        contraction,
+        stability,
+    })
+}
+
+/// Prove a fixed point near `m`: boxes of growing radius until `K(X) ⊆ int X`, then the
+/// tightest box `K` suggests (steering), keeping the best proof.
+pub fn prove(map: &PoincareMap, m: &[f64]) -> Result<FixedPointProof, MapFailure> {
+    let scale = 1.0 + m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let box_of = |r: f64| -> Vec<I> {
+        m.iter()
+            .map(|&v| I::new(v - r, v + r).expect("finite"))
+            .collect()
+    };
+    let spread = |p: &FixedPointProof| {
+        p.k.iter().zip(m).fold(0.0f64, |a, (k, &v)| {
+            a.max((k.inf() - v).abs()).max((k.sup() - v).abs())
+        })
+    };
+    let mut r = 1e-12 * scale;
+    let mut last = None;
+    for _ in 0..16 {
+        let p = krawczyk(map, m, &box_of(r))?;
+        if p.unique {
+            // Tighten: a box just around K(X).
+            let mut best = p;
+            for _ in 0..3 {
+                let r2 = 1.5 * spread(&best);
+                if r2 >= 0.9 * best.x[0].rad() {
+                    break;
+                }
+                match krawczyk(map, m, &box_of(r2)) {
+                    Ok(q) if q.unique => best = q,
+                    _ => break,
+                }
+            }
+            return Ok(best);
+        }
+        r = (4.0 * r).max(2.0 * spread(&p));
+        last = Some(p);
+    }
+    let reason = last.map_or(String::new(), |p| {
+        format!(
+            " (last box radius {:.3e}, ‖I − C DF‖ = {:.3})",
+            p.x[0].rad(),
+            p.contraction
+        )
+    });
+    Err(MapFailure(format!(
+        "Krawczyk did not prove a unique fixed point{reason}"
+    )))
+}

@@ -1,0 +1,409 @@
+//! Certificates of periodic orbits of any model ([`crate::models::model_file`]): the run that
+//! proves one, the document it writes, and `verify`, which re-proves every claim from the stored
+//! parameter text.
+
+use crate::arith::interval::Interval as I;
+use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
+use crate::models::model::ModelTapes;
+use crate::models::model_file::{tapes_of, ModelFile, ORDERS};
+use crate::prove::document::{check_fields, Check};
+use crate::prove::fixed_point::{self, FixedPointProof, Multipliers, Search, Stability};
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+
+/// The document's format name.
+pub const FORMAT: &str = "walker-prove model certificate";
+/// The document's format version.
+pub const FORMAT_VERSION: u64 = 1;
+
+/// Every field `verify` reads, with its kind.
+#[rustfmt::skip]
+pub const FIELDS: &[crate::prove::document::Field] = {
+    use crate::prove::document::{field, Kind};
+    &[
+        field("format", Kind::Input, "must name this format"),
+        field("format_version", Kind::Input, "must be this version"),
+        field("kind", Kind::Input, "the model, recorded anew from this tool's code"),
+        field("parameters", Kind::Input, "each decimal text re-enclosed exactly"),
+        field("order", Kind::Input, "the Taylor order, re-run"),
+        field("m", Kind::Steering, "the Krawczyk centre, used (it must lie in the box), never trusted"),
+        field("claims", Kind::Claim, "the claims below"),
+        field("claims.unique", Kind::Claim, "must equal the recomputed verdict K(X) ⊆ int X"),
+        field("claims.box", Kind::Claim, "the box X of the theorem: Krawczyk re-run on it"),
+        field("claims.krawczyk_image", Kind::Claim, "must contain the recomputed K(X)"),
+        field("claims.return_time", Kind::Claim, "must contain the recomputed time enclosure over X"),
+        field("claims.transversality", Kind::Claim, "must contain the recomputed ∇g·f at the crossing (and be positive)"),
+        field("claims.derivative", Kind::Claim, "must contain the recomputed DP over X, entry by entry"),
+        field("claims.trace", Kind::Claim, "must contain the recomputed trace of DP"),
+        field("claims.determinant", Kind::Claim, "must contain the recomputed determinant of DP"),
+        field("claims.multipliers", Kind::Claim, "must contain the recomputed eigenvalue enclosures, of the same shape"),
+        field("claims.stability", Kind::Claim, "must equal the recomputed verdict"),
+        field("statement", Kind::Claim, "must be the statement generated from the verified claims"),
+        field("tool_version", Kind::Record, "kept"),
+        field("seconds", Kind::Record, "kept"),
+        field("contraction", Kind::Record, "kept (‖I − C DF‖ of the proving run)"),
+    ]
+};
+
+/// An interval as stored: `[inf, sup]`.
+pub type Stored = [f64; 2];
+
+fn st(x: I) -> Stored {
+    [x.inf(), x.sup()]
+}
+
+fn iv(s: &Stored) -> Option<I> {
+    I::new(s[0], s[1])
+}
+
+/// The claims of a model certificate.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Claims {
+    /// `K(X) ⊆ int X`: exactly one fixed point in the box.
+    pub unique: bool,
+    /// The box `X`.
+    #[serde(rename = "box")]
+    pub x: Vec<Stored>,
+    /// `K(X)`.
+    pub krawczyk_image: Vec<Stored>,
+    /// The return (step) time over `X`.
+    pub return_time: Stored,
+    /// `∇g · f` at the crossing, over `X`.
+    pub transversality: Stored,
+    /// `DP` over `X`.
+    pub derivative: Vec<Vec<Stored>>,
+    /// Its trace.
+    pub trace: Stored,
+    /// Its determinant.
+    pub determinant: Stored,
+    /// The eigenvalue enclosures: `{"real": [...]}`, `{"complex": {"re", "im"}}` or
+    /// `"unresolved"`.
+    pub multipliers: Value,
+    /// The stability verdict.
+    pub stability: Stability,
+}
+
+/// A model certificate.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ModelCertificate {
+    pub format: String,
+    pub format_version: u64,
+    pub kind: String,
+    pub parameters: BTreeMap<String, String>,
+    pub order: usize,
+    pub m: Vec<f64>,
+    pub claims: Claims,
+    pub statement: String,
+    pub tool_version: String,
+    pub seconds: f64,
+    pub contraction: f64,
+}
+
+fn multipliers_json(m: &Multipliers) -> Value {
+    match m {
+        Multipliers::Real(v) => json!({"real": v.iter().map(|&x| st(x)).collect::<Vec<_>>()}),
+        Multipliers::ComplexPair { re, im } => json!({"complex": {"re": st(*re), "im": st(*im)}}),
+        Multipliers::Unresolved => json!("unresolved"),
+    }
+}
+
+fn show(s: &Stored) -> String {
+    format!("[{:e}, {:e}]", s[0], s[1])
+}
+
+/// The statement, generated from the claims (and nothing else).
+pub fn statement(
+    kind: &str,
+    tapes: &ModelTapes,
+    parameters: &BTreeMap<String, String>,
+    c: &Claims,
+) -> String {
+    if !c.unique {
+        return "nothing is proved: K(X) is not inside X".into();
+    }
+    let params: Vec<String> = parameters
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect();
+    let bx: Vec<String> = tapes
+        .unknowns
+        .iter()
+        .zip(&c.x)
+        .map(|(n, s)| format!("{n} ∈ {}", show(s)))
+        .collect();
+    let stab = match c.stability {
+        Stability::AsymptoticallyStable => {
+            "it is asymptotically stable: every multiplier lies inside the unit circle".to_string()
+        }
+        Stability::Unstable => {
+            "it is unstable: a multiplier lies outside the unit circle".to_string()
+        }
+        Stability::Undecided => "its stability is not decided".to_string(),
+    };
+    format!(
+        "For the {kind} model with {} (each decimal exactly), the map from the unknowns to the \
+         first counting crossing of the section (then the reset) has exactly one fixed point in \
+         the box {}; its return time lies in {}; the crossing is transversal and satisfies the \
+         counting rule; {stab}.",
+        params.join(", "),
+        bx.join(", "),
+        show(&c.return_time)
+    )
+}
+
+/// The outcome of `certify` on a model file.
+pub struct ModelRun {
+    pub search: Search,
+    pub proof: FixedPointProof,
+    pub certificate: ModelCertificate,
+}
+
+fn claims_of(p: &FixedPointProof) -> Claims {
+    Claims {
+        unique: p.unique,
+        x: p.x.iter().map(|&v| st(v)).collect(),
+        krawczyk_image: p.k.iter().map(|&v| st(v)).collect(),
+        return_time: st(p.over_box.time),
+        transversality: st(p.over_box.transversality),
+        derivative: p
+            .dp
+            .iter()
+            .map(|row| row.iter().map(|&v| st(v)).collect())
+            .collect(),
+        trace: st(p.stability.trace),
+        determinant: st(p.stability.determinant),
+        multipliers: multipliers_json(&p.stability.multipliers),
+        stability: p.stability.verdict,
+    }
+}
+
+fn settings(order: usize) -> MapSettings {
+    MapSettings {
+        order,
+        ..MapSettings::default()
+    }
+}
+
+/// Search from the file's guess, then prove the fixed point.
+///
+/// # Errors
+/// The search diverged, or the proof failed (with the reason).
+pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
+    let start = std::time::Instant::now();
+    let tapes = file.tapes();
+    let map = PoincareMap::new(&tapes, file.params_interval(), settings(file.order));
+    let search = fixed_point::search(&map, &file.guess_f64())?;
+    let proof = fixed_point::prove(&map, &search.point)?;
+    let parameters: BTreeMap<String, String> = file
+        .parameters
+        .iter()
+        .map(|(k, n)| (k.clone(), n.text.clone()))
+        .collect();
+    let claims = claims_of(&proof);
+    let certificate = ModelCertificate {
+        format: FORMAT.into(),
+        format_version: FORMAT_VERSION,
+        kind: file.kind.clone(),
+        statement: statement(&file.kind, &tapes, &parameters, &claims),
+        parameters,
+        order: file.order,
+        m: proof.m.clone(),
+        claims,
+        tool_version: env!("CARGO_PKG_VERSION").into(),
+        seconds: start.elapsed().as_secs_f64(),
+        contraction: proof.contraction,
+    };
+    Ok(ModelRun {
+        search,
+        proof,
+        certificate,
+    })
+}
+
+/// The result of re-proving a model certificate.
+pub struct ModelVerification {
+    pub checks: Vec<Check>,
+    /// Whether the document claims a theorem at all.
+    pub claims_a_theorem: bool,
+}
+
+impl ModelVerification {
+    /// Whether every check holds.
+    pub fn all_hold(&self) -> bool {
+        self.claims_a_theorem && self.checks.iter().all(|c| c.holds)
+    }
+}
+
+fn contains(stored: &Stored, x: I) -> bool {
+    iv(stored).is_some_and(|s| x.subset(s))
+}
+
+/// Whether `doc` is a model certificate (by its `format`).
+pub fn is_model_certificate(doc: &Value) -> bool {
+    doc.get("format").and_then(Value::as_str) == Some(FORMAT)
+}
+
+/// Re-prove a model certificate.
+///
+/// # Errors
+/// Malformed: unknown fields, wrong format or version, unknown kind, parameter text that is not
+/// a decimal, an order outside the accepted range, wrong dimensions.
+pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
+    check_fields(doc, FIELDS)?;
+    let cert: ModelCertificate =
+        serde_json::from_value(doc.clone()).map_err(|e| format!("malformed: {e}"))?;
+    if cert.format != FORMAT || cert.format_version != FORMAT_VERSION {
+        return Err(format!(
+            "unsupported format (this tool reads {FORMAT} version {FORMAT_VERSION})"
+        ));
+    }
+    let tapes =
+        tapes_of(&cert.kind).ok_or_else(|| format!("unknown model kind `{}`", cert.kind))?;
+    if !ORDERS.contains(&cert.order) {
+        return Err(format!(
+            "`order` must be in {}..={}",
+            ORDERS.start(),
+            ORDERS.end()
+        ));
+    }
+    let names: Vec<&String> = cert.parameters.keys().collect();
+    let mut expected = tapes.parameters.clone();
+    expected.sort();
+    if names
+        .iter()
+        .map(|s| s.as_str())
+        .ne(expected.iter().map(String::as_str))
+    {
+        return Err(format!(
+            "`parameters` must name exactly: {}",
+            tapes.parameters.join(", ")
+        ));
+    }
+    let mut params = Vec::new();
+    for name in &tapes.parameters {
+        let text = &cert.parameters[name];
+        params.push(I::from_decimal(text).map_err(|e| format!("parameter `{name}`: {e}"))?);
+    }
+    let m = tapes.n_unknowns();
+    let c = &cert.claims;
+    if c.x.len() != m || c.krawczyk_image.len() != m || cert.m.len() != m {
+        return Err(format!("the box, its image and m must have {m} entries"));
+    }
+    if c.derivative.len() != m || c.derivative.iter().any(|r| r.len() != m) {
+        return Err(format!("`claims.derivative` must be {m} × {m}"));
+    }
+    let x: Vec<I> =
+        c.x.iter()
+            .map(|s| iv(s).ok_or_else(|| "a box entry is not an interval".to_string()))
+            .collect::<Result<_, _>>()?;
+    if !c.unique {
+        return Ok(ModelVerification {
+            checks: vec![Check::new(
+                "unique",
+                false,
+                "the document claims no theorem",
+            )],
+            claims_a_theorem: false,
+        });
+    }
+    let map = PoincareMap::new(&tapes, params, settings(cert.order));
+    let mut checks = Vec::new();
+    let proof = match fixed_point::krawczyk(&map, &cert.m, &x) {
+        Ok(p) => p,
+        Err(e) => {
+            checks.push(Check::new("unique", false, format!("re-proof failed: {e}")));
+            return Ok(ModelVerification {
+                checks,
+                claims_a_theorem: true,
+            });
+        }
+    };
+    let re = claims_of(&proof);
+    checks.push(Check::new(
+        "unique",
+        proof.unique,
+        if proof.unique {
+            "K(X) ⊆ int X recomputed on the stored box".to_string()
+        } else {
+            "K(X) is not inside the stored box".to_string()
+        },
+    ));
+    let all_contain = |stored: &[Stored], fresh: &[I]| {
+        stored.len() == fresh.len() && stored.iter().zip(fresh).all(|(s, &f)| contains(s, f))
+    };
+    checks.push(Check::new(
+        "krawczyk_image",
+        all_contain(&c.krawczyk_image, &proof.k),
+        "stored ⊇ recomputed K(X)",
+    ));
+    checks.push(Check::new(
+        "return_time",
+        contains(&c.return_time, proof.over_box.time),
+        format!("recomputed {}", proof.over_box.time),
+    ));
+    checks.push(Check::new(
+        "transversality",
+        contains(&c.transversality, proof.over_box.transversality) && c.transversality[0] > 0.0,
+        format!("recomputed {}", proof.over_box.transversality),
+    ));
+    let dp_ok = c
+        .derivative
+        .iter()
+        .zip(&proof.dp)
+        .all(|(s, f)| all_contain(s, f));
+    checks.push(Check::new(
+        "derivative",
+        dp_ok,
+        "stored ⊇ recomputed DP, entry by entry",
+    ));
+    checks.push(Check::new(
+        "trace",
+        contains(&c.trace, proof.stability.trace),
+        format!("recomputed {}", proof.stability.trace),
+    ));
+    checks.push(Check::new(
+        "determinant",
+        contains(&c.determinant, proof.stability.determinant),
+        format!("recomputed {}", proof.stability.determinant),
+    ));
+    let mult_ok = match (&proof.stability.multipliers, &c.multipliers) {
+        (Multipliers::Real(v), Value::Object(o)) if o.len() == 1 => o
+            .get("real")
+            .and_then(|r| serde_json::from_value::<Vec<Stored>>(r.clone()).ok())
+            .is_some_and(|s| all_contain(&s, v)),
+        (Multipliers::ComplexPair { re, im }, Value::Object(o)) if o.len() == 1 => o
+            .get("complex")
+            .and_then(|r| serde_json::from_value::<BTreeMap<String, Stored>>(r.clone()).ok())
+            .is_some_and(|s| {
+                s.len() == 2
+                    && s.get("re").is_some_and(|x| contains(x, *re))
+                    && s.get("im").is_some_and(|x| contains(x, *im))
+            }),
+        (Multipliers::Unresolved, Value::String(s)) => s == "unresolved",
+        _ => false,
+    };
+    checks.push(Check::new(
+        "multipliers",
+        mult_ok,
+        format!(
+            "recomputed {}",
+            multipliers_json(&proof.stability.multipliers)
+        ),
+    ));
+    checks.push(Check::new(
+        "stability",
+        c.stability == re.stability,
+        format!("recomputed: {}", re.stability),
+    ));
+    let expected_statement = statement(&cert.kind, &tapes, &cert.parameters, c);
+    checks.push(Check::new(
+        "statement",
+        cert.statement == expected_statement,
+        "must be the statement generated from the claims",
+    ));
+    Ok(ModelVerification {
+        checks,
+        claims_a_theorem: true,
+    })
+}
