@@ -26,6 +26,10 @@ pub fn fields_tables() -> String {
             "### Theorem certificate (`walker-prove theorem certificate`)",
             theorem::FIELDS,
         ),
+        document::markdown(
+            "### Model certificate (`walker-prove model certificate`)",
+            model_certificate::FIELDS,
+        ),
     ]
     .join("\n")
 }

@@ -1,0 +1,324 @@
+//! Models through the kernel's model interface: the simplest walker's two gaits certified with
+//! their stability (through the real binary), checked against the paper and against an
+//! independent RK4 shooting written here; forged model certificates refused; bad model files
+//! refused with exit 2; the rimless wheel (a Rust model in `examples/`) against its closed form.
+
+use crate::common::{code, json, project, run, scratch, stderr, write};
+use serde_json::Value;
+use walker_prove::arith::interval::Interval as I;
+
+#[path = "../../examples/rimless_wheel.rs"]
+mod rimless_wheel;
+
+const STABLE: &str = "proofs/simplest-walker/params.toml";
+const UNSTABLE: &str = "proofs/simplest-walker/params-unstable.toml";
+const STABLE_CERT: &str = "proofs/simplest-walker/certificate.json";
+
+fn interval(v: &Value) -> I {
+    I::new(v[0].as_f64().expect("lo"), v[1].as_f64().expect("hi")).expect("an interval")
+}
+
+/// The simplest walker's equations, written again here: RK4 with a fixed step, the heelstrike
+/// located by bisection on the RK4 step, the reset, and Newton on the step map. Independent of
+/// the tool's tapes, series and intervals.
+fn rk4_fixed_point(slope: f64, guess: [f64; 2]) -> ([f64; 2], f64) {
+    let f = |x: [f64; 4]| {
+        let s = (x[0] - slope).sin();
+        [
+            x[2],
+            x[3],
+            s,
+            s + (x[2] * x[2] - (x[0] - slope).cos()) * x[1].sin(),
+        ]
+    };
+    let rk4 = |x: [f64; 4], h: f64| {
+        let add = |a: [f64; 4], b: [f64; 4], k: f64| std::array::from_fn(|i| a[i] + k * b[i]);
+        let k1 = f(x);
+        let k2 = f(add(x, k1, h / 2.0));
+        let k3 = f(add(x, k2, h / 2.0));
+        let k4 = f(add(x, k3, h));
+        std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    };
+    let step_map = |u: [f64; 2]| -> ([f64; 2], f64) {
+        let mut x = [u[0], 2.0 * u[0], u[1], (1.0 - (2.0 * u[0]).cos()) * u[1]];
+        let h = 1e-3;
+        let mut t = 0.0;
+        loop {
+            let y = rk4(x, h);
+            let g = |z: [f64; 4]| z[1] - 2.0 * z[0];
+            if y[0] < 0.0 && g(x) < 0.0 && g(y) >= 0.0 {
+                let (mut lo, mut hi) = (0.0, h);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if g(rk4(x, mid)) < 0.0 {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                let z = rk4(x, 0.5 * (lo + hi));
+                let c = (2.0 * z[0]).cos();
+                return ([-z[0], c * z[2]], t + 0.5 * (lo + hi));
+            }
+            x = y;
+            t += h;
+        }
+    };
+    let mut u = guess;
+    for _ in 0..20 {
+        let (p, _) = step_map(u);
+        let r = [p[0] - u[0], p[1] - u[1]];
+        let d = 1e-7;
+        let mut j = [[0.0; 2]; 2];
+        for k in 0..2 {
+            let mut v = u;
+            v[k] += d;
+            let (q, _) = step_map(v);
+            j[0][k] = (q[0] - v[0] - r[0]) / d;
+            j[1][k] = (q[1] - v[1] - r[1]) / d;
+        }
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        u[0] -= (j[1][1] * r[0] - j[0][1] * r[1]) / det;
+        u[1] -= (-j[1][0] * r[0] + j[0][0] * r[1]) / det;
+    }
+    let (_, t) = step_map(u);
+    (u, t)
+}
+
+#[test]
+fn the_simplest_walkers_gaits_are_certified_with_their_stability() {
+    let o = run(&["certify", &project(STABLE), "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["certified"], true);
+    assert_eq!(j["stability"], "asymptotically stable");
+    let (theta, rate) = (interval(&j["box"][0]), interval(&j["box"][1]));
+    let time = interval(&j["return_time"]);
+    // The paper's four digits: θ ≈ 0.2003, θ̇ ≈ −0.1998, step time ≈ 3.88.
+    assert!(theta.subset(I::new(0.20025, 0.20035).unwrap()), "{theta}");
+    assert!(rate.subset(I::new(-0.19985, -0.19975).unwrap()), "{rate}");
+    assert!(time.subset(I::new(3.875, 3.885).unwrap()), "{time}");
+    assert!(theta.rad() < 1e-11 && rate.rad() < 1e-11, "a tight box");
+    // The Jury conditions, re-checked from the trace and determinant printed.
+    let (tr, det) = (interval(&j["trace"]), interval(&j["determinant"]));
+    assert!(det.mag() < 1.0 && tr.mag() < 1.0 + det.inf());
+    // A complex pair, whose modulus² is the determinant.
+    let re = interval(&j["multipliers"]["complex"]["re"]);
+    let im = interval(&j["multipliers"]["complex"]["im"]);
+    assert!((re.sqr() + im.sqr()).intersect(det).is_some(), "|λ|² = det");
+
+    let o = run(&["certify", &project(UNSTABLE), "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["stability"], "unstable");
+    let big = interval(&j["multipliers"]["real"][0]);
+    let small = interval(&j["multipliers"]["real"][1]);
+    // The reference values: about 4.0 and 0.46.
+    assert!(
+        big.subset(I::new(3.9, 4.1).unwrap()) && big.inf() > 1.0,
+        "{big}"
+    );
+    assert!(small.subset(I::new(0.45, 0.47).unwrap()), "{small}");
+    assert!(interval(&j["box"][0]).subset(I::new(0.19385, 0.19395).unwrap()));
+    assert!(interval(&j["box"][1]).subset(I::new(-0.20395, -0.20385).unwrap()));
+}
+
+#[test]
+fn an_independent_rk4_shooting_lands_in_the_certified_boxes() {
+    for (file, guess) in [(STABLE, [0.2003, -0.1998]), (UNSTABLE, [0.1939, -0.2039])] {
+        let o = run(&["certify", &project(file), "--json"]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        let j = json(&o);
+        let (u, t) = rk4_fixed_point(0.009, guess);
+        for (k, &v) in u.iter().enumerate() {
+            let b = interval(&j["box"][k]);
+            assert!((v - b.mid()).abs() < 1e-9, "{file}: RK4 {v} vs box {b}");
+        }
+        assert!((t - interval(&j["return_time"]).mid()).abs() < 1e-9);
+    }
+}
+
+fn verify_code(doc: &Value, name: &str) -> (i32, String) {
+    let d = scratch(&format!("model-forgery-{name}"));
+    let p = write(&d, "cert.json", &serde_json::to_string(doc).unwrap());
+    let o = run(&["verify", &p]);
+    (
+        code(&o),
+        format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o)),
+    )
+}
+
+#[test]
+fn forged_model_certificates_are_refused() {
+    let text = std::fs::read_to_string(project(STABLE_CERT)).expect("shipped certificate");
+    let honest: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        verify_code(&honest, "honest").0,
+        0,
+        "the shipped certificate verifies"
+    );
+    type Edit = fn(&mut Value);
+    let shift_box: Edit = |v| {
+        for k in 0..2 {
+            for e in 0..2 {
+                let x = v["claims"]["box"][k][e].as_f64().unwrap();
+                v["claims"]["box"][k][e] = (x + 1e-6).into();
+            }
+        }
+    };
+    let narrow_image: Edit = |v| {
+        let x = &mut v["claims"]["krawczyk_image"][0];
+        let (lo, hi) = (x[0].as_f64().unwrap(), x[1].as_f64().unwrap());
+        *x = serde_json::json!([lo + 0.4 * (hi - lo), hi - 0.4 * (hi - lo)]);
+    };
+    let narrow_time: Edit = |v| {
+        let x = &mut v["claims"]["return_time"];
+        let (lo, hi) = (x[0].as_f64().unwrap(), x[1].as_f64().unwrap());
+        *x = serde_json::json!([lo + 0.3 * (hi - lo), hi]);
+    };
+    let flip: Edit = |v| v["claims"]["stability"] = "unstable".into();
+    let statement: Edit = |v| {
+        let s = v["statement"]
+            .as_str()
+            .unwrap()
+            .replace("asymptotically stable", "stable");
+        v["statement"] = s.into();
+    };
+    let slope: Edit = |v| v["parameters"]["slope"] = "0.0091".into();
+    let multipliers: Edit =
+        |v| v["claims"]["multipliers"] = serde_json::json!({"real": [[0.1, 0.2], [0.3, 0.4]]});
+    let determinant: Edit = |v| {
+        let x = &mut v["claims"]["determinant"];
+        let (lo, hi) = (x[0].as_f64().unwrap(), x[1].as_f64().unwrap());
+        *x = serde_json::json!([lo + 0.4 * (hi - lo), hi - 0.4 * (hi - lo)]);
+    };
+    for (name, edit) in [
+        ("shift-box", shift_box),
+        ("narrow-image", narrow_image),
+        ("narrow-time", narrow_time),
+        ("flip-stability", flip),
+        ("statement", statement),
+        ("slope", slope),
+        ("multipliers", multipliers),
+        ("determinant", determinant),
+    ] {
+        let mut v = honest.clone();
+        edit(&mut v);
+        let (c, out) = verify_code(&v, name);
+        assert_eq!(c, 1, "{name} must be refused as a failing claim: {out}");
+        assert!(out.contains("FAILS"), "{name}: {out}");
+    }
+    // Claims no theorem: exit 1, saying so.
+    let mut v = honest.clone();
+    v["claims"]["unique"] = false.into();
+    let (c, out) = verify_code(&v, "unique-false");
+    assert_eq!(c, 1);
+    assert!(out.contains("proves nothing"), "{out}");
+    // Malformed: exit 2.
+    for (name, edit) in [
+        (
+            "unknown-field",
+            (|v: &mut Value| v["claims"]["extra"] = 1.into()) as Edit,
+        ),
+        ("unknown-kind", |v| v["kind"] = "spring-mass".into()),
+        ("order", |v| v["order"] = 99.into()),
+        ("bad-decimal", |v| v["parameters"]["slope"] = "0.0.9".into()),
+        ("extra-parameter", |v| {
+            v["parameters"]["gravity"] = "1".into()
+        }),
+    ] {
+        let mut v = honest.clone();
+        edit(&mut v);
+        let (c, out) = verify_code(&v, name);
+        assert_eq!(c, 2, "{name} is malformed: {out}");
+    }
+}
+
+#[test]
+fn bad_model_files_exit_2_naming_the_key() {
+    let d = scratch("model-files");
+    let good = std::fs::read_to_string(project(STABLE)).unwrap();
+    for (name, from, to, says) in [
+        (
+            "kind",
+            "kind = \"simplest-walker\"",
+            "kind = \"simplest-walkr\"",
+            "unknown model kind",
+        ),
+        (
+            "key",
+            "slope = 0.009",
+            "slope = 0.009\nslop = 1",
+            "model.slop",
+        ),
+        ("missing", "slope = 0.009", "", "model.slope"),
+        ("range", "slope = 0.009", "slope = -0.001", "physical range"),
+        (
+            "string",
+            "slope = 0.009",
+            "slope = \"0.009\"",
+            "model.slope",
+        ),
+        ("guess", "stance_rate = -0.1998", "", "guess.stance_rate"),
+        ("toml", "[guess]", "[guess", "malformed TOML"),
+    ] {
+        let f = write(&d, &format!("{name}.toml"), &good.replace(from, to));
+        let o = run(&["certify", &f]);
+        assert_eq!(code(&o), 2, "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{name}: {}", stderr(&o));
+    }
+    let f = write(
+        &d,
+        "order.toml",
+        &format!("{good}\n[certify]\norder = 50\n"),
+    );
+    assert_eq!(code(&run(&["certify", &f])), 2);
+    let o = run(&["certify", &project(STABLE), "--precision", "128"]);
+    assert_eq!(
+        code(&o),
+        2,
+        "not available yet, and says so: {}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn level_ground_has_no_gait_and_certify_says_so() {
+    let d = scratch("model-level");
+    let good = std::fs::read_to_string(project(STABLE)).unwrap();
+    let f = write(
+        &d,
+        "level.toml",
+        &good.replace("slope = 0.009", "slope = 0"),
+    );
+    let o = run(&["certify", &f, "--json"]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert_eq!(json(&o)["certified"], false);
+    assert!(stderr(&o).contains("NOT certified"), "{}", stderr(&o));
+}
+
+#[test]
+fn the_rimless_wheel_matches_its_closed_form() {
+    let p = rimless_wheel::certify().expect("certified");
+    assert!(p.unique);
+    let (u, lambda) = rimless_wheel::closed_form(
+        I::from_decimal("0.1").unwrap(),
+        I::from_decimal("0.3").unwrap(),
+    );
+    assert!(
+        p.x[0].intersect(u).is_some(),
+        "box {} vs closed form {u}",
+        p.x[0]
+    );
+    assert!(u.subset(p.x[0].inflate(1e-15, 0.0)) || p.x[0].interior(u.inflate(1e-9, 0.0)));
+    assert!(
+        p.dp[0][0].intersect(lambda).is_some(),
+        "{} vs {lambda}",
+        p.dp[0][0]
+    );
+    assert!(p.x[0].rad() < 1e-12 && p.dp[0][0].rad() < 1e-9);
+    assert_eq!(
+        p.stability.verdict,
+        walker_prove::prove::fixed_point::Stability::AsymptoticallyStable
+    );
+}
