@@ -104,6 +104,17 @@ pub fn run(c: ContinueCommand) -> ExitCode {
             survey,
             outputs,
         } => {
+            if let Some(code) = crate::cli::models::continue_if_model(
+                &file,
+                &param,
+                &from,
+                &to,
+                (width, min_width, max_width),
+                outputs.out.as_deref(),
+                outputs.json,
+            ) {
+                return code;
+            }
             let request = Request {
                 survey,
                 file,

@@ -9,6 +9,7 @@ use walker_prove::flow::poincare::{MapSettings, PoincareMap};
 use walker_prove::models::model_file::{peek_kind, ModelFile, ORDERS};
 use walker_prove::prove::fixed_point::{self, Stability};
 use walker_prove::prove::model_certificate::{self as mc, ModelCertificate};
+use walker_prove::prove::model_continuation as mcont;
 
 fn ij(x: I) -> Value {
     json!([x.inf(), x.sup()])
@@ -35,7 +36,8 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
         Err(c) => return Some(c),
     };
     let tapes = file.tapes();
-    let map = PoincareMap::new(&tapes, file.params_interval(), MapSettings::default());
+    let map = PoincareMap::new(&tapes, file.params_interval(), MapSettings::default())
+        .iterated(file.period);
     Some(match fixed_point::search(&map, &file.guess_f64()) {
         Ok(s) => {
             if json_out {
@@ -207,4 +209,130 @@ pub fn verify_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
         eprintln!("verify: a claim FAILS");
         Some(ExitCode::from(NEGATIVE))
     }
+}
+
+/// `continue` on a model file; `None` if the file is the walker's.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_if_model(
+    path: &str,
+    param: &str,
+    from: &str,
+    to: &str,
+    widths: (f64, f64, f64),
+    out: Option<&str>,
+    json_out: bool,
+) -> Option<ExitCode> {
+    let file = match model_file(path)? {
+        Ok(f) => f,
+        Err(c) => return Some(c),
+    };
+    let (w, min_w, max_w) = widths;
+    if !(min_w > 0.0 && min_w <= w && w <= max_w && max_w.is_finite()) {
+        eprintln!("error: widths must satisfy 0 < --min-width ≤ --width ≤ --max-width");
+        return Some(ExitCode::from(BAD_INPUT));
+    }
+    let pb = crate::cli::progress_bar(1000, "{spinner} {msg} [{bar:40}] {elapsed_precise}");
+    let (lo, hi) = (
+        I::from_decimal(from).map(|v| v.inf()).unwrap_or(0.0),
+        I::from_decimal(to).map(|v| v.sup()).unwrap_or(1.0),
+    );
+    let mut progress = |x: f64| {
+        if let Some(pb) = &pb {
+            pb.set_message(format!("{param} = {x:.9}"));
+            pb.set_position((1000.0 * (x - lo) / (hi - lo)).clamp(0.0, 1000.0) as u64);
+        }
+    };
+    let doc = mcont::run(&file, param, from, to, widths, &mut progress);
+    if let Some(pb) = &pb {
+        pb.finish_and_clear();
+    }
+    let doc = match doc {
+        Ok(d) => d,
+        Err(e) => {
+            if json_out {
+                println!("{}", json!({"certified": false, "reason": e.to_string()}));
+            }
+            eprintln!("continue: {e}");
+            let code = if e.0.starts_with("--") {
+                BAD_INPUT
+            } else {
+                NEGATIVE
+            };
+            return Some(ExitCode::from(code));
+        }
+    };
+    if let Some(o) = out {
+        let text = serde_json::to_string_pretty(&doc).expect("serialisable") + "\n";
+        if let Err(e) = std::fs::write(o, text) {
+            eprintln!("error: cannot write {o}: {e}");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+    }
+    if json_out {
+        println!("{}", serde_json::to_string(&doc).expect("serialisable"));
+    } else {
+        println!("{}", doc.statement);
+        println!(
+            "  ({} segments, junctions proved: {}, {:.1} s)",
+            doc.segments.len(),
+            doc.junctions_proved,
+            doc.seconds
+        );
+    }
+    Some(if doc.junctions_proved {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(NEGATIVE)
+    })
+}
+
+/// `verify` on a model continuation; `None` if the document is not one.
+pub fn verify_if_model_continuation(path: &str, json_out: bool) -> Option<ExitCode> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let doc: Value = serde_json::from_str(&text).ok()?;
+    if !mcont::is_model_continuation(&doc) {
+        return None;
+    }
+    let pb = crate::cli::progress_bar(1000, "{spinner} re-proving [{bar:40}] {elapsed_precise}");
+    let mut progress = |f: f64| {
+        if let Some(pb) = &pb {
+            pb.set_position((f * 1000.0) as u64);
+        }
+    };
+    let checks = mcont::verify(&doc, &mut progress);
+    if let Some(pb) = &pb {
+        pb.finish_and_clear();
+    }
+    let checks = match checks {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: malformed model continuation {path}: {e}");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+    };
+    let holds = checks.iter().all(|c| c.holds);
+    if json_out {
+        println!("{}", json!({"holds": holds, "checks": checks}));
+    } else {
+        for c in checks.iter().filter(|c| !c.holds) {
+            println!("  [FAILS] {} — {}", c.claim, c.detail);
+        }
+        println!(
+            "  {} checks, {} fail",
+            checks.len(),
+            checks.iter().filter(|c| !c.holds).count()
+        );
+        if holds {
+            println!(
+                "all claims hold: {}",
+                doc["statement"].as_str().unwrap_or("")
+            );
+        }
+    }
+    Some(if holds {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("verify: a claim FAILS");
+        ExitCode::from(NEGATIVE)
+    })
 }

@@ -73,6 +73,9 @@ pub struct MapEnclosure {
     pub rule: Vec<I>,
     /// The derivative of the unknowns with respect to the initial unknowns (with C¹ only).
     pub jacobian: Option<IMat>,
+    /// Their derivative in the continued parameter, over the box and its interval (with C¹ and
+    /// a continued parameter only).
+    pub param_jacobian: Option<Vec<I>>,
     /// Validated steps taken.
     pub steps: usize,
     /// Steps whose counting check needed sub-intervals of time.
@@ -128,20 +131,50 @@ pub fn eval<C: Scalar>(tape: &Tape, params: &[C], x: &[C]) -> Vec<C> {
 
 /// The outputs of `tape` at `x` and their Jacobian (rows: outputs), by forward differentiation.
 pub fn eval_jacobian(tape: &Tape, params: &[I], x: &[I]) -> (Vec<I>, IMat) {
+    eval_jacobian_with(tape, params, x, None)
+}
+
+/// As [`eval_jacobian`], with one more column: the derivative in parameter `param`.
+pub fn eval_jacobian_with(
+    tape: &Tape,
+    params: &[I],
+    x: &[I],
+    param: Option<usize>,
+) -> (Vec<I>, IMat) {
     let n = x.len();
-    let p: Vec<DualVec<I>> = params.iter().map(|&v| DualVec::constant(v)).collect();
-    let xd: Vec<DualVec<I>> = x
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| DualVec::variable(v, i, n))
-        .collect();
+    let na = n + usize::from(param.is_some());
+    let p = dual_params(params, param, na);
+    let xd = dual_vars(x, na);
     let out = eval(tape, &p, &xd);
     let values = out.iter().map(|d| d.v).collect();
     let jac = out
         .iter()
-        .map(|d| (0..n).map(|j| d.partial(j)).collect())
+        .map(|d| (0..na).map(|j| d.partial(j)).collect())
         .collect();
     (values, jac)
+}
+
+/// Parameters as duals: constants, except `param`, which is direction `na − 1`.
+fn dual_params(params: &[I], param: Option<usize>, na: usize) -> Vec<DualVec<I>> {
+    params
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            if Some(i) == param {
+                DualVec::variable(v, na - 1, na)
+            } else {
+                DualVec::constant(v)
+            }
+        })
+        .collect()
+}
+
+/// State variables as duals, directions `0..x.len()` of `na`.
+fn dual_vars(x: &[I], na: usize) -> Vec<DualVec<I>> {
+    x.iter()
+        .enumerate()
+        .map(|(i, &v)| DualVec::variable(v, i, na))
+        .collect()
 }
 
 /// `Σ_k c_k t^k` by Horner's rule, componentwise.
@@ -257,6 +290,92 @@ fn validate(start: &[I], image: impl Fn(&[I]) -> Vec<I>) -> Option<Vec<I>> {
     None
 }
 
+/// The flow Jacobian as a Lohner set of matrices, `V = V̂ + B S` (`V̂`, `B` doubles, `S` an
+/// interval matrix), so that the rotation of its columns is not wrapped at every step (the C¹
+/// analogue of the state's QR sets; Zgliczyński 2002, "C¹ Lohner algorithm").
+struct JacobianSet {
+    centre: DMatrix<f64>,
+    basis: DMatrix<f64>,
+    s: IMat,
+}
+
+impl JacobianSet {
+    fn new(v: &IMat) -> Result<Self, MapFailure> {
+        let centre = mid_mat(v);
+        let rows = v.len();
+        let s: IMat = v
+            .iter()
+            .enumerate()
+            .map(|(i, row)| {
+                row.iter()
+                    .enumerate()
+                    .map(|(j, &x)| x - I::point(centre[(i, j)]))
+                    .collect()
+            })
+            .collect();
+        Ok(JacobianSet {
+            centre,
+            basis: DMatrix::identity(rows, rows),
+            s,
+        })
+    }
+
+    /// `A V` enclosed as `A V̂ + (A B) S`.
+    fn left(&self, a: &IMat) -> IMat {
+        let av = mat_mul(a, &point_mat(&self.centre));
+        let abs = mat_mul(&mat_mul(a, &point_mat(&self.basis)), &self.s);
+        av.iter()
+            .zip(abs)
+            .map(|(r1, r2)| r1.iter().zip(r2).map(|(&x, y)| x + y).collect())
+            .collect()
+    }
+
+    /// `V ← F V`: `V̂' = mid(F V̂)`, `Z = F V̂ − V̂'`, `B' = Q` of `mid(F B)`,
+    /// `S' = (B'⁻¹ F B) S + B'⁻¹ Z`.
+    fn advance(&mut self, f: &IMat) -> Result<(), MapFailure> {
+        let fv = mat_mul(f, &point_mat(&self.centre));
+        let centre = mid_mat(&fv);
+        let z: IMat = fv
+            .iter()
+            .enumerate()
+            .map(|(i, row)| {
+                row.iter()
+                    .enumerate()
+                    .map(|(j, &x)| x - I::point(centre[(i, j)]))
+                    .collect()
+            })
+            .collect();
+        let fb = mat_mul(f, &point_mat(&self.basis));
+        let n = fb.len();
+        let mut q = mid_mat(&fb).qr().q();
+        if q.iter().any(|v| !v.is_finite()) || q.nrows() != n || q.ncols() != n {
+            q = DMatrix::identity(n, n);
+        }
+        let qinv = verified_inverse(&q)
+            .or_else(|| {
+                q = DMatrix::identity(n, n);
+                verified_inverse(&q)
+            })
+            .expect("the identity has a verified inverse");
+        let a = mat_mul(&mat_mul(&qinv, &fb), &self.s);
+        let b = mat_mul(&qinv, &z);
+        let s: IMat = a
+            .iter()
+            .zip(b)
+            .map(|(r1, r2)| r1.iter().zip(r2).map(|(&x, y)| x + y).collect())
+            .collect();
+        if s.iter().flatten().any(|v| !v.wid().is_finite()) {
+            return fail("the flow Jacobian's enclosure blew up");
+        }
+        *self = JacobianSet {
+            centre,
+            basis: q,
+            s,
+        };
+        Ok(())
+    }
+}
+
 /// The state of one validated step: the a-priori box, the series it needs, and the set.
 struct Step {
     h: f64,
@@ -272,10 +391,16 @@ struct Step {
 }
 
 /// The validated map of `tapes` with parameters `params`.
+///
+/// With a *continued* parameter ([`PoincareMap::continuing`]), that parameter's interval is
+/// carried as one more (constant) component of the Lohner set, so that its influence is
+/// propagated by the mean-value form like an initial condition's, not wrapped step by step.
 pub struct PoincareMap<'a> {
     tapes: &'a ModelTapes,
     params: Vec<I>,
     settings: MapSettings,
+    continued: Option<usize>,
+    period: usize,
 }
 
 impl<'a> PoincareMap<'a> {
@@ -285,7 +410,64 @@ impl<'a> PoincareMap<'a> {
             tapes,
             params,
             settings,
+            continued: None,
+            period: 1,
         }
+    }
+
+    /// The `k`-fold map (its fixed points are the orbits of period dividing `k`).
+    pub fn iterated(mut self, k: usize) -> Self {
+        self.period = k.max(1);
+        self
+    }
+
+    /// The recorded model.
+    pub fn tapes(&self) -> &'a ModelTapes {
+        self.tapes
+    }
+
+    /// The parameter enclosures.
+    pub fn params(&self) -> &[I] {
+        &self.params
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> MapSettings {
+        self.settings
+    }
+
+    /// How many applications of the return map make one application of this map.
+    pub fn period(&self) -> usize {
+        self.period
+    }
+
+    /// Carry parameter `index` (an interval) in the Lohner set.
+    pub fn continuing(mut self, index: usize) -> Self {
+        self.continued = Some(index);
+        self
+    }
+
+    /// The continued parameter's index and interval, if any.
+    pub fn continued_parameter(&self) -> Option<(usize, I)> {
+        self.continued.map(|k| (k, self.params[k]))
+    }
+
+    /// The same map with the continued parameter fixed at the double nearest its midpoint.
+    pub fn at_parameter_centre(&self) -> PoincareMap<'a> {
+        let mut params = self.params.clone();
+        if let Some(k) = self.continued {
+            params[k] = I::point(params[k].mid());
+        }
+        PoincareMap::new(self.tapes, params, self.settings).iterated(self.period)
+    }
+
+    /// The parameters with the continued one replaced by `value`.
+    fn params_at(&self, value: I) -> Vec<I> {
+        let mut p = self.params.clone();
+        if let Some(k) = self.continued {
+            p[k] = value;
+        }
+        p
     }
 
     fn params_f64(&self) -> Vec<f64> {
@@ -347,15 +529,17 @@ impl<'a> PoincareMap<'a> {
     /// A validated step of length `h` from the set `c + B r` (hull `hull`).
     fn step(&self, c: &[I], hull: &[I], h: f64) -> Result<Step, MapFailure> {
         let p = self.settings.order;
-        let n = c.len();
+        let n = self.tapes.dim();
+        let na = c.len();
         let field = &self.tapes.field;
-        let pd: Vec<DualVec<I>> = self.params.iter().map(|&v| DualVec::constant(v)).collect();
-        let dual = |x: &[I]| -> Vec<DualVec<I>> {
-            x.iter()
-                .enumerate()
-                .map(|(i, &v)| DualVec::variable(v, i, n))
-                .collect()
+        // Over the hull, the continued parameter ranges over the set's last component.
+        let p_hull = if na > n {
+            self.params_at(hull[n])
+        } else {
+            self.params.clone()
         };
+        let pd = dual_params(&p_hull, self.continued.filter(|_| na > n), na);
+        let dual = |x: &[I]| dual_vars(&x[..n], na);
         let hull_series = series(field, &pd, &dual(hull), p);
         let span = I::new(0.0, h).expect("h ≥ 0");
         let poly_hull: Vec<Vec<I>> = hull_series[..p]
@@ -366,7 +550,7 @@ impl<'a> PoincareMap<'a> {
         // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
         let spanp = (0..p).fold(I::point(1.0), |a, _| a * span);
         let Some(u) = validate(&base, |u| {
-            let rem = series(field, &self.params, u, p).swap_remove(p);
+            let rem = series(field, &p_hull, u, p).swap_remove(p);
             base.iter()
                 .zip(&rem)
                 .map(|(&b, &r)| b + r * spanp)
@@ -377,21 +561,38 @@ impl<'a> PoincareMap<'a> {
         let remainder = series(field, &pd, &dual(&u), p).swap_remove(p);
         // The variational part: W_U ⊇ Σ_{k<p} Dx_k(H)[0,h]^k + Dx_p(U) W_U [0,h]^p, the same
         // criterion for the augmented system (x, Dφ).
+        // In the set's coordinates z = (x, γ): the γ row of the flow Jacobian is (0, …, 0, 1).
         let dxp: IMat = (0..n)
-            .map(|i| (0..n).map(|k| remainder[i].partial(k)).collect())
+            .map(|i| (0..na).map(|k| remainder[i].partial(k)).collect())
             .collect();
-        let base_w: Vec<DualVec<I>> = horner(&hull_series[..p], p, &DualVec::constant(span));
-        let base_w: Vec<I> = (0..n)
-            .flat_map(|i| (0..n).map(move |k| (i, k)))
-            .map(|(i, k)| base_w[i].partial(k))
+        let base_dual: Vec<DualVec<I>> = horner(&hull_series[..p], p, &DualVec::constant(span));
+        let identity_row = |i: usize| -> Vec<I> {
+            (0..na)
+                .map(|k| I::point(if i == k { 1.0 } else { 0.0 }))
+                .collect()
+        };
+        let base_w: Vec<I> = (0..na)
+            .flat_map(|i| {
+                if i < n {
+                    (0..na).map(|k| base_dual[i].partial(k)).collect()
+                } else {
+                    identity_row(i)
+                }
+            })
             .collect();
-        let as_mat = |flat: &[I]| -> IMat { flat.chunks(n).map(<[I]>::to_vec).collect() };
+        let as_mat = |flat: &[I]| -> IMat { flat.chunks(na).map(<[I]>::to_vec).collect() };
         let Some(w) = validate(&base_w, |w| {
-            let prod = mat_mul(&dxp, &as_mat(w));
+            let prod = mat_mul(&dxp, &as_mat(w)).concat();
             base_w
                 .iter()
-                .zip(prod.concat())
-                .map(|(&b, q)| b + q * spanp)
+                .enumerate()
+                .map(|(idx, &b)| {
+                    if idx < n * na {
+                        b + prod[idx] * spanp
+                    } else {
+                        b
+                    }
+                })
                 .collect()
         }) else {
             return fail(format!(
@@ -399,7 +600,12 @@ impl<'a> PoincareMap<'a> {
             ));
         };
         let remainder_jacobian = mat_mul(&dxp, &as_mat(&w));
-        let centre = series(field, &self.params, c, p - 1);
+        let p_centre = if na > n {
+            self.params_at(c[n])
+        } else {
+            self.params.clone()
+        };
+        let centre = series(field, &p_centre, &c[..n], p - 1);
         Ok(Step {
             h,
             centre,
@@ -412,28 +618,58 @@ impl<'a> PoincareMap<'a> {
     /// `x(τ) ⊆ T(c, τ) + x_p(U) τ^p + J(H, τ) B r` for `τ ⊆ [0, h]`, and the flow Jacobian
     /// `J(H, τ) + Dx_p(U) τ^p` over it.
     fn at(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> (Vec<I>, IMat) {
+        let (x, flow_jac, _, _) = self.at_parts(st, tau, b, r);
+        (x, flow_jac)
+    }
+
+    /// As [`Self::at`], also returning the centre part `T(c, τ) + x_p(U) τ^p` and `J(H, τ) B`,
+    /// for mean-value forms over the set.
+    fn at_parts(
+        &self,
+        st: &Step,
+        tau: I,
+        b: &DMatrix<f64>,
+        r: &[I],
+    ) -> (Vec<I>, IMat, Vec<I>, IMat) {
         let p = self.settings.order;
-        let n = r.len();
+        let n = self.tapes.dim();
+        let na = r.len();
         let taup = (0..p).fold(I::point(1.0), |a, _| a * tau);
-        let mut x = horner(&st.centre, p, &tau);
-        let jac_poly: Vec<Vec<DualVec<I>>> = st.hull.clone();
-        let j_t: Vec<DualVec<I>> = horner(&jac_poly, p, &DualVec::constant(tau));
-        let jt: IMat = (0..n)
-            .map(|i| (0..n).map(|k| j_t[i].partial(k)).collect())
-            .collect();
-        let br = mat_vec(&point_mat(b), r);
-        let jbr = mat_vec(&jt, &br);
+        let mut xc = horner(&st.centre, p, &tau);
         for i in 0..n {
-            x[i] = x[i] + st.remainder[i].v * taup + jbr[i];
+            xc[i] += st.remainder[i].v * taup;
         }
+        let j_t: Vec<DualVec<I>> = horner(&st.hull, p, &DualVec::constant(tau));
+        let jt: IMat = (0..n)
+            .map(|i| (0..na).map(|k| j_t[i].partial(k)).collect())
+            .collect();
+        let jb = mat_mul(&jt, &point_mat(b));
+        let jbr = mat_vec(&jb, r);
+        let x: Vec<I> = (0..n).map(|i| xc[i] + jbr[i]).collect();
         let flow_jac: IMat = (0..n)
             .map(|i| {
-                (0..n)
+                (0..na)
                     .map(|k| jt[i][k] + st.remainder_jacobian[i][k] * taup)
                     .collect()
             })
             .collect();
-        (x, flow_jac)
+        (x, flow_jac, xc, jb)
+    }
+
+    /// `g(x(τ))` over the set by the mean value form `g(x_c) + (∇g(x(τ)) J B) r`, intersected
+    /// with the direct enclosure: the row `∇g J B` is formed before it meets `r`, so the set is
+    /// not wrapped into a box first.
+    fn section_over(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> I {
+        let t = self.tapes;
+        let (x, _, xc, jb) = self.at_parts(st, tau, b, r);
+        let direct = eval(&t.section, &self.params, &x)[0];
+        let (_, grad) = eval_jacobian(&t.section, &self.params, &x);
+        let row: Vec<I> = (0..r.len())
+            .map(|k| (0..xc.len()).fold(I::point(0.0), |s, i| s + grad[0][i] * jb[i][k]))
+            .collect();
+        let g_c = eval(&t.section, &self.params, &xc)[0];
+        let mv = row.iter().zip(r).fold(g_c, |s, (&a, &b)| s + a * b);
+        mv.intersect(direct).unwrap_or(mv)
     }
 
     /// Whether no zero of the section that counts lies in the enclosure `x`.
@@ -471,6 +707,17 @@ impl<'a> PoincareMap<'a> {
     /// The map in doubles (for searches; never part of a proof): the unknowns after one
     /// application and the time of the counted crossing.
     pub fn float_map(&self, u: &[f64]) -> Result<(Vec<f64>, f64), MapFailure> {
+        let mut u = u.to_vec();
+        let mut time = 0.0;
+        for _ in 0..self.period {
+            let (next, t) = self.float_map_once(&u)?;
+            u = next;
+            time += t;
+        }
+        Ok((u, time))
+    }
+
+    fn float_map_once(&self, u: &[f64]) -> Result<(Vec<f64>, f64), MapFailure> {
         let t = self.tapes;
         let pf = self.params_f64();
         let p = self.settings.order;
@@ -494,34 +741,98 @@ impl<'a> PoincareMap<'a> {
     }
 
     /// Encloses the map from the unknowns `u` (a box; a thin box for a point). With `c1`, also
-    /// the derivative of the map over the box.
+    /// the derivative of the map over the box. For the `k`-fold map, the applications are
+    /// chained: each starts from the previous image box, and the derivatives multiply (the
+    /// parameter column by the chain rule `D_γ(P∘Q) = DP_u D_γQ + D_γP`).
     pub fn enclose(&self, u: &[I], c1: bool) -> Result<MapEnclosure, MapFailure> {
+        let mut e = self.enclose_once(u, c1)?;
+        for _ in 1..self.period {
+            let next = self.enclose_once(&e.unknowns, c1)?;
+            let jacobian = match (&next.jacobian, &e.jacobian) {
+                (Some(a), Some(b)) => Some(mat_mul(a, b)),
+                _ => None,
+            };
+            let param_jacobian = match (&next.jacobian, &next.param_jacobian, &e.param_jacobian) {
+                (Some(a), Some(pa), Some(pb)) => Some(
+                    mat_vec(a, pb)
+                        .iter()
+                        .zip(pa)
+                        .map(|(&x, &y)| x + y)
+                        .collect(),
+                ),
+                _ => None,
+            };
+            let (lo, hi) = (e.transversality, next.transversality);
+            e = MapEnclosure {
+                time: e.time + next.time,
+                jacobian,
+                param_jacobian,
+                transversality: I::point(lo.inf().min(hi.inf()))
+                    .hull(I::point(lo.sup().max(hi.sup()))),
+                steps: e.steps + next.steps,
+                split_steps: e.split_steps + next.split_steps,
+                rule: e
+                    .rule
+                    .iter()
+                    .zip(&next.rule)
+                    .map(|(&a, &b)| a.hull(b))
+                    .collect(),
+                ..next
+            };
+        }
+        Ok(e)
+    }
+
+    /// One application of the return map.
+    fn enclose_once(&self, u: &[I], c1: bool) -> Result<MapEnclosure, MapFailure> {
         let t = self.tapes;
         let n = t.dim();
         let m = t.n_unknowns();
         if u.len() != m {
             return fail(format!("{} unknowns given, the model has {m}", u.len()));
         }
-        // Initial set: chart(û) + Dchart(U)(u − û).
+        // Initial set: chart(û, γ̂) + Dchart(U, Γ)(u − û, γ − γ̂), with γ the continued
+        // parameter (if any) as the set's last component.
+        let extra = usize::from(self.continued.is_some());
+        let na = n + extra;
+        let gamma_hat = self
+            .continued
+            .map(|k| I::point(self.params[k].mid()))
+            .unwrap_or(I::point(0.0));
         let u_mid: Vec<I> = u.iter().map(|v| I::point(v.mid())).collect();
-        let centre0 = eval(&t.chart, &self.params, &u_mid);
-        let (_, dchart) = eval_jacobian(&t.chart, &self.params, u);
-        let offsets: Vec<I> = u.iter().zip(&u_mid).map(|(&a, &b)| a - b).collect();
-        // As a Lohner set: B = Q of mid([Dchart | 0]), r = B⁻¹ (Dchart (u − û) + centre error).
+        let centre0 = eval(&t.chart, &self.params_at(gamma_hat), &u_mid);
+        let (_, dchart) = eval_jacobian_with(&t.chart, &self.params, u, self.continued);
+        // As a Lohner set: B = Q of mid(M0), r = B⁻¹ (M0 offsets + centre error), where M0 has
+        // Dchart_u in the first m columns and Dchart_γ (over 1 in the last row) in the last.
         let mut c: Vec<I> = centre0.iter().map(|v| I::point(v.mid())).collect();
-        let e0: Vec<I> = centre0.iter().zip(&c).map(|(&a, &b)| a - b).collect();
-        let mut m0: IMat = dchart
-            .iter()
-            .map(|row| {
-                let mut r = row.clone();
-                r.resize(n, I::point(0.0));
-                r
-            })
-            .collect();
-        let mut off = offsets.clone();
-        off.resize(n, I::point(0.0));
+        let mut e0: Vec<I> = centre0.iter().zip(&c).map(|(&a, &b)| a - b).collect();
+        let zero = I::point(0.0);
+        let mut m0: IMat = vec![vec![zero; na]; na];
+        for i in 0..n {
+            m0[i][..m].copy_from_slice(&dchart[i][..m]);
+            if extra == 1 {
+                m0[i][n] = dchart[i][m];
+            }
+        }
+        let mut off = vec![zero; na];
+        for j in 0..m {
+            off[j] = u[j] - u_mid[j];
+        }
+        if let Some(k) = self.continued {
+            m0[n][n] = I::point(1.0);
+            off[n] = self.params[k] - gamma_hat;
+            c.push(gamma_hat);
+            e0.push(zero);
+        }
         let (mut basis, mut r) = self.rebase(&m0, &off, &e0)?;
-        let mut v: IMat = dchart.clone(); // ∂x/∂u, n × m
+        // ∂z/∂(u, γ): na × (m + extra).
+        let mut v0: IMat = dchart.clone();
+        if extra == 1 {
+            let mut last = vec![zero; m + 1];
+            last[m] = I::point(1.0);
+            v0.push(last);
+        }
+        let mut v = JacobianSet::new(&v0)?;
         let mut time = I::point(0.0);
         let mut steps = 0;
         let mut split_steps = 0;
@@ -537,7 +848,7 @@ impl<'a> PoincareMap<'a> {
                 .zip(&c)
                 .map(|(&a, &b)| a.hull(b))
                 .collect();
-            let centre_f: Vec<f64> = c.iter().map(|x| x.mid()).collect();
+            let centre_f: Vec<f64> = c[..n].iter().map(|x| x.mid()).collect();
             if centre_f.iter().any(|x| !x.is_finite()) {
                 return fail("the state left the range of doubles");
             }
@@ -600,16 +911,26 @@ impl<'a> PoincareMap<'a> {
                 .map(|(&x, rem)| x + rem.v * hpp)
                 .collect();
             let j_t: Vec<DualVec<I>> = horner(&st.hull, p, &DualVec::constant(hp));
-            let jt: IMat = (0..n)
-                .map(|i| (0..n).map(|k| j_t[i].partial(k)).collect())
+            // The step's Jacobian in the set's coordinates: [J_x J_γ; 0 1].
+            let mut jt: IMat = (0..n)
+                .map(|i| (0..na).map(|k| j_t[i].partial(k)).collect())
                 .collect();
+            if extra == 1 {
+                let mut last = vec![zero; na];
+                last[n] = I::point(1.0);
+                jt.push(last);
+            }
             m0 = mat_mul(&jt, &point_mat(&basis));
-            let new_c: Vec<I> = centre_end.iter().map(|x| I::point(x.mid())).collect();
-            let e: Vec<I> = centre_end
+            let mut new_c: Vec<I> = centre_end.iter().map(|x| I::point(x.mid())).collect();
+            let mut e: Vec<I> = centre_end
                 .iter()
                 .zip(&new_c)
                 .map(|(&a, &b)| a - b)
                 .collect();
+            if extra == 1 {
+                new_c.push(c[n]);
+                e.push(zero);
+            }
             let (nb, nr) = self.rebase(&m0, &r, &e)?;
             basis = nb;
             r = nr;
@@ -617,12 +938,18 @@ impl<'a> PoincareMap<'a> {
             if c1 {
                 let flow_jac: IMat = (0..n)
                     .map(|i| {
-                        (0..n)
+                        (0..na)
                             .map(|k| jt[i][k] + st.remainder_jacobian[i][k] * hpp)
                             .collect()
                     })
                     .collect();
-                v = mat_mul(&flow_jac, &v);
+                let mut f_z = flow_jac;
+                if extra == 1 {
+                    let mut last = vec![zero; na];
+                    last[n] = I::point(1.0);
+                    f_z.push(last);
+                }
+                v.advance(&f_z)?;
             }
             time += hp;
         }
@@ -662,7 +989,7 @@ impl<'a> PoincareMap<'a> {
         tc: f64,
         basis: &DMatrix<f64>,
         r: &[I],
-        v: &IMat,
+        v: &JacobianSet,
         time: I,
         c1: bool,
         (steps, split_steps): (usize, usize),
@@ -670,10 +997,7 @@ impl<'a> PoincareMap<'a> {
     ) -> Result<MapEnclosure, MapFailure> {
         let t = self.tapes;
         let n = t.dim();
-        let g_at = |tau: I| {
-            let (x, _) = self.at(st, tau, basis, r);
-            eval(&t.section, &self.params, &x)[0]
-        };
+        let g_at = |tau: I| self.section_over(st, tau, basis, r);
         let slope_over = |tt: I| -> (Vec<I>, I) {
             let (xt, _) = self.at(st, tt, basis, r);
             let (_, grad) = eval_jacobian(&t.section, &self.params, &xt);
@@ -697,7 +1021,9 @@ impl<'a> PoincareMap<'a> {
             }
             if g_at(I::point(lo)).sup() >= 0.0 || g_at(I::point(hi)).inf() <= 0.0 {
                 reasons.push(format!(
-                    "±{delta:.1e}: the sign of g is not certain at the ends"
+                    "±{delta:.1e}: the sign of g is not certain at the ends (g ∈ {} and {})",
+                    g_at(I::point(lo)),
+                    g_at(I::point(hi))
                 ));
                 continue;
             }
@@ -746,31 +1072,66 @@ impl<'a> PoincareMap<'a> {
         }
         // x* ∈ x(t_m) + f(x(T)) (T − t_m).
         let tm = I::point(tt.mid());
-        let (xm, _) = self.at(st, tm, basis, r);
+        let (xm, _, xc, jb) = self.at_parts(st, tm, basis, r);
         let (xt, jac_t) = self.at(st, tt, basis, r);
         let f_t = eval(&t.field, &self.params, &xt);
+        // With t* − t_m = −g(x(t_m))/s (s = ∇g·f at an intermediate time, in `slope_t`) and
+        // x(t_m) = x_c + J B r: x* = x_c − f g(x_c)/s + (J B − f (∇g J B)/s) r, each factor
+        // enclosed, the matrix formed before it meets r.
+        let (_, slope_t) = slope_over(tt);
+        let (_, grad_m) = eval_jacobian(&t.section, &self.params, &xm);
+        let g_c = eval(&t.section, &self.params, &xc)[0];
+        let row: Vec<I> = (0..r.len())
+            .map(|k| (0..n).fold(I::point(0.0), |s, i| s + grad_m[0][i] * jb[i][k]))
+            .collect();
         let crossing: Vec<I> = (0..n)
             .map(|i| {
+                let shift = f_t[i] / slope_t;
+                let coeffs: Vec<I> = (0..r.len()).map(|k| jb[i][k] - shift * row[k]).collect();
+                let mv = coeffs
+                    .iter()
+                    .zip(r)
+                    .fold(xc[i] - shift * g_c, |s, (&a, &b)| s + a * b);
                 let a = xm[i] + f_t[i] * (tt - tm);
-                a.intersect(xt[i]).unwrap_or(a)
+                let a = a.intersect(xt[i]).unwrap_or(a);
+                mv.intersect(a).unwrap_or(mv)
             })
             .collect();
-        let (_, grad) = eval_jacobian(&t.section, &self.params, &xt);
+        // f and ∇g at the crossing point itself (not over the whole of x(T)).
+        let f_c = eval(&t.field, &self.params, &crossing);
+        let (_, grad) = eval_jacobian(&t.section, &self.params, &crossing);
         let slope = grad[0]
             .iter()
-            .zip(&f_t)
+            .zip(&f_c)
             .fold(I::point(0.0), |s, (&a, &b)| s + a * b);
-        let (after_reset, dreset) = eval_jacobian(&t.reset, &self.params, &crossing);
-        let (unknowns, dunchart) = eval_jacobian(&t.unchart, &self.params, &after_reset);
-        let jacobian = if c1 {
-            // DP = (I − f ∇gᵀ / (∇g·f)) V(T).
-            let vt = mat_mul(&jac_t, v);
-            let proj: IMat = (0..n)
+        if slope.inf() <= 0.0 {
+            return fail(format!(
+                "the crossing is not certainly transversal: ∇g·f ∈ {slope}"
+            ));
+        }
+        let k = self.continued;
+        let na = n + usize::from(k.is_some());
+        let (after_reset, mut dreset) = eval_jacobian_with(&t.reset, &self.params, &crossing, k);
+        let (unknowns, dunchart) = eval_jacobian_with(&t.unchart, &self.params, &after_reset, k);
+        let e_last: Vec<I> = (0..na)
+            .map(|i| I::point(if i + 1 == na { 1.0 } else { 0.0 }))
+            .collect();
+        let (jacobian, param_jacobian) = if c1 {
+            // In z = (x, γ): DP = (I − f ∇gᵀ / (∇g·f)) V(T), with f_γ = 0.
+            let mut jac_z = jac_t.clone();
+            let (_, grad_z) = eval_jacobian_with(&t.section, &self.params, &crossing, k);
+            if k.is_some() {
+                jac_z.push(e_last.clone());
+                dreset.push(e_last.clone());
+            }
+            let vt = v.left(&jac_z);
+            let f_z = |i: usize| if i < n { f_c[i] } else { I::point(0.0) };
+            let proj: IMat = (0..na)
                 .map(|i| {
-                    (0..n)
-                        .map(|k| {
-                            let id = if i == k { 1.0 } else { 0.0 };
-                            I::point(id) - f_t[i] * grad[0][k] / slope
+                    (0..na)
+                        .map(|j| {
+                            let id = if i == j { 1.0 } else { 0.0 };
+                            I::point(id) - f_z(i) * grad_z[0][j] / slope
                         })
                         .collect()
                 })
@@ -778,9 +1139,11 @@ impl<'a> PoincareMap<'a> {
             let dp = mat_mul(&proj, &vt);
             let d = mat_mul(&dunchart, &mat_mul(&dreset, &dp));
             debug_assert_eq!(d.len(), m);
-            Some(d)
+            let jac: IMat = d.iter().map(|row| row[..m].to_vec()).collect();
+            let col = k.map(|_| d.iter().map(|row| row[m]).collect());
+            (Some(jac), col)
         } else {
-            None
+            (None, None)
         };
         Ok(MapEnclosure {
             time: time + tt,
@@ -790,6 +1153,7 @@ impl<'a> PoincareMap<'a> {
             transversality: slope,
             rule: eval(&t.rule, &self.params, &xt),
             jacobian,
+            param_jacobian,
             steps,
             split_steps,
         })

@@ -1,6 +1,7 @@
 //! The parameter file of a model other than the Gomes–Ruina walker: `[model] kind = "…"`, the
 //! model's parameters (decimal text kept exactly), `[guess]` with one key per unknown, and an
-//! optional `[certify] order`. A file without `kind` is the Gomes–Ruina walker's
+//! optional `[certify]` with `order` and `period` (2: an orbit of period two, a fixed point of
+//! the two-step map). A file without `kind` is the Gomes–Ruina walker's
 //! ([`crate::models::gomes_ruina::params`]).
 //!
 //! ```toml
@@ -42,6 +43,8 @@ pub struct ModelFile {
     pub guess: Vec<Number>,
     /// The Taylor order.
     pub order: usize,
+    /// The period sought: fixed points of the `period`-fold map (1 or 2).
+    pub period: usize,
 }
 
 /// The `[model] kind` of a file, if it has one (`None` for the Gomes–Ruina walker's files and for
@@ -176,8 +179,12 @@ impl ModelFile {
             guess.push(number(item, &format!("guess.{name}"), source, &err)?);
         }
         let mut order = DEFAULT_ORDER;
+        let mut period = 1;
         if let Some(t) = table("certify")? {
-            check_keys(t, "certify", &["order"], source, &err)?;
+            check_keys(t, "certify", &["order", "period"], source, &err)?;
+            if let Some(i) = t.get("period") {
+                period = positive_integer(i, "certify.period", 2, source, &err)?;
+            }
             if let Some(i) = t.get("order") {
                 order = positive_integer(i, "certify.order", *ORDERS.end(), source, &err)?;
                 if !ORDERS.contains(&order) {
@@ -195,6 +202,7 @@ impl ModelFile {
             parameters,
             guess,
             order,
+            period,
         })
     }
 

@@ -236,14 +236,31 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
     if !x.iter().zip(m).all(|(b, &v)| b.contains(v)) {
         return Err(MapFailure("the box does not contain its centre m".into()));
     }
-    let at_m = map.enclose(&mi, false)?;
-    let f_m: Vec<I> = at_m
-        .unknowns
-        .iter()
-        .zip(&mi)
-        .map(|(&a, &b)| a - b)
-        .collect();
     let over_box = map.enclose(x, true)?;
+    // F(m): with a continued parameter Γ, by the mean value form in it,
+    // F(m, Γ) ⊆ F(m, γ̂) + ∂P/∂γ(X, Γ) (Γ − γ̂), which keeps the correlation that the direct
+    // enclosure loses at the crossing.
+    let (at_m, f_m) = match (map.continued_parameter(), &over_box.param_jacobian) {
+        (Some((_, range)), Some(dp_gamma)) => {
+            let centre_map = map.at_parameter_centre();
+            let at_m = centre_map.enclose(&mi, false)?;
+            let offset = range - I::point(range.mid());
+            let f: Vec<I> = (0..n)
+                .map(|i| at_m.unknowns[i] - mi[i] + dp_gamma[i] * offset)
+                .collect();
+            (at_m, f)
+        }
+        _ => {
+            let at_m = map.enclose(&mi, false)?;
+            let f: Vec<I> = at_m
+                .unknowns
+                .iter()
+                .zip(&mi)
+                .map(|(&a, &b)| a - b)
+                .collect();
+            (at_m, f)
+        }
+    };
     let dp = over_box
         .jacobian
         .clone()

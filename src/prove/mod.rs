@@ -8,6 +8,7 @@ pub mod document;
 pub mod fixed_point;
 pub mod krawczyk;
 pub mod model_certificate;
+pub mod model_continuation;
 pub mod stability;
 pub mod theorem;
 
@@ -29,6 +30,10 @@ pub fn fields_tables() -> String {
         document::markdown(
             "### Model certificate (`walker-prove model certificate`)",
             model_certificate::FIELDS,
+        ),
+        document::markdown(
+            "### Model continuation (`walker-prove model continuation`)",
+            model_continuation::FIELDS,
         ),
     ]
     .join("\n")

@@ -27,6 +27,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("kind", Kind::Input, "the model, recorded anew from this tool's code"),
         field("parameters", Kind::Input, "each decimal text re-enclosed exactly"),
         field("order", Kind::Input, "the Taylor order, re-run"),
+        field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
         field("m", Kind::Steering, "the Krawczyk centre, used (it must lie in the box), never trusted"),
         field("claims", Kind::Claim, "the claims below"),
         field("claims.unique", Kind::Claim, "must equal the recomputed verdict K(X) ⊆ int X"),
@@ -39,6 +40,8 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("claims.determinant", Kind::Claim, "must contain the recomputed determinant of DP"),
         field("claims.multipliers", Kind::Claim, "must contain the recomputed eigenvalue enclosures, of the same shape"),
         field("claims.stability", Kind::Claim, "must equal the recomputed verdict"),
+        field("claims.first_image", Kind::Claim, "period 2: must contain the recomputed image of the box under one step"),
+        field("claims.excludes_period_one", Kind::Claim, "period 2: must equal the recomputed verdict that the box and its one-step image are disjoint (no period-one orbit in the box)"),
         field("statement", Kind::Claim, "must be the statement generated from the verified claims"),
         field("tool_version", Kind::Record, "kept"),
         field("seconds", Kind::Record, "kept"),
@@ -82,6 +85,12 @@ pub struct Claims {
     pub multipliers: Value,
     /// The stability verdict.
     pub stability: Stability,
+    /// Period 2: the box's image under one step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_image: Option<Vec<Stored>>,
+    /// Period 2: whether the box and its one-step image are disjoint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub excludes_period_one: Option<bool>,
 }
 
 /// A model certificate.
@@ -92,12 +101,27 @@ pub struct ModelCertificate {
     pub kind: String,
     pub parameters: BTreeMap<String, String>,
     pub order: usize,
+    #[serde(default = "one")]
+    pub period: usize,
     pub m: Vec<f64>,
     pub claims: Claims,
     pub statement: String,
     pub tool_version: String,
     pub seconds: f64,
     pub contraction: f64,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// Period 2: the one-step image of the box, and whether it misses the box (then the box holds
+/// no fixed point of the one-step map).
+fn lower_period(map: &PoincareMap, x: &[I]) -> Result<(Vec<I>, bool), MapFailure> {
+    let once = PoincareMap::new(map.tapes(), map.params().to_vec(), map.settings());
+    let image = once.enclose(x, false)?.unknowns;
+    let disjoint = image.iter().zip(x).any(|(a, b)| a.intersect(*b).is_none());
+    Ok((image, disjoint))
 }
 
 fn multipliers_json(m: &Multipliers) -> Value {
@@ -141,8 +165,13 @@ pub fn statement(
         }
         Stability::Undecided => "its stability is not decided".to_string(),
     };
+    let what = match c.excludes_period_one {
+        Some(true) => "the two-step map (an orbit of period two: the box and its image under one step are disjoint, so no period-one orbit lies in it)",
+        Some(false) => "the two-step map (the box may hold a period-one orbit)",
+        None => "the map",
+    };
     format!(
-        "For the {kind} model with {} (each decimal exactly), the map from the unknowns to the \
+        "For the {kind} model with {} (each decimal exactly), {what} from the unknowns to the \
          first counting crossing of the section (then the reset) has exactly one fixed point in \
          the box {}; its return time lies in {}; the crossing is transversal and satisfies the \
          counting rule; {stab}.",
@@ -159,8 +188,10 @@ pub struct ModelRun {
     pub certificate: ModelCertificate,
 }
 
-fn claims_of(p: &FixedPointProof) -> Claims {
+fn claims_of(p: &FixedPointProof, lower: Option<&(Vec<I>, bool)>) -> Claims {
     Claims {
+        first_image: lower.map(|(img, _)| img.iter().map(|&v| st(v)).collect()),
+        excludes_period_one: lower.map(|&(_, d)| d),
         unique: p.unique,
         x: p.x.iter().map(|&v| st(v)).collect(),
         krawczyk_image: p.k.iter().map(|&v| st(v)).collect(),
@@ -178,6 +209,15 @@ fn claims_of(p: &FixedPointProof) -> Claims {
     }
 }
 
+fn map_for<'a>(
+    tapes: &'a ModelTapes,
+    params: Vec<I>,
+    order: usize,
+    period: usize,
+) -> PoincareMap<'a> {
+    PoincareMap::new(tapes, params, settings(order)).iterated(period)
+}
+
 fn settings(order: usize) -> MapSettings {
     MapSettings {
         order,
@@ -192,15 +232,20 @@ fn settings(order: usize) -> MapSettings {
 pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
     let start = std::time::Instant::now();
     let tapes = file.tapes();
-    let map = PoincareMap::new(&tapes, file.params_interval(), settings(file.order));
+    let map = map_for(&tapes, file.params_interval(), file.order, file.period);
     let search = fixed_point::search(&map, &file.guess_f64())?;
     let proof = fixed_point::prove(&map, &search.point)?;
+    let lower = if file.period == 2 {
+        Some(lower_period(&map, &proof.x)?)
+    } else {
+        None
+    };
     let parameters: BTreeMap<String, String> = file
         .parameters
         .iter()
         .map(|(k, n)| (k.clone(), n.text.clone()))
         .collect();
-    let claims = claims_of(&proof);
+    let claims = claims_of(&proof, lower.as_ref());
     let certificate = ModelCertificate {
         format: FORMAT.into(),
         format_version: FORMAT_VERSION,
@@ -208,6 +253,7 @@ pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
         statement: statement(&file.kind, &tapes, &parameters, &claims),
         parameters,
         order: file.order,
+        period: file.period,
         m: proof.m.clone(),
         claims,
         tool_version: env!("CARGO_PKG_VERSION").into(),
@@ -307,7 +353,15 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             claims_a_theorem: false,
         });
     }
-    let map = PoincareMap::new(&tapes, params, settings(cert.order));
+    if !(1..=2).contains(&cert.period) {
+        return Err("`period` must be 1 or 2".into());
+    }
+    if (cert.period == 2) != (c.first_image.is_some() && c.excludes_period_one.is_some()) {
+        return Err(
+            "`first_image` and `excludes_period_one` go with period 2, and only with it".into(),
+        );
+    }
+    let map = map_for(&tapes, params, cert.order, cert.period);
     let mut checks = Vec::new();
     let proof = match fixed_point::krawczyk(&map, &cert.m, &x) {
         Ok(p) => p,
@@ -319,7 +373,34 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             });
         }
     };
-    let re = claims_of(&proof);
+    let lower = if cert.period == 2 {
+        match lower_period(&map, &x) {
+            Ok(l) => Some(l),
+            Err(e) => {
+                checks.push(Check::new(
+                    "first_image",
+                    false,
+                    format!("re-run failed: {e}"),
+                ));
+                None
+            }
+        }
+    } else {
+        None
+    };
+    let re = claims_of(&proof, lower.as_ref());
+    if let (Some(stored), Some((image, disjoint))) = (&c.first_image, &lower) {
+        checks.push(Check::new(
+            "first_image",
+            stored.len() == image.len() && stored.iter().zip(image).all(|(s, &f)| contains(s, f)),
+            "stored ⊇ recomputed one-step image of the box",
+        ));
+        checks.push(Check::new(
+            "excludes_period_one",
+            c.excludes_period_one == Some(*disjoint) && *disjoint,
+            format!("recomputed: box and image disjoint: {disjoint}"),
+        ));
+    }
     checks.push(Check::new(
         "unique",
         proof.unique,

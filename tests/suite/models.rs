@@ -124,6 +124,58 @@ fn the_simplest_walkers_gaits_are_certified_with_their_stability() {
 }
 
 #[test]
+fn past_the_flip_the_period_one_gait_is_unstable_and_a_stable_period_two_gait_is_certified() {
+    // The period-one gait at γ = 0.0155: a multiplier below −1 (1 + tr + det < 0).
+    let o = run(&[
+        "certify",
+        &project("proofs/simplest-walker/params-0.0155.toml"),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["stability"], "unstable");
+    let (tr, det) = (interval(&j["trace"]), interval(&j["determinant"]));
+    assert!(
+        (I::point(1.0) + tr + det).sup() < 0.0,
+        "a flip multiplier: 1 + tr + det < 0"
+    );
+    let low = interval(&j["multipliers"]["real"][1]);
+    assert!(low.sup() < -1.0, "{low}");
+    let period_one = [interval(&j["box"][0]), interval(&j["box"][1])];
+    // The period-two gait: stable, and its box holds no period-one orbit.
+    let path = project("proofs/simplest-walker/params-period-two.toml");
+    let d = scratch("period-two");
+    let cert = d.join("cert.json").to_string_lossy().into_owned();
+    let o = run(&["certify", &path, "--json", "-o", &cert]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["stability"], "asymptotically stable");
+    let bx = [interval(&j["box"][0]), interval(&j["box"][1])];
+    assert!(bx
+        .iter()
+        .zip(&period_one)
+        .any(|(a, b)| a.intersect(*b).is_none()));
+    // Two steps: the return time is about twice the period-one step time.
+    assert!(interval(&j["return_time"]).subset(I::new(7.7, 7.9).unwrap()));
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
+    assert_eq!(doc["claims"]["excludes_period_one"], true);
+    assert_eq!(doc["period"], 2);
+    assert_eq!(code(&run(&["verify", &cert])), 0);
+    let mut forged = doc.clone();
+    forged["period"] = 1.into();
+    assert_eq!(
+        verify_code(&forged, "period").0,
+        2,
+        "period 1 with a first image is malformed"
+    );
+    let mut forged = doc.clone();
+    let img = forged["claims"]["first_image"][0].clone();
+    let (lo, hi) = (img[0].as_f64().unwrap(), img[1].as_f64().unwrap());
+    forged["claims"]["first_image"][0] = serde_json::json!([lo + 0.4 * (hi - lo), hi]);
+    assert_eq!(verify_code(&forged, "first-image").0, 1);
+}
+
+#[test]
 fn an_independent_rk4_shooting_lands_in_the_certified_boxes() {
     for (file, guess) in [(STABLE, [0.2003, -0.1998]), (UNSTABLE, [0.1939, -0.2039])] {
         let o = run(&["certify", &project(file), "--json"]);
@@ -321,4 +373,70 @@ fn the_rimless_wheel_matches_its_closed_form() {
         p.stability.verdict,
         walker_prove::prove::fixed_point::Stability::AsymptoticallyStable
     );
+}
+
+#[test]
+fn a_short_continuation_in_the_slope_verifies_and_forgeries_of_it_are_refused() {
+    let d = scratch("model-continuation");
+    let doc_path = d.join("doc.json").to_string_lossy().into_owned();
+    let o = run(&[
+        "continue",
+        &project(STABLE),
+        "--param",
+        "slope",
+        "--from",
+        "0.009",
+        "--to",
+        "0.0090001",
+        "--width",
+        "5e-8",
+        "--min-width",
+        "1e-9",
+        "--max-width",
+        "1e-7",
+        "-o",
+        &doc_path,
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&doc_path).unwrap()).unwrap();
+    let segments = doc["segments"].as_array().unwrap();
+    assert!(segments.len() >= 2, "several segments");
+    assert!(segments
+        .iter()
+        .all(|s| s["stability"] == "asymptotically stable"));
+    assert_eq!(doc["junctions_proved"], true);
+    assert_eq!(code(&run(&["verify", &doc_path])), 0);
+    type Edit = fn(&mut Value);
+    let gap: Edit = |v| {
+        let lo = v["segments"][1]["lo"].as_f64().unwrap();
+        v["segments"][1]["lo"] = f64::from_bits(lo.to_bits() + 1).into();
+    };
+    let flip: Edit = |v| v["segments"][0]["stability"] = "unstable".into();
+    let statement: Edit = |v| v["statement"] = "every slope walks".into();
+    let shift: Edit = |v| {
+        for k in 0..2 {
+            for e in 0..2 {
+                let x = v["segments"][0]["box"][k][e].as_f64().unwrap();
+                v["segments"][0]["box"][k][e] = (x + 1e-5).into();
+            }
+        }
+    };
+    let drop_last: Edit = |v| {
+        v["segments"].as_array_mut().unwrap().pop();
+    };
+    for (name, edit) in [
+        ("gap", gap),
+        ("flip", flip),
+        ("statement", statement),
+        ("shift", shift),
+        ("drop-last", drop_last),
+    ] {
+        let mut v = doc.clone();
+        edit(&mut v);
+        let (c, out) = verify_code(&v, &format!("cont-{name}"));
+        assert_eq!(c, 1, "{name} must be refused: {out}");
+    }
+    let mut v = doc.clone();
+    v["segments"][0]["extra"] = 1.into();
+    assert_eq!(verify_code(&v, "cont-unknown").0, 2);
 }
