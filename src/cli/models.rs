@@ -5,7 +5,6 @@ use crate::cli::{BAD_INPUT, NEGATIVE};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 use walker_prove::arith::interval::Interval as I;
-use walker_prove::flow::poincare::{MapSettings, PoincareMap};
 use walker_prove::models::model_file::{peek_kind, ModelFile, ORDERS};
 use walker_prove::prove::fixed_point::{self, Stability};
 use walker_prove::prove::model_certificate::{self as mc, ModelCertificate};
@@ -36,8 +35,13 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
         Err(c) => return Some(c),
     };
     let tapes = file.tapes();
-    let map = PoincareMap::new(&tapes, file.params_interval(), MapSettings::default())
-        .iterated(file.period);
+    let map = match mc::map_of(&file, &tapes) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("search: {e}");
+            return Some(ExitCode::from(NEGATIVE));
+        }
+    };
     Some(match fixed_point::search(&map, &file.guess_f64()) {
         Ok(s) => {
             if json_out {

@@ -43,6 +43,9 @@ pub struct MapSettings {
     pub max_time: f64,
     /// Largest number of steps.
     pub max_steps: usize,
+    /// Crossings before this time do not count (part of the map's definition: for a return map
+    /// whose start lies on the section, half the expected period).
+    pub min_time: f64,
 }
 
 impl Default for MapSettings {
@@ -52,6 +55,7 @@ impl Default for MapSettings {
             max_step: 0.5,
             max_time: 100.0,
             max_steps: 5000,
+            min_time: 0.0,
         }
     }
 }
@@ -491,7 +495,7 @@ impl<'a> PoincareMap<'a> {
 
     /// Where the double Taylor polynomial from `centre` first crosses the section in a way that
     /// counts, within `(0, h]`: steering only.
-    fn predicted_crossing(&self, centre: &[f64], h: f64) -> Option<f64> {
+    fn predicted_crossing(&self, centre: &[f64], h: f64, t0: f64) -> Option<f64> {
         let p = self.settings.order;
         let pf = self.params_f64();
         let c = series(&self.tapes.field, &pf, centre, p);
@@ -517,7 +521,7 @@ impl<'a> PoincareMap<'a> {
                     }
                 }
                 let tc = 0.5 * (lo + hi);
-                if counts(tc) {
+                if counts(tc) && t0 + tc > self.settings.min_time {
                     return Some(tc);
                 }
             }
@@ -729,7 +733,7 @@ impl<'a> PoincareMap<'a> {
             }
             let h = self.step_size(&x);
             let c = series(&t.field, &pf, &x, p);
-            if let Some(tc) = self.predicted_crossing(&x, h) {
+            if let Some(tc) = self.predicted_crossing(&x, h, time) {
                 let xc = horner(&c, p + 1, &tc);
                 let y = eval(&t.reset, &pf, &xc);
                 return Ok((eval(&t.unchart, &pf, &y), time + tc));
@@ -853,7 +857,7 @@ impl<'a> PoincareMap<'a> {
                 return fail("the state left the range of doubles");
             }
             let mut h = self.step_size(&centre_f);
-            let predicted = self.predicted_crossing(&centre_f, h);
+            let predicted = self.predicted_crossing(&centre_f, h, time.mid());
             if let Some(tc) = predicted {
                 if tc > 0.8 * h {
                     h = 0.5 * tc; // let the crossing fall inside the next step
@@ -890,10 +894,12 @@ impl<'a> PoincareMap<'a> {
                 return self.resolve(&st, tc, &basis, &r, &v, time, c1, (steps, split_steps), m);
             }
             // No counting zero anywhere in this step.
-            let (whole, _) = self.at(&st, I::new(0.0, h).expect("h ≥ 0"), &basis, &r);
-            if !self.no_counting_zero(&whole) {
+            // Crossings before min_time do not count: check from there (from earlier, to be safe).
+            let from = (self.settings.min_time - time.sup()).max(0.0);
+            let (whole, _) = self.at(&st, I::new(from.min(h), h).expect("from ≤ h"), &basis, &r);
+            if from < h && !self.no_counting_zero(&whole) {
                 split_steps += 1;
-                if !self.clear_over(&st, (0.0, h), &basis, &r, 6) {
+                if !self.clear_over(&st, (from, h), &basis, &r, 6) {
                     return fail(format!(
                         "a crossing that may count is not excluded in the step from t ≈ {:.6} \
                          (length {h:.3e})",
@@ -1040,7 +1046,14 @@ impl<'a> PoincareMap<'a> {
                 reasons.push(format!("±{delta:.1e}: the counting rule is not certain"));
                 continue;
             }
-            if !self.clear_over(st, (0.0, lo), basis, r, 10) {
+            let from = (self.settings.min_time - time.sup()).max(0.0);
+            if (time + I::point(lo)).inf() < self.settings.min_time {
+                reasons.push(format!(
+                    "±{delta:.1e}: the crossing may come before min_time"
+                ));
+                continue;
+            }
+            if !self.clear_over(st, (from.min(lo), lo), basis, r, 10) {
                 reasons.push(format!(
                     "±{delta:.1e}: a zero that may count is not excluded before"
                 ));

@@ -1,5 +1,6 @@
 //! The models, each written once over [`crate::arith::scalar::Scalar`].
 
+pub mod formula;
 pub mod gomes_ruina;
 pub mod model;
 pub mod model_file;

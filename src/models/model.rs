@@ -85,6 +85,8 @@ pub struct ModelTapes {
     pub unknowns: Vec<String>,
     /// Parameter names.
     pub parameters: Vec<String>,
+    /// Whether the reset is more than the identity.
+    pub has_reset: bool,
 }
 
 impl ModelTapes {
@@ -106,11 +108,18 @@ impl ModelTapes {
             );
             t
         };
+        let reset = tape(n, n, &|p, x| model.reset(p, x));
+        let has_reset = reset
+            .outputs
+            .iter()
+            .enumerate()
+            .any(|(i, &node)| node != np + i);
         ModelTapes {
+            has_reset,
             field: tape(n, n, &|p, x| model.field(p, x)),
             section: tape(n, 1, &|p, x| vec![model.section(p, x)]),
             rule: tape(n, usize::MAX, &|p, x| model.counting_rule(p, x)),
-            reset: tape(n, n, &|p, x| model.reset(p, x)),
+            reset,
             chart: tape(m, n, &|p, u| model.chart(p, u)),
             unchart: tape(n, m, &|p, x| model.unchart(p, x)),
             variables,

@@ -14,15 +14,17 @@
 //! ```
 
 use crate::arith::interval::Interval;
+use crate::models::formula::{FormulaModel, Formulas};
 use crate::models::gomes_ruina::params::{
-    check_keys, line_of, number, positive_integer, table_line, InputError, Number,
+    check_keys, line_of, number, number_from_value, positive_integer, table_line, InputError,
+    Number,
 };
 use crate::models::model::ModelTapes;
 use crate::models::simplest_walker::SimplestWalker;
 use toml_edit::{ImDocument, Item};
 
 /// The model kinds this tool ships, besides the Gomes–Ruina walker (`gomes-ruina`, the default).
-pub const KINDS: &[&str] = &["simplest-walker"];
+pub const KINDS: &[&str] = &["simplest-walker", "ode"];
 
 /// Taylor orders `[certify] order` accepts.
 pub const ORDERS: std::ops::RangeInclusive<usize> = 8..=32;
@@ -45,6 +47,8 @@ pub struct ModelFile {
     pub order: usize,
     /// The period sought: fixed points of the `period`-fold map (1 or 2).
     pub period: usize,
+    /// For `kind = "ode"`: the formulas (the parameters are then sorted by name).
+    pub formulas: Option<Formulas>,
 }
 
 /// The `[model] kind` of a file, if it has one (`None` for the Gomes–Ruina walker's files and for
@@ -104,14 +108,6 @@ impl ModelFile {
             ))
         })?;
         let root = doc.as_table();
-        for (key, item) in root.iter() {
-            if !["model", "guess", "certify"].contains(&key) {
-                let line = item.span().map(|s| line_of(source, s.start)).unwrap_or(0);
-                return Err(err(format!(
-                    "unknown section or key `{key}` (line {line}); expected [model], [guess], [certify]"
-                )));
-            }
-        }
         let table = |name: &str| -> Result<Option<&toml_edit::Table>, InputError> {
             match root.get(name) {
                 None => Ok(None),
@@ -131,6 +127,17 @@ impl ModelFile {
             }
             None => return Err(err("missing key `model.kind`".into())),
         };
+        if kind == "ode" {
+            return parse_ode(path, source, root, model_t, &err);
+        }
+        for (key, item) in root.iter() {
+            if !["model", "guess", "certify"].contains(&key) {
+                let line = item.span().map(|s| line_of(source, s.start)).unwrap_or(0);
+                return Err(err(format!(
+                    "unknown section or key `{key}` (line {line}); expected [model], [guess], [certify]"
+                )));
+            }
+        }
         let Some(tapes) = tapes_of(&kind) else {
             return Err(err(format!(
                 "unknown model kind `{kind}` (line {}); this tool ships: gomes-ruina (no kind), {}",
@@ -203,24 +210,202 @@ impl ModelFile {
             guess,
             order,
             period,
+            formulas: None,
         })
+    }
+
+    /// The formula model of an `ode` file.
+    pub fn formula_model(&self) -> Option<FormulaModel> {
+        let names: Vec<String> = self.parameters.iter().map(|(k, _)| k.clone()).collect();
+        self.formulas
+            .as_ref()
+            .map(|f| FormulaModel::parse(f, &names).expect("checked by parse"))
     }
 
     /// The recorded model.
     pub fn tapes(&self) -> ModelTapes {
-        tapes_of(&self.kind).expect("checked by parse")
+        match self.formula_model() {
+            Some(m) => ModelTapes::record(&m),
+            None => tapes_of(&self.kind).expect("checked by parse"),
+        }
     }
 
-    /// The parameters' exact enclosures.
+    /// The parameters' exact enclosures (for an `ode` file, followed by the formulas' decimal
+    /// constants).
     pub fn params_interval(&self) -> Vec<Interval> {
-        self.parameters
+        let mut p: Vec<Interval> = self
+            .parameters
             .iter()
             .map(|(_, n)| Interval::from_decimal(&n.text).expect("checked by parse"))
-            .collect()
+            .collect();
+        if let Some(m) = self.formula_model() {
+            p.extend(
+                m.decimals
+                    .iter()
+                    .map(|d| Interval::from_decimal(d).expect("checked by the parser")),
+            );
+        }
+        p
     }
 
     /// The guess in doubles (steering).
     pub fn guess_f64(&self) -> Vec<f64> {
         self.guess.iter().map(|n| n.value).collect()
     }
+}
+
+fn string_list(
+    t: &toml_edit::Table,
+    key: &str,
+    section: &str,
+    source: &str,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<Vec<String>, InputError> {
+    let line = table_line(t, source);
+    let item = t
+        .get(key)
+        .ok_or_else(|| err(format!("missing key `{section}.{key}` (line {line})")))?;
+    let arr = item.as_array().ok_or_else(|| {
+        err(format!(
+            "`{section}.{key}` (line {line}) must be a list of strings"
+        ))
+    })?;
+    arr.iter()
+        .map(|v| {
+            v.as_str().map(str::to_string).ok_or_else(|| {
+                err(format!(
+                    "`{section}.{key}` (line {line}) must be a list of strings"
+                ))
+            })
+        })
+        .collect()
+}
+
+fn string_key(
+    t: &toml_edit::Table,
+    key: &str,
+    section: &str,
+    source: &str,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<String, InputError> {
+    let line = table_line(t, source);
+    t.get(key)
+        .and_then(|i| i.as_str())
+        .map(str::to_string)
+        .ok_or_else(|| err(format!("`{section}.{key}` (line {line}) must be a string")))
+}
+
+/// `kind = "ode"`: variables, parameters (an inline table of decimals), field formulas, the
+/// section and the guess point.
+fn parse_ode(
+    path: &str,
+    source: &str,
+    root: &toml_edit::Table,
+    model_t: &toml_edit::Table,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<ModelFile, InputError> {
+    for (key, item) in root.iter() {
+        if !["model", "section", "guess", "certify"].contains(&key) {
+            let line = item.span().map(|s| line_of(source, s.start)).unwrap_or(0);
+            return Err(err(format!(
+                "unknown section or key `{key}` (line {line}); expected [model], [section], [guess], [certify]"
+            )));
+        }
+    }
+    check_keys(
+        model_t,
+        "model",
+        &["kind", "variables", "parameters", "field"],
+        source,
+        err,
+    )?;
+    let variables = string_list(model_t, "variables", "model", source, err)?;
+    let field = string_list(model_t, "field", "model", source, err)?;
+    let mut parameters: Vec<(String, Number)> = Vec::new();
+    if let Some(item) = model_t.get("parameters") {
+        let Some(table) = item.as_inline_table() else {
+            return Err(err(format!(
+                "`model.parameters` (line {}) must be an inline table, e.g. {{ mu = 1 }}",
+                table_line(model_t, source)
+            )));
+        };
+        for (k, v) in table.iter() {
+            parameters.push((
+                k.to_string(),
+                number_from_value(v, &format!("model.parameters.{k}"), source, err)?,
+            ));
+        }
+    }
+    parameters.sort_by(|a, b| a.0.cmp(&b.0));
+    let Some(Item::Table(section_t)) = root.get("section") else {
+        return Err(err(
+            "missing section [section] (with `function` and `direction`)".into(),
+        ));
+    };
+    check_keys(
+        section_t,
+        "section",
+        &["function", "direction"],
+        source,
+        err,
+    )?;
+    let formulas = Formulas {
+        variables: variables.clone(),
+        field,
+        section: string_key(section_t, "function", "section", source, err)?,
+        direction: string_key(section_t, "direction", "section", source, err)?,
+    };
+    let names: Vec<String> = parameters.iter().map(|(k, _)| k.clone()).collect();
+    FormulaModel::parse(&formulas, &names).map_err(err)?;
+    let Some(Item::Table(guess_t)) = root.get("guess") else {
+        return Err(err("missing section [guess] (with `point`)".into()));
+    };
+    check_keys(guess_t, "guess", &["point"], source, err)?;
+    let line = table_line(guess_t, source);
+    let point = guess_t
+        .get("point")
+        .and_then(|i| i.as_array())
+        .ok_or_else(|| {
+            err(format!(
+                "`guess.point` (line {line}) must be a list of numbers"
+            ))
+        })?;
+    if point.len() != variables.len() {
+        return Err(err(format!(
+            "`guess.point` (line {line}) has {} numbers for {} variables",
+            point.len(),
+            variables.len()
+        )));
+    }
+    let guess = point
+        .iter()
+        .map(|v| number_from_value(v, "guess.point", source, err))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut order = DEFAULT_ORDER;
+    let mut period = 1;
+    if let Some(Item::Table(t)) = root.get("certify") {
+        check_keys(t, "certify", &["order", "period"], source, err)?;
+        if let Some(i) = t.get("order") {
+            order = positive_integer(i, "certify.order", *ORDERS.end(), source, err)?;
+            if !ORDERS.contains(&order) {
+                return Err(err(format!(
+                    "`certify.order` must be in {}..={}",
+                    ORDERS.start(),
+                    ORDERS.end()
+                )));
+            }
+        }
+        if let Some(i) = t.get("period") {
+            period = positive_integer(i, "certify.period", 2, source, err)?;
+        }
+    }
+    Ok(ModelFile {
+        path: path.to_string(),
+        kind: "ode".into(),
+        parameters,
+        guess,
+        order,
+        period,
+        formulas: Some(formulas),
+    })
 }

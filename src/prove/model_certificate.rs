@@ -28,6 +28,8 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("parameters", Kind::Input, "each decimal text re-enclosed exactly"),
         field("order", Kind::Input, "the Taylor order, re-run"),
         field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
+        field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
+        field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
         field("m", Kind::Steering, "the Krawczyk centre, used (it must lie in the box), never trusted"),
         field("claims", Kind::Claim, "the claims below"),
         field("claims.unique", Kind::Claim, "must equal the recomputed verdict K(X) ⊆ int X"),
@@ -103,6 +105,10 @@ pub struct ModelCertificate {
     pub order: usize,
     #[serde(default = "one")]
     pub period: usize,
+    #[serde(default)]
+    pub min_time: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formulas: Option<crate::models::formula::Formulas>,
     pub m: Vec<f64>,
     pub claims: Claims,
     pub statement: String,
@@ -141,6 +147,8 @@ pub fn statement(
     kind: &str,
     tapes: &ModelTapes,
     parameters: &BTreeMap<String, String>,
+    min_time: f64,
+    formulas: Option<&crate::models::formula::Formulas>,
     c: &Claims,
 ) -> String {
     if !c.unique {
@@ -171,11 +179,30 @@ pub fn statement(
         None => "the map",
     };
     format!(
-        "For the {kind} model with {} (each decimal exactly), {what} from the unknowns to the \
-         first counting crossing of the section (then the reset) has exactly one fixed point in \
-         the box {}; its return time lies in {}; the crossing is transversal and satisfies the \
-         counting rule; {stab}.",
+        "For {} with {} (each decimal exactly), {what} from the unknowns to the first counting \
+         crossing of the section{}{} has exactly one fixed point in the box {}; its return time \
+         lies in {}; the crossing is transversal and satisfies the counting rule; {stab}.",
+        match formulas {
+            Some(f) => format!(
+                "the ODE ({})' = ({}) with the section {} = 0 crossed {}",
+                f.variables.join(", "),
+                f.field.join(", "),
+                f.section,
+                f.direction
+            ),
+            None => format!("the {kind} model"),
+        },
         params.join(", "),
+        if min_time > 0.0 {
+            format!(" after time {min_time}")
+        } else {
+            String::new()
+        },
+        if tapes.has_reset {
+            " (then the reset)"
+        } else {
+            ""
+        },
         bx.join(", "),
         show(&c.return_time)
     )
@@ -214,8 +241,38 @@ fn map_for<'a>(
     params: Vec<I>,
     order: usize,
     period: usize,
+    min_time: f64,
 ) -> PoincareMap<'a> {
-    PoincareMap::new(tapes, params, settings(order)).iterated(period)
+    let s = MapSettings {
+        min_time,
+        ..settings(order)
+    };
+    PoincareMap::new(tapes, params, s).iterated(period)
+}
+
+/// The map's `min_time` for a file: for an ODE (whose guess lies on the section) half the return
+/// time from the guess, rounded to six digits (steering that becomes part of the map's
+/// definition, recorded as an input); zero for models with a reset.
+pub fn min_time_for(file: &ModelFile, tapes: &ModelTapes) -> Result<f64, MapFailure> {
+    if file.formulas.is_none() {
+        return Ok(0.0);
+    }
+    let map = map_for(tapes, file.params_interval(), file.order, 1, 0.0);
+    let (_, t) = map.float_map(&file.guess_f64())?;
+    let half: f64 = format!("{:.5e}", 0.5 * t).parse().unwrap_or(0.0);
+    Ok(half)
+}
+
+/// The map a file asks for.
+pub fn map_of<'a>(file: &ModelFile, tapes: &'a ModelTapes) -> Result<PoincareMap<'a>, MapFailure> {
+    let min_time = min_time_for(file, tapes)?;
+    Ok(map_for(
+        tapes,
+        file.params_interval(),
+        file.order,
+        file.period,
+        min_time,
+    ))
 }
 
 fn settings(order: usize) -> MapSettings {
@@ -232,7 +289,7 @@ fn settings(order: usize) -> MapSettings {
 pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
     let start = std::time::Instant::now();
     let tapes = file.tapes();
-    let map = map_for(&tapes, file.params_interval(), file.order, file.period);
+    let map = map_of(file, &tapes)?;
     let search = fixed_point::search(&map, &file.guess_f64())?;
     let proof = fixed_point::prove(&map, &search.point)?;
     let lower = if file.period == 2 {
@@ -250,10 +307,19 @@ pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
         format: FORMAT.into(),
         format_version: FORMAT_VERSION,
         kind: file.kind.clone(),
-        statement: statement(&file.kind, &tapes, &parameters, &claims),
+        statement: statement(
+            &file.kind,
+            &tapes,
+            &parameters,
+            map.settings().min_time,
+            file.formulas.as_ref(),
+            &claims,
+        ),
         parameters,
         order: file.order,
         period: file.period,
+        min_time: map.settings().min_time,
+        formulas: file.formulas.clone(),
         m: proof.m.clone(),
         claims,
         tool_version: env!("CARGO_PKG_VERSION").into(),
@@ -304,8 +370,25 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             "unsupported format (this tool reads {FORMAT} version {FORMAT_VERSION})"
         ));
     }
-    let tapes =
-        tapes_of(&cert.kind).ok_or_else(|| format!("unknown model kind `{}`", cert.kind))?;
+    let names: Vec<String> = cert.parameters.keys().cloned().collect();
+    let formula_model = match (&cert.kind[..], &cert.formulas) {
+        ("ode", Some(f)) => Some(
+            crate::models::formula::FormulaModel::parse(f, &names)
+                .map_err(|e| format!("`formulas`: {e}"))?,
+        ),
+        ("ode", None) => return Err("kind ode needs `formulas`".into()),
+        (_, Some(_)) => return Err("`formulas` go with kind ode only".into()),
+        _ => None,
+    };
+    let tapes = match &formula_model {
+        Some(m) => ModelTapes::record(m),
+        None => {
+            tapes_of(&cert.kind).ok_or_else(|| format!("unknown model kind `{}`", cert.kind))?
+        }
+    };
+    if !(cert.min_time.is_finite() && cert.min_time >= 0.0) {
+        return Err("`min_time` must be a non-negative number".into());
+    }
     if !ORDERS.contains(&cert.order) {
         return Err(format!(
             "`order` must be in {}..={}",
@@ -314,7 +397,12 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         ));
     }
     let names: Vec<&String> = cert.parameters.keys().collect();
-    let mut expected = tapes.parameters.clone();
+    let mut expected: Vec<String> = tapes
+        .parameters
+        .iter()
+        .filter(|p| !p.starts_with('#'))
+        .cloned()
+        .collect();
     expected.sort();
     if names
         .iter()
@@ -327,9 +415,12 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         ));
     }
     let mut params = Vec::new();
-    for name in &tapes.parameters {
+    for name in tapes.parameters.iter().filter(|p| !p.starts_with('#')) {
         let text = &cert.parameters[name];
         params.push(I::from_decimal(text).map_err(|e| format!("parameter `{name}`: {e}"))?);
+    }
+    for d in formula_model.iter().flat_map(|m| m.decimals.iter()) {
+        params.push(I::from_decimal(d).map_err(|e| format!("constant `{d}`: {e}"))?);
     }
     let m = tapes.n_unknowns();
     let c = &cert.claims;
@@ -361,7 +452,7 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             "`first_image` and `excludes_period_one` go with period 2, and only with it".into(),
         );
     }
-    let map = map_for(&tapes, params, cert.order, cert.period);
+    let map = map_for(&tapes, params, cert.order, cert.period, cert.min_time);
     let mut checks = Vec::new();
     let proof = match fixed_point::krawczyk(&map, &cert.m, &x) {
         Ok(p) => p,
@@ -477,7 +568,14 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         c.stability == re.stability,
         format!("recomputed: {}", re.stability),
     ));
-    let expected_statement = statement(&cert.kind, &tapes, &cert.parameters, c);
+    let expected_statement = statement(
+        &cert.kind,
+        &tapes,
+        &cert.parameters,
+        cert.min_time,
+        cert.formulas.as_ref(),
+        c,
+    );
     checks.push(Check::new(
         "statement",
         cert.statement == expected_statement,

@@ -24,6 +24,7 @@ use walker_prove::models::gomes_ruina::params::ParamFile;
 use walker_prove::prove::certificate::{self, Certificate};
 use walker_prove::prove::certify::Verdict;
 use walker_prove::prove::continuation;
+use walker_prove::prove::model_certificate;
 use walker_prove::prove::theorem;
 
 fn proofs_dir() -> PathBuf {
@@ -149,6 +150,43 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
             return Err("verify checked nothing".into());
         }
         Ok(checks
+            .iter()
+            .filter(|k| !k.holds)
+            .map(|k| format!("{}: {}", k.claim, k.detail))
+            .collect())
+    } else if format == model_certificate::FORMAT {
+        // certificate<suffix>.json is made from params<suffix>.toml.
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let suffix = name
+            .strip_prefix("certificate")
+            .and_then(|n| n.strip_suffix(".json"))
+            .ok_or("a model certificate is named certificate<suffix>.json")?;
+        let params_path = path.with_file_name(format!("params{suffix}.toml"));
+        let file = walker_prove::models::model_file::ModelFile::read(params_path.to_str().unwrap())
+            .map_err(|e| e.to_string())?;
+        let doc: model_certificate::ModelCertificate =
+            serde_json::from_value(json.clone()).map_err(|e| e.to_string())?;
+        let texts: std::collections::BTreeMap<String, String> = file
+            .parameters
+            .iter()
+            .map(|(k, n)| (k.clone(), n.text.clone()))
+            .collect();
+        if doc.kind != file.kind
+            || doc.parameters != texts
+            || doc.period != file.period
+            || doc.formulas != file.formulas
+            || doc.order != file.order
+        {
+            return Err(format!(
+                "made from another file than {}",
+                params_path.display()
+            ));
+        }
+        let v = model_certificate::verify(&json)?;
+        if !v.claims_a_theorem || v.checks.len() < 5 {
+            return Err("the certificate claims no theorem, or verify checked nothing".into());
+        }
+        Ok(v.checks
             .iter()
             .filter(|k| !k.holds)
             .map(|k| format!("{}: {}", k.claim, k.detail))

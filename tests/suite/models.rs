@@ -440,3 +440,116 @@ fn a_short_continuation_in_the_slope_verifies_and_forgeries_of_it_are_refused() 
     v["segments"][0]["extra"] = 1.into();
     assert_eq!(verify_code(&v, "cont-unknown").0, 2);
 }
+
+#[test]
+fn formula_files_van_der_pol_and_the_brusselator_certify() {
+    let o = run(&[
+        "certify",
+        &project("proofs/van-der-pol/params.toml"),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["stability"], "asymptotically stable");
+    // The literature's period, 6.66328685932…: its twelve digits lie in the enclosure's rounding.
+    let period = interval(&j["return_time"]);
+    assert!(
+        period.subset(I::new(6.663286859315, 6.663286859325).unwrap()),
+        "{period}"
+    );
+    assert!(period.wid() < 1e-12);
+    // One multiplier is the flow direction's 0, the other the cycle's (about 8.6e-4).
+    let ms: Vec<I> = (0..2)
+        .map(|k| interval(&j["multipliers"]["real"][k]))
+        .collect();
+    assert!(ms.iter().any(|m| m.contains(0.0)));
+    assert!(ms.iter().any(|m| m.subset(I::new(8.5e-4, 8.7e-4).unwrap())));
+
+    let o = run(&[
+        "certify",
+        &project("proofs/brusselator/params.toml"),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    let search = json(&run(&[
+        "search",
+        &project("proofs/brusselator/params.toml"),
+        "--json",
+    ]));
+    let t = search["return_time"].as_f64().unwrap();
+    let period = interval(&j["return_time"]);
+    assert!(
+        (period.mid() - t).abs() < 1e-9,
+        "{period} vs the f64 search {t}"
+    );
+    assert_eq!(j["stability"], "asymptotically stable");
+}
+
+#[test]
+fn formula_files_refuse_bad_formulas_and_forged_formulas() {
+    let d = scratch("formulas");
+    let good = std::fs::read_to_string(project("proofs/van-der-pol/params.toml")).unwrap();
+    for (name, from, to, says) in [
+        (
+            "name",
+            "mu*(1 - x^2)*y - x",
+            "mu*(1 - z^2)*y - x",
+            "unknown name `z`",
+        ),
+        (
+            "syntax",
+            "mu*(1 - x^2)*y - x",
+            "mu*(1 - x^2*y - x",
+            "expected `)`",
+        ),
+        (
+            "power",
+            "mu*(1 - x^2)*y - x",
+            "mu*(1 - x^0.5)*y - x",
+            "integer exponent",
+        ),
+        (
+            "count",
+            "field = [\"y\", ",
+            "field = [",
+            "formulas for 2 variables",
+        ),
+        ("direction", "\"increasing\"", "\"upwards\"", "increasing"),
+        ("guess", "point = [0, 2.17]", "point = [0]", "guess.point"),
+    ] {
+        let f = write(&d, &format!("{name}.toml"), &good.replace(from, to));
+        let o = run(&["certify", &f]);
+        assert_eq!(code(&o), 2, "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{name}: {}", stderr(&o));
+    }
+    // A centre, not a limit cycle: the harmonic oscillator's orbits are not isolated.
+    let f = write(
+        &d,
+        "centre.toml",
+        &good
+            .replace("mu*(1 - x^2)*y - x", "-x")
+            .replace("2.17", "1"),
+    );
+    assert_eq!(
+        code(&run(&["certify", &f])),
+        1,
+        "a non-hyperbolic orbit is not certified"
+    );
+    // A certificate whose formula is edited does not verify.
+    let text = std::fs::read_to_string(project("proofs/van-der-pol/certificate.json")).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["formulas"]["field"][1] = "mu*(1 - x^2)*y - 1.01*x".into();
+    assert_eq!(
+        verify_code(&v, "formula").0,
+        1,
+        "another ODE: its claims fail"
+    );
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["min_time"] = 0.0.into();
+    assert_eq!(
+        verify_code(&v, "min-time").0,
+        1,
+        "another map: its claims fail"
+    );
+}

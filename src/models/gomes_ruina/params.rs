@@ -367,7 +367,7 @@ pub(crate) fn check_keys(
     Ok(())
 }
 
-fn number_from_value(
+pub(crate) fn number_from_value(
     v: &Value,
     key: &str,
     source: &str,
