@@ -484,6 +484,9 @@ fn cmd_plot_branch(file: &str, out: &str) -> ExitCode {
 
 /// `plot gait` (the two still figures) or, with `walk_steps`, `plot animate` (walk.svg).
 fn cmd_plot_gait(file: &str, out: &str, walk_steps: Option<usize>) -> ExitCode {
+    if let Some(code) = models::plot_if_model(file, out, walk_steps) {
+        return code;
+    }
     let pf = match read_params(file) {
         Ok(p) => p,
         Err(c) => return c,

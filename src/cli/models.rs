@@ -340,3 +340,58 @@ pub fn verify_if_model_continuation(path: &str, json_out: bool) -> Option<ExitCo
         ExitCode::from(NEGATIVE)
     })
 }
+
+/// `plot gait|animate` on a model file; `None` if the file is the walker's.
+pub fn plot_if_model(path: &str, out: &str, walk_steps: Option<usize>) -> Option<ExitCode> {
+    use walker_prove::pictures::model_plot;
+    let file = match model_file(path)? {
+        Ok(f) => f,
+        Err(c) => return Some(c),
+    };
+    let tapes = file.tapes();
+    let run = || -> Result<Vec<String>, String> {
+        let map = mc::map_of(&file, &tapes).map_err(|e| e.to_string())?;
+        let found = fixed_point::search(&map, &file.guess_f64()).map_err(|e| e.to_string())?;
+        std::fs::create_dir_all(out).map_err(|e| format!("cannot create {out}: {e}"))?;
+        let dir = std::path::Path::new(out);
+        let mut written = Vec::new();
+        let samples = map
+            .float_orbit(&found.point, 20)
+            .map_err(|e| e.to_string())?;
+        let title = format!(
+            "{} ({}): the orbit from the certified fixed point",
+            file.kind, path
+        );
+        let orbit = dir.join("orbit.svg");
+        model_plot::orbit_figure(&samples, &tapes.variables, &title, &orbit)
+            .map_err(|e| e.to_string())?;
+        written.push(orbit.display().to_string());
+        if file.kind == "simplest-walker" {
+            let slope = &file.parameters[0].1.text;
+            let gait = dir.join("gait.svg");
+            let title = format!("The simplest walker on the slope {slope}: one period of the gait");
+            model_plot::simplest_walker_figure(&map, &found.point, &title, &gait)
+                .map_err(|e| e.to_string())?;
+            written.push(gait.display().to_string());
+            if let Some(steps) = walk_steps {
+                let walk = dir.join("walk.svg");
+                model_plot::simplest_walker_animation(&map, &found.point, steps, &walk)
+                    .map_err(|e| e.to_string())?;
+                written.push(walk.display().to_string());
+            }
+        }
+        Ok(written)
+    };
+    Some(match run() {
+        Ok(files) => {
+            for f in files {
+                println!("wrote {f}");
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("plot: {e}");
+            ExitCode::from(NEGATIVE)
+        }
+    })
+}

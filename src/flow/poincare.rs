@@ -303,20 +303,24 @@ struct JacobianSet {
     s: IMat,
 }
 
+/// `A − C` for an interval matrix `A` and a double matrix `C`.
+fn minus(a: &IMat, c: &DMatrix<f64>) -> IMat {
+    a.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.iter()
+                .enumerate()
+                .map(|(j, &x)| x - I::point(c[(i, j)]))
+                .collect()
+        })
+        .collect()
+}
+
 impl JacobianSet {
     fn new(v: &IMat) -> Result<Self, MapFailure> {
         let centre = mid_mat(v);
         let rows = v.len();
-        let s: IMat = v
-            .iter()
-            .enumerate()
-            .map(|(i, row)| {
-                row.iter()
-                    .enumerate()
-                    .map(|(j, &x)| x - I::point(centre[(i, j)]))
-                    .collect()
-            })
-            .collect();
+        let s = minus(v, &centre);
         Ok(JacobianSet {
             centre,
             basis: DMatrix::identity(rows, rows),
@@ -339,16 +343,7 @@ impl JacobianSet {
     fn advance(&mut self, f: &IMat) -> Result<(), MapFailure> {
         let fv = mat_mul(f, &point_mat(&self.centre));
         let centre = mid_mat(&fv);
-        let z: IMat = fv
-            .iter()
-            .enumerate()
-            .map(|(i, row)| {
-                row.iter()
-                    .enumerate()
-                    .map(|(j, &x)| x - I::point(centre[(i, j)]))
-                    .collect()
-            })
-            .collect();
+        let z = minus(&fv, &centre);
         let fb = mat_mul(f, &point_mat(&self.basis));
         let n = fb.len();
         let mut q = mid_mat(&fb).qr().q();
@@ -722,21 +717,62 @@ impl<'a> PoincareMap<'a> {
     }
 
     fn float_map_once(&self, u: &[f64]) -> Result<(Vec<f64>, f64), MapFailure> {
+        let (unknowns, time, _) = self.float_flow(u, 0)?;
+        Ok((unknowns, time))
+    }
+
+    /// The orbit in doubles over one application of the map (pictures; never a proof): states
+    /// `(t, x)` at `per_step` points within every Taylor step, ending at the crossing (before
+    /// the reset); the applications of a `k`-fold map follow each other, time running on.
+    pub fn float_orbit(
+        &self,
+        u: &[f64],
+        per_step: usize,
+    ) -> Result<Vec<(f64, Vec<f64>)>, MapFailure> {
+        let mut u = u.to_vec();
+        let mut out: Vec<(f64, Vec<f64>)> = Vec::new();
+        let mut t0 = 0.0;
+        for _ in 0..self.period {
+            let (next, time, samples) = self.float_flow(&u, per_step.max(1))?;
+            out.extend(samples.into_iter().map(|(t, x)| (t0 + t, x)));
+            t0 += time;
+            u = next;
+        }
+        Ok(out)
+    }
+
+    /// One application in doubles: the unknowns after it, the crossing time, and samples.
+    #[allow(clippy::type_complexity)]
+    fn float_flow(
+        &self,
+        u: &[f64],
+        per_step: usize,
+    ) -> Result<(Vec<f64>, f64, Vec<(f64, Vec<f64>)>), MapFailure> {
         let t = self.tapes;
         let pf = self.params_f64();
         let p = self.settings.order;
         let mut x = eval(&t.chart, &pf, u);
         let mut time = 0.0;
+        let mut samples = Vec::new();
         for _ in 0..self.settings.max_steps {
             if time > self.settings.max_time || x.iter().any(|v| !v.is_finite()) {
                 break;
             }
             let h = self.step_size(&x);
             let c = series(&t.field, &pf, &x, p);
-            if let Some(tc) = self.predicted_crossing(&x, h, time) {
+            let crossing = self.predicted_crossing(&x, h, time);
+            let end = crossing.unwrap_or(h);
+            for j in 0..per_step {
+                let s = end * j as f64 / per_step as f64;
+                samples.push((time + s, horner(&c, p + 1, &s)));
+            }
+            if let Some(tc) = crossing {
                 let xc = horner(&c, p + 1, &tc);
+                if per_step > 0 {
+                    samples.push((time + tc, xc.clone()));
+                }
                 let y = eval(&t.reset, &pf, &xc);
-                return Ok((eval(&t.unchart, &pf, &y), time + tc));
+                return Ok((eval(&t.unchart, &pf, &y), time + tc, samples));
             }
             x = horner(&c, p + 1, &h);
             time += h;

@@ -16,8 +16,8 @@
 use crate::arith::interval::Interval;
 use crate::models::formula::{FormulaModel, Formulas};
 use crate::models::gomes_ruina::params::{
-    check_keys, line_of, number, number_from_value, positive_integer, table_line, InputError,
-    Number,
+    check_keys, line_of, number, number_from_value, positive_integer, table_line, toml_document,
+    InputError, Number,
 };
 use crate::models::model::ModelTapes;
 use crate::models::simplest_walker::SimplestWalker;
@@ -100,13 +100,7 @@ impl ModelFile {
             path: path.to_string(),
             message,
         };
-        let doc = ImDocument::parse(source.to_string()).map_err(|e| {
-            let line = e.span().map(|s| line_of(source, s.start)).unwrap_or(0);
-            err(format!(
-                "malformed TOML at line {line}: {}",
-                e.message().trim()
-            ))
-        })?;
+        let doc = toml_document(source, &err)?;
         let root = doc.as_table();
         let table = |name: &str| -> Result<Option<&toml_edit::Table>, InputError> {
             match root.get(name) {

@@ -1,5 +1,6 @@
 //! Figures (SVG): the gait, the branch, the widths, the perturbation study, and an animation.
 
 pub mod animate;
+pub mod model_plot;
 pub mod perturb;
 pub mod plot;

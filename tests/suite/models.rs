@@ -553,3 +553,42 @@ fn formula_files_refuse_bad_formulas_and_forged_formulas() {
         "another map: its claims fail"
     );
 }
+
+#[test]
+fn pictures_of_models_are_drawn() {
+    let d = scratch("model-pictures");
+    let out = d.to_string_lossy().into_owned();
+    let o = run(&[
+        "plot",
+        "animate",
+        &project(STABLE),
+        "-o",
+        &out,
+        "--steps",
+        "3",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    for f in ["gait.svg", "orbit.svg", "walk.svg"] {
+        let text = std::fs::read_to_string(d.join(f)).expect(f);
+        assert!(text.contains("<svg") && text.len() > 2000, "{f}");
+    }
+    let walk = std::fs::read_to_string(d.join("walk.svg")).unwrap();
+    assert_eq!(
+        walk.matches("<animate ").count(),
+        10,
+        "two legs × four ends, the hip × two"
+    );
+    let o = run(&[
+        "plot",
+        "gait",
+        &project("proofs/van-der-pol/params.toml"),
+        "-o",
+        &out,
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let orbit = std::fs::read_to_string(d.join("orbit.svg")).unwrap();
+    assert!(
+        orbit.contains("van-der-pol") && orbit.contains("time"),
+        "titled, with a time axis"
+    );
+}

@@ -165,13 +165,7 @@ impl ParamFile {
             path: path.to_string(),
             message,
         };
-        let doc = ImDocument::parse(source.to_string()).map_err(|e| {
-            let line = e.span().map(|s| line_of(source, s.start)).unwrap_or(0);
-            err(format!(
-                "malformed TOML at line {line}: {}",
-                e.message().trim()
-            ))
-        })?;
+        let doc = toml_document(source, &err)?;
         let root = doc.as_table();
         for (key, item) in root.iter() {
             if !["model", "guess", "search", "certify"].contains(&key) {
@@ -324,6 +318,20 @@ impl ParamFile {
     pub fn has_parameter_ranges(&self) -> bool {
         self.model.to_array().iter().any(|v| !v.is_point())
     }
+}
+
+/// The TOML document of `source`, or the parse error with its line.
+pub(crate) fn toml_document(
+    source: &str,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<ImDocument<String>, InputError> {
+    ImDocument::parse(source.to_string()).map_err(|e| {
+        let line = e.span().map(|s| line_of(source, s.start)).unwrap_or(0);
+        err(format!(
+            "malformed TOML at line {line}: {}",
+            e.message().trim()
+        ))
+    })
 }
 
 pub(crate) fn line_of(source: &str, offset: usize) -> usize {
