@@ -303,6 +303,22 @@ struct JacobianSet {
     s: IMat,
 }
 
+/// A Lohner basis for the set `M r`: `Q` of the QR decomposition of `mid(M)` (steering), with
+/// an enclosure of its inverse. Where `Q` is not usable or its inverse cannot be verified, the
+/// identity, basis and inverse together, so that the returned pair always belongs together.
+fn qr_basis(m: &IMat) -> (DMatrix<f64>, IMat) {
+    let n = m.len();
+    let q = mid_mat(m).qr().q();
+    if q.iter().all(|v| v.is_finite()) && q.nrows() == n && q.ncols() == n {
+        if let Some(inv) = verified_inverse(&q) {
+            return (q, inv);
+        }
+    }
+    let id = DMatrix::identity(n, n);
+    let inv = point_mat(&id);
+    (id, inv)
+}
+
 /// `A − C` for an interval matrix `A` and a double matrix `C`.
 fn minus(a: &IMat, c: &DMatrix<f64>) -> IMat {
     a.iter()
@@ -317,15 +333,15 @@ fn minus(a: &IMat, c: &DMatrix<f64>) -> IMat {
 }
 
 impl JacobianSet {
-    fn new(v: &IMat) -> Result<Self, MapFailure> {
+    fn new(v: &IMat) -> Self {
         let centre = mid_mat(v);
         let rows = v.len();
         let s = minus(v, &centre);
-        Ok(JacobianSet {
+        JacobianSet {
             centre,
             basis: DMatrix::identity(rows, rows),
             s,
-        })
+        }
     }
 
     /// `A V` enclosed as `A V̂ + (A B) S`.
@@ -345,17 +361,7 @@ impl JacobianSet {
         let centre = mid_mat(&fv);
         let z = minus(&fv, &centre);
         let fb = mat_mul(f, &point_mat(&self.basis));
-        let n = fb.len();
-        let mut q = mid_mat(&fb).qr().q();
-        if q.iter().any(|v| !v.is_finite()) || q.nrows() != n || q.ncols() != n {
-            q = DMatrix::identity(n, n);
-        }
-        let qinv = verified_inverse(&q)
-            .or_else(|| {
-                q = DMatrix::identity(n, n);
-                verified_inverse(&q)
-            })
-            .expect("the identity has a verified inverse");
+        let (q, qinv) = qr_basis(&fb);
         let a = mat_mul(&mat_mul(&qinv, &fb), &self.s);
         let b = mat_mul(&qinv, &z);
         let s: IMat = a
@@ -872,7 +878,7 @@ impl<'a> PoincareMap<'a> {
             last[m] = I::point(1.0);
             v0.push(last);
         }
-        let mut v = JacobianSet::new(&v0)?;
+        let mut v = JacobianSet::new(&v0);
         let mut time = I::point(0.0);
         let mut steps = 0;
         let mut split_steps = 0;
@@ -999,17 +1005,7 @@ impl<'a> PoincareMap<'a> {
 
     /// A new Lohner set for `e + M r`: `B = Q` of `mid(M)`, `r' = (B⁻¹M) r + B⁻¹ e`.
     fn rebase(&self, m: &IMat, r: &[I], e: &[I]) -> Result<(DMatrix<f64>, Vec<I>), MapFailure> {
-        let mid = mid_mat(m);
-        // Order columns by norm so that the largest direction leads the QR (steering only).
-        let n = mid.nrows();
-        let mut q = mid.clone().qr().q();
-        if q.iter().any(|v| !v.is_finite()) || q.nrows() != n || q.ncols() != n {
-            q = DMatrix::identity(n, n);
-        }
-        let qinv = match verified_inverse(&q) {
-            Some(x) => x,
-            None => verified_inverse(&DMatrix::identity(n, n)).expect("identity"),
-        };
+        let (q, qinv) = qr_basis(m);
         let qinv_m = mat_mul(&qinv, m);
         let a = mat_vec(&qinv_m, r);
         let b = mat_vec(&qinv, e);

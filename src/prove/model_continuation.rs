@@ -225,6 +225,12 @@ pub fn run(
     progress: Progress,
 ) -> Result<ModelContinuation, MapFailure> {
     let start = std::time::Instant::now();
+    if file.formulas.is_some() {
+        // Its map needs `min_time` and the formulas in the document; neither is carried yet.
+        return Err(MapFailure(
+            "--param: continuation of formula (kind = \"ode\") models is not available yet".into(),
+        ));
+    }
     let tapes = file.tapes();
     let index = tapes
         .parameters
