@@ -76,7 +76,7 @@ pub enum ContinueCommand {
 pub struct Outputs {
     /// Write the continuation document (JSON) here.
     #[arg(short = 'o', long = "out")]
-    out: Option<String>,
+    pub out: Option<String>,
     /// Write the segment table as CSV here.
     #[arg(long)]
     csv: Option<String>,
@@ -134,6 +134,10 @@ pub fn run(c: ContinueCommand) -> ExitCode {
             }
         }
         ContinueCommand::ContinueMerge { inputs, outputs } => {
+            if let Some(code) = crate::cli::models::merge_if_model(&inputs, outputs.out.as_deref())
+            {
+                return code;
+            }
             let mut docs = Vec::new();
             for path in &inputs {
                 match read_doc(path) {

@@ -459,6 +459,9 @@ fn cmd_convergence(file: &str, out: &str, log10_h_max: f64, log10_h_min: f64) ->
 
 /// `plot branch`: the figure of a continuation document.
 fn cmd_plot_branch(file: &str, out: &str) -> ExitCode {
+    if let Some(code) = crate::cli::models::plot_model_branch(file, out) {
+        return code;
+    }
     let doc = match crate::cli::continuation::read_doc(file) {
         Ok(d) => d,
         Err(e) => {

@@ -291,7 +291,11 @@ pub fn continue_if_model(
 }
 
 /// `verify` on a model continuation; `None` if the document is not one.
-pub fn verify_if_model_continuation(path: &str, json_out: bool) -> Option<ExitCode> {
+pub fn verify_if_model_continuation(
+    path: &str,
+    json_out: bool,
+    selection: &walker_prove::prove::continuation::Selection,
+) -> Option<ExitCode> {
     let text = std::fs::read_to_string(path).ok()?;
     let doc: Value = serde_json::from_str(&text).ok()?;
     if !mcont::is_model_continuation(&doc) {
@@ -303,7 +307,7 @@ pub fn verify_if_model_continuation(path: &str, json_out: bool) -> Option<ExitCo
             pb.set_position((f * 1000.0) as u64);
         }
     };
-    let checks = mcont::verify(&doc, &mut progress);
+    let checks = mcont::verify(&doc, selection, &mut progress);
     if let Some(pb) = &pb {
         pb.finish_and_clear();
     }
@@ -326,11 +330,18 @@ pub fn verify_if_model_continuation(path: &str, json_out: bool) -> Option<ExitCo
             checks.len(),
             checks.iter().filter(|c| !c.holds).count()
         );
-        if holds {
-            println!(
+        let sampled = checks.iter().find(|c| c.claim == "sample");
+        match (holds, sampled) {
+            (true, Some(c)) => println!(
+                "the re-proved sample holds ({}): {}",
+                c.detail,
+                doc["statement"].as_str().unwrap_or("")
+            ),
+            (true, None) => println!(
                 "all claims hold: {}",
                 doc["statement"].as_str().unwrap_or("")
-            );
+            ),
+            _ => {}
         }
     }
     Some(if holds {
@@ -393,5 +404,90 @@ pub fn plot_if_model(path: &str, out: &str, walk_steps: Option<usize>) -> Option
             eprintln!("plot: {e}");
             ExitCode::from(NEGATIVE)
         }
+    })
+}
+
+/// `plot branch` on a model continuation; `None` if the document is not one.
+pub fn plot_model_branch(file: &str, out: &str) -> Option<ExitCode> {
+    let text = std::fs::read_to_string(file).ok()?;
+    let value: Value = serde_json::from_str(&text).ok()?;
+    if !mcont::is_model_continuation(&value) {
+        return None;
+    }
+    let doc: mcont::ModelContinuation = match serde_json::from_value(value) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: malformed model continuation {file}: {e}");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(out) {
+        eprintln!("error: cannot create {out}: {e}");
+        return Some(ExitCode::from(BAD_INPUT));
+    }
+    let path = std::path::Path::new(out).join("branch.svg");
+    Some(
+        match walker_prove::pictures::model_plot::model_branch_figure(&doc, &path) {
+            Ok(()) => {
+                println!("wrote {}", path.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(BAD_INPUT)
+            }
+        },
+    )
+}
+
+/// `continue-merge` on model continuations; `None` if the first document is not one.
+pub fn merge_if_model(inputs: &[String], out: Option<&str>) -> Option<ExitCode> {
+    let text = std::fs::read_to_string(inputs.first()?).ok()?;
+    let value: Value = serde_json::from_str(&text).ok()?;
+    if !mcont::is_model_continuation(&value) {
+        return None;
+    }
+    let mut docs = Vec::new();
+    for path in inputs {
+        let parsed = std::fs::read_to_string(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| serde_json::from_str::<Value>(&t).map_err(|e| e.to_string()))
+            .and_then(|v| {
+                walker_prove::prove::document::check_fields(&v, mcont::FIELDS)?;
+                serde_json::from_value::<mcont::ModelContinuation>(v).map_err(|e| e.to_string())
+            });
+        match parsed {
+            Ok(d) => docs.push(d),
+            Err(e) => {
+                eprintln!("error: {path}: {e}");
+                return Some(ExitCode::from(BAD_INPUT));
+            }
+        }
+    }
+    let doc = match mcont::merge(docs) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: cannot merge: {e}");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+    };
+    println!(
+        "{}\n  ({} segments, junctions proved: {})",
+        doc.statement,
+        doc.segments.len(),
+        doc.junctions_proved
+    );
+    if let Some(path) = out {
+        let text = serde_json::to_string_pretty(&doc).expect("serialisable");
+        if let Err(e) = std::fs::write(path, text + "\n") {
+            eprintln!("error: cannot write {path}: {e}");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+        println!("wrote {path}");
+    }
+    Some(if doc.junctions_proved {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(NEGATIVE)
     })
 }

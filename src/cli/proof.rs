@@ -821,7 +821,8 @@ fn cmd_verify(path: &str, json_out: bool, selection: &Selection) -> ExitCode {
     if let Some(code) = crate::cli::models::verify_if_model(path, json_out) {
         return code;
     }
-    if let Some(code) = crate::cli::models::verify_if_model_continuation(path, json_out) {
+    if let Some(code) = crate::cli::models::verify_if_model_continuation(path, json_out, selection)
+    {
         return code;
     }
     let cert = match Certificate::read(path) {

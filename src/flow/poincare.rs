@@ -1051,10 +1051,21 @@ impl<'a> PoincareMap<'a> {
         // then every solution has exactly one zero in T, and it is the first that counts.
         let mut found = None;
         let mut reasons = Vec::new();
-        for frac in [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8] {
-            let delta = frac * tc;
-            let (lo, hi) = (tc - delta, tc + delta);
-            if lo <= 0.0 || hi >= st.h {
+        // Windows around tc relative to it, then (for wide sets, whose g is wide at tc) wider
+        // ones relative to the step, clipped to it.
+        let windows = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
+            .map(|frac| (tc - frac * tc, tc + frac * tc))
+            .into_iter()
+            .chain([0.03, 0.1, 0.3].map(|frac| {
+                let d = frac * st.h;
+                (
+                    (tc - d).max(0.05 * tc),
+                    (tc + d).min(tc + 0.95 * (st.h - tc)),
+                )
+            }));
+        for (lo, hi) in windows {
+            let delta = 0.5 * (hi - lo);
+            if lo <= 0.0 || hi >= st.h || lo >= hi {
                 continue;
             }
             if g_at(I::point(lo)).sup() >= 0.0 || g_at(I::point(hi)).inf() <= 0.0 {

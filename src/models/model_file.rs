@@ -20,6 +20,7 @@ use crate::models::gomes_ruina::params::{
     InputError, Number,
 };
 use crate::models::model::ModelTapes;
+use crate::models::second_order::SecondOrder;
 use crate::models::simplest_walker::SimplestWalker;
 use toml_edit::{ImDocument, Item};
 
@@ -63,6 +64,18 @@ pub fn peek_kind(source: &str) -> Option<String> {
 pub fn tapes_of(kind: &str) -> Option<ModelTapes> {
     match kind {
         "simplest-walker" => Some(ModelTapes::record(&SimplestWalker)),
+        _ => None,
+    }
+}
+
+/// The recorded first-derivative model ([`SecondOrder`]) of a kind, differentiated in parameter
+/// `param`, or `None` for a kind this tool does not ship.
+pub fn second_order_tapes_of(kind: &str, param: usize) -> Option<ModelTapes> {
+    match kind {
+        "simplest-walker" => Some(ModelTapes::record(&SecondOrder {
+            base: &SimplestWalker,
+            param,
+        })),
         _ => None,
     }
 }

@@ -304,3 +304,127 @@ pub fn simplest_walker_animation(
     std::fs::write(path, svg)
         .map_err(|e| FigureError(format!("cannot write {}: {e}", path.display())))
 }
+
+/// A model continuation's branch: the enclosure of `1 + tr + det` (the characteristic polynomial
+/// at −1) over each segment, and below it the largest multiplier modulus from the enclosures'
+/// midpoints (a reading aid, not a claim); the boundary intervals shaded.
+pub fn model_branch_figure(
+    doc: &crate::prove::model_continuation::ModelContinuation,
+    path: &Path,
+) -> Result<(), FigureError> {
+    drawn(path, draw_model_branch(doc, path))
+}
+
+fn draw_model_branch(
+    doc: &crate::prove::model_continuation::ModelContinuation,
+    path: &Path,
+) -> DrawResult {
+    use crate::prove::fixed_point::Stability;
+    let segs = &doc.segments;
+    let (Some(first), Some(last)) = (segs.first(), segs.last()) else {
+        return Err("no segment to draw".into());
+    };
+    let (x0, x1) = (first.lo, last.hi);
+    let root = SVGBackend::new(path, (1000, 720)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(
+        &format!("{}: the certified branch in {}", doc.kind, doc.param),
+        (FONT, 18),
+    )?;
+    let (top, bottom) = root.split_vertically(360);
+    let colour = |s: Stability| match s {
+        Stability::AsymptoticallyStable => STANCE,
+        Stability::Unstable => SWING,
+        Stability::Undecided => GREY,
+    };
+    let digits = (-(x1 - x0).log10()).ceil().max(0.0) as usize + 2;
+    let (y0, y1) = range(segs.iter().flat_map(|s| s.char_at_minus_one));
+    let mut chart = ChartBuilder::on(&top)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .caption(
+            "1 + tr DP + det DP, enclosed over each segment (blue: stable, orange: unstable, grey: undecided)",
+            (FONT, 14),
+        )
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .x_desc(doc.param.as_str())
+        .x_label_formatter(&|v| format!("{v:.digits$}"))
+        .y_label_formatter(&|v| format!("{v:.4}"))
+        .draw()?;
+    for b in &doc.boundaries {
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(b.lo, y0), (b.hi, y1)],
+            RGBColor(250, 220, 120).filled(),
+        )))?;
+    }
+    chart.draw_series(segs.iter().map(|s| {
+        Rectangle::new(
+            [
+                (s.lo, s.char_at_minus_one[0]),
+                (s.hi, s.char_at_minus_one[1]),
+            ],
+            colour(s.stability).filled(),
+        )
+    }))?;
+    chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK))?;
+    // Each boundary interval, however narrow, as a line and its numbers.
+    for b in &doc.boundaries {
+        let x = 0.5 * (b.lo + b.hi);
+        chart.draw_series(LineSeries::new([(x, y0), (x, y1)], RED.stroke_width(2)))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{} → {} in [{:.12}, {:.12}]", b.below, b.above, b.lo, b.hi),
+            (x0 + 0.02 * (x1 - x0), y0 + 0.1 * (y1 - y0)),
+            (FONT, 13).into_font().color(&RED),
+        )))?;
+    }
+    // The largest multiplier modulus from the midpoints of the trace and determinant.
+    let modulus = |s: &crate::prove::model_continuation::Segment| {
+        let tr = 0.5 * (s.trace[0] + s.trace[1]);
+        let det = 0.5 * (s.determinant[0] + s.determinant[1]);
+        let disc = tr * tr - 4.0 * det;
+        if disc < 0.0 {
+            det.abs().sqrt()
+        } else {
+            let r = disc.sqrt();
+            (0.5 * (tr + r)).abs().max((0.5 * (tr - r)).abs())
+        }
+    };
+    let (m0, m1) = range(segs.iter().map(modulus).chain([1.0]));
+    let mut chart = ChartBuilder::on(&bottom)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .caption(
+            "largest multiplier modulus (from the enclosures' midpoints; the verdicts above are the proof)",
+            (FONT, 14),
+        )
+        .build_cartesian_2d(x0..x1, m0..m1)?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .x_desc(doc.param.as_str())
+        .x_label_formatter(&|v| format!("{v:.digits$}"))
+        .y_label_formatter(&|v| format!("{v:.4}"))
+        .draw()?;
+    for b in &doc.boundaries {
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(b.lo, m0), (b.hi, m1)],
+            RGBColor(250, 220, 120).filled(),
+        )))?;
+    }
+    chart.draw_series(LineSeries::new([(x0, 1.0), (x1, 1.0)], BLACK))?;
+    for b in &doc.boundaries {
+        let x = 0.5 * (b.lo + b.hi);
+        chart.draw_series(LineSeries::new([(x, m0), (x, m1)], RED.stroke_width(2)))?;
+    }
+    chart.draw_series(segs.iter().map(|s| {
+        let m = modulus(s);
+        Circle::new((0.5 * (s.lo + s.hi), m), 2, colour(s.stability).filled())
+    }))?;
+    root.present()?;
+    Ok(())
+}

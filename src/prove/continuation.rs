@@ -1210,8 +1210,22 @@ pub enum Selection {
 
 /// The indices of `sorted` (certified or not) that `selection` re-proves.
 pub fn selected(sorted: &[Segment], selection: &Selection) -> Vec<bool> {
-    let n = sorted.len();
     let certified = |i: usize| sorted[i].outcome == SegmentOutcome::Certified;
+    let key = |i: usize| {
+        let s = &sorted[i];
+        (s.admissible, s.unilateral, s.clearance)
+    };
+    select_by(sorted.len(), &certified, &key, selection)
+}
+
+/// The positions among `n` segments that `selection` re-proves, given which are certified and
+/// the verdicts (`key`) whose changes mark the boundaries a sample always includes.
+pub fn select_by<K: PartialEq>(
+    n: usize,
+    certified: &dyn Fn(usize) -> bool,
+    key: &dyn Fn(usize) -> K,
+    selection: &Selection,
+) -> Vec<bool> {
     match selection {
         Selection::All => (0..n).map(certified).collect(),
         Selection::Segments(which) => (0..n).map(|i| certified(i) && which.contains(&i)).collect(),
@@ -1229,10 +1243,6 @@ pub fn selected(sorted: &[Segment], selection: &Selection) -> Vec<bool> {
         Selection::Sample { count, seed } => {
             // Boundaries among the certified segments, in order: where a verdict changes.
             let cert: Vec<usize> = (0..n).filter(|&i| certified(i)).collect();
-            let key = |i: usize| {
-                let s = &sorted[i];
-                (s.admissible, s.unilateral, s.clearance)
-            };
             let mut pick = vec![false; n];
             for (j, &i) in cert.iter().enumerate() {
                 let first_or_last = j == 0 || j + 1 == cert.len();

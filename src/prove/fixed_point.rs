@@ -80,57 +80,12 @@ pub fn stability(dp: &[Vec<I>]) -> StabilityProof {
     match dp.len() {
         1 => {
             let l = dp[0][0];
-            let verdict = if l.mag() < 1.0 {
-                Stability::AsymptoticallyStable
-            } else if l.mig() > 1.0 {
-                Stability::Unstable
-            } else {
-                Stability::Undecided
-            };
-            StabilityProof {
-                trace: l,
-                determinant: l,
-                char_at_minus_one: one + l,
-                char_at_one: one - l,
-                multipliers: Multipliers::Real(vec![l]),
-                verdict,
-            }
+            stability_from(l, l, one + l, one - l, 1)
         }
         2 => {
             let tr = dp[0][0] + dp[1][1];
             let det = dp[0][0] * dp[1][1] - dp[0][1] * dp[1][0];
-            let pm1 = one + tr + det;
-            let p1 = one - tr + det;
-            let stable = det.mag() < 1.0 && tr.mag() < (one + det).inf();
-            let unstable = pm1.sup() < 0.0 || p1.sup() < 0.0 || det.mig() > 1.0;
-            let verdict = if stable {
-                Stability::AsymptoticallyStable
-            } else if unstable {
-                Stability::Unstable
-            } else {
-                Stability::Undecided
-            };
-            let disc = tr.sqr() - I::point(4.0) * det;
-            let half = I::point(0.5);
-            let multipliers = if disc.inf() > 0.0 {
-                let root = disc.sqrt();
-                Multipliers::Real(vec![(tr + root) * half, (tr - root) * half])
-            } else if disc.sup() < 0.0 {
-                Multipliers::ComplexPair {
-                    re: tr * half,
-                    im: (-disc).sqrt() * half,
-                }
-            } else {
-                Multipliers::Unresolved
-            };
-            StabilityProof {
-                trace: tr,
-                determinant: det,
-                char_at_minus_one: pm1,
-                char_at_one: p1,
-                multipliers,
-                verdict,
-            }
+            stability_from(tr, det, one + tr + det, one - tr + det, 2)
         }
         _ => StabilityProof {
             trace: I::entire(),
@@ -140,6 +95,63 @@ pub fn stability(dp: &[Vec<I>]) -> StabilityProof {
             multipliers: Multipliers::Unresolved,
             verdict: Stability::Undecided,
         },
+    }
+}
+
+/// The verdict from enclosures of the trace `τ`, the determinant `δ`, `1 + τ + δ` and
+/// `1 − τ + δ` of a `dim × dim` map (`dim` 1: the multiplier is `τ = δ`; 2: the Jury
+/// conditions). Each enclosure may come from its own form (direct or mean-value).
+pub fn stability_from(tr: I, det: I, pm1: I, p1: I, dim: usize) -> StabilityProof {
+    let one = I::point(1.0);
+    if dim == 1 {
+        let l = tr;
+        let verdict = if l.mag() < 1.0 {
+            Stability::AsymptoticallyStable
+        } else if l.mig() > 1.0 {
+            Stability::Unstable
+        } else {
+            Stability::Undecided
+        };
+        return StabilityProof {
+            trace: l,
+            determinant: l,
+            char_at_minus_one: pm1,
+            char_at_one: p1,
+            multipliers: Multipliers::Real(vec![l]),
+            verdict,
+        };
+    }
+    // |δ| < 1 and |τ| < 1 + δ, i.e. 1 + τ + δ > 0 and 1 − τ + δ > 0.
+    let stable =
+        det.mag() < 1.0 && (tr.mag() < (one + det).inf() || (pm1.inf() > 0.0 && p1.inf() > 0.0));
+    let unstable = pm1.sup() < 0.0 || p1.sup() < 0.0 || det.mig() > 1.0;
+    let verdict = if stable {
+        Stability::AsymptoticallyStable
+    } else if unstable {
+        Stability::Unstable
+    } else {
+        Stability::Undecided
+    };
+    let disc = tr.sqr() - I::point(4.0) * det;
+    let half = I::point(0.5);
+    let multipliers = if disc.inf() > 0.0 {
+        let root = disc.sqrt();
+        Multipliers::Real(vec![(tr + root) * half, (tr - root) * half])
+    } else if disc.sup() < 0.0 {
+        Multipliers::ComplexPair {
+            re: tr * half,
+            im: (-disc).sqrt() * half,
+        }
+    } else {
+        Multipliers::Unresolved
+    };
+    StabilityProof {
+        trace: tr,
+        determinant: det,
+        char_at_minus_one: pm1,
+        char_at_one: p1,
+        multipliers,
+        verdict,
     }
 }
 
@@ -240,15 +252,14 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
     // F(m): with a continued parameter Γ, by the mean value form in it,
     // F(m, Γ) ⊆ F(m, γ̂) + ∂P/∂γ(X, Γ) (Γ − γ̂), which keeps the correlation that the direct
     // enclosure loses at the crossing.
-    let (at_m, f_m) = match (map.continued_parameter(), &over_box.param_jacobian) {
+    let (at_m, f_m, centre_terms) = match (map.continued_parameter(), &over_box.param_jacobian) {
         (Some((_, range)), Some(dp_gamma)) => {
             let centre_map = map.at_parameter_centre();
             let at_m = centre_map.enclose(&mi, false)?;
             let offset = range - I::point(range.mid());
-            let f: Vec<I> = (0..n)
-                .map(|i| at_m.unknowns[i] - mi[i] + dp_gamma[i] * offset)
-                .collect();
-            (at_m, f)
+            let f0: Vec<I> = (0..n).map(|i| at_m.unknowns[i] - mi[i]).collect();
+            let f: Vec<I> = (0..n).map(|i| f0[i] + dp_gamma[i] * offset).collect();
+            (at_m, f, Some((f0, offset)))
         }
         _ => {
             let at_m = map.enclose(&mi, false)?;
@@ -258,7 +269,7 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
                 .zip(&mi)
                 .map(|(&a, &b)| a - b)
                 .collect();
-            (at_m, f)
+            (at_m, f, None)
         }
     };
     let dp = over_box
@@ -277,13 +288,29 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
         .try_inverse()
         .ok_or_else(|| MapFailure("DF(X) is singular at its midpoint".into()))?;
     let ci = |i: usize, j: usize| I::point(c[(i, j)]);
+    // `C F(m)`: with a continued parameter, `C F(m, γ̂) + (C ∂P/∂γ)(Γ − γ̂)`, the product
+    // `C ∂P/∂γ` taken first, so that the cancellation within it is not lost to the offset's
+    // width (the branch's true slope is far smaller than |C| |∂P/∂γ|).
+    let c_f_m: Vec<I> = match (&centre_terms, &over_box.param_jacobian) {
+        (Some((f0, offset)), Some(dp_gamma)) => (0..n)
+            .map(|i| {
+                let mut at_centre = I::point(0.0);
+                let mut slope = I::point(0.0);
+                for j in 0..n {
+                    at_centre += ci(i, j) * f0[j];
+                    slope += ci(i, j) * dp_gamma[j];
+                }
+                at_centre + slope * *offset
+            })
+            .collect(),
+        _ => (0..n)
+            .map(|i| (0..n).fold(I::point(0.0), |a, j| a + ci(i, j) * f_m[j]))
+            .collect(),
+    };
     let mut k = Vec::with_capacity(n);
     let mut contraction = 0.0f64;
     for i in 0..n {
-        let mut acc = mi[i];
-        for j in 0..n {
-            acc -= ci(i, j) * f_m[j];
-        }
+        let mut acc = mi[i] - c_f_m[i];
         let mut row_norm = I::point(0.0);
         for j in 0..n {
             // (I − C DF)_{ij}

@@ -11,6 +11,7 @@ pub mod model_certificate;
 pub mod model_continuation;
 pub mod stability;
 pub mod theorem;
+pub mod tube;
 
 /// The field tables of every document `verify` reads, as Markdown (`verify --fields`).
 pub fn fields_tables() -> String {

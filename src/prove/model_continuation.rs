@@ -1,22 +1,26 @@
 //! Certified continuation of a model's fixed point in one parameter, with its stability, and the
 //! parameter intervals where the stability verdict changes.
 //!
-//! Each segment `[a, b]` of the parameter (exact doubles) is proved by Krawczyk with the
-//! parameter enclosed as the interval `[a, b]`: for every parameter value in it, exactly one
-//! fixed point in the segment's box `X`, and the stability verdict from `DP` over `X × [a, b]`.
-//! Adjacent segments share an endpoint `c`; a **junction** proof at `c` (Krawczyk on `X_i ∩ X_j`
-//! with the parameter `c`) shows that both boxes hold the same fixed point there, so the
-//! segments are one branch. Where stability is undecided the segment is halved, down to a
-//! smallest width; the undecided stretch between a stable and an unstable segment is the
-//! **boundary interval** of the stability change. Steering (the predictor, the widths) is
+//! Each segment `[a, b]` of the parameter (exact doubles) is proved by the parametric Krawczyk
+//! test of [`crate::prove::tube`]: for every parameter value `γ` in it, exactly one fixed point
+//! in the tube's slice `m + v (γ − γ̂) + Y`, and the stability verdict from mean-value
+//! enclosures of the trace, the determinant and `1 ± tr + det` along the branch (second
+//! derivatives from the first-derivative model). Adjacent segments share an endpoint `c`; a
+//! **junction** proof at `c` (Krawczyk on the intersection of the two slices, with the parameter
+//! `c`) shows that both tubes hold the same fixed point there, so the segments are one branch.
+//! Where stability is undecided the segment is halved, down to a smallest width; the undecided
+//! stretch between a stable and an unstable segment is the **boundary interval** of the
+//! stability change. Steering (the predictor, the widths, the tube's centre and slope) is
 //! doubles; every claim is recomputed by `verify`.
 
 use crate::arith::interval::Interval as I;
 use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
 use crate::models::model::ModelTapes;
-use crate::models::model_file::{tapes_of, ModelFile, ORDERS};
+use crate::models::model_file::{second_order_tapes_of, tapes_of, ModelFile, ORDERS};
+use crate::prove::continuation::{select_by, Selection};
 use crate::prove::document::{check_fields, Check};
-use crate::prove::fixed_point::{self, FixedPointProof, Stability};
+use crate::prove::fixed_point::{self, Stability};
+use crate::prove::tube::{TubeMaps, TubeProof};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -24,7 +28,7 @@ use std::collections::BTreeMap;
 /// The document's format name.
 pub const FORMAT: &str = "walker-prove model continuation";
 /// The document's format version.
-pub const FORMAT_VERSION: u64 = 1;
+pub const FORMAT_VERSION: u64 = 2;
 
 /// Every field `verify` reads, with its kind.
 #[rustfmt::skip]
@@ -42,8 +46,11 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("segments", Kind::Claim, "each segment re-proved"),
         field("segments[].lo", Kind::Claim, "the segment's start (exact double); must equal the previous segment's end"),
         field("segments[].hi", Kind::Claim, "the segment's end (exact double)"),
-        field("segments[].m", Kind::Steering, "the Krawczyk centre, used, never trusted"),
-        field("segments[].box", Kind::Claim, "the box X: Krawczyk re-run on it over the segment"),
+        field("segments[].centre", Kind::Steering, "the parameter γ̂ the tube's Taylor forms are centred on (inside the segment), used, never trusted"),
+        field("segments[].m", Kind::Steering, "the tube's point at γ̂, used, never trusted"),
+        field("segments[].v", Kind::Steering, "the tube's slope, used, never trusted"),
+        field("segments[].y", Kind::Claim, "the offset box Y: the parametric Krawczyk test K(Y) ⊂ int Y re-run over the segment"),
+        field("segments[].box", Kind::Claim, "the tube's hull m + v(Γ − γ̂) + Y: must contain the recomputed hull"),
         field("segments[].return_time", Kind::Claim, "must contain the recomputed time enclosure"),
         field("segments[].trace", Kind::Claim, "must contain the recomputed trace of DP"),
         field("segments[].determinant", Kind::Claim, "must contain the recomputed determinant of DP"),
@@ -72,7 +79,10 @@ fn contains(s: &Stored, x: I) -> bool {
 pub struct Segment {
     pub lo: f64,
     pub hi: f64,
+    pub centre: f64,
     pub m: Vec<f64>,
+    pub v: Vec<f64>,
+    pub y: Vec<Stored>,
     #[serde(rename = "box")]
     pub x: Vec<Stored>,
     pub return_time: Stored,
@@ -148,18 +158,66 @@ pub fn boundaries(segments: &[Segment]) -> Vec<Boundary> {
     out
 }
 
-fn segment_of(lo: f64, hi: f64, p: &FixedPointProof) -> Segment {
+fn segment_of(lo: f64, hi: f64, p: &TubeProof) -> Segment {
     Segment {
         lo,
         hi,
+        centre: p.centre,
         m: p.m.clone(),
-        x: p.x.iter().map(|&v| st(v)).collect(),
-        return_time: st(p.over_box.time),
+        v: p.v.clone(),
+        y: p.y.iter().map(|&v| st(v)).collect(),
+        x: p.hull.iter().map(|&v| st(v)).collect(),
+        return_time: st(p.time),
         trace: st(p.stability.trace),
         determinant: st(p.stability.determinant),
         char_at_minus_one: st(p.stability.char_at_minus_one),
         stability: p.stability.verdict,
     }
+}
+
+/// The parametric Krawczyk test on `[lo, hi]`: offset boxes of growing radius from `r0` until
+/// `K(Y) ⊆ int Y` (steering; each attempt is a complete test).
+fn prove_tube(
+    maps: &TubeMaps,
+    (lo, hi): (f64, f64),
+    guess: &[f64],
+    r0: f64,
+) -> Result<TubeProof, MapFailure> {
+    let centre = 0.5 * (lo + hi);
+    let (m, v) = maps.steer(centre, guess)?;
+    let mut r = r0;
+    let mut last = String::new();
+    for _ in 0..6 {
+        let y: Vec<I> = m.iter().map(|_| I::new(-r, r).expect("r > 0")).collect();
+        let p = maps.krawczyk((lo, hi), centre, &m, &v, &y)?;
+        if p.unique {
+            return Ok(p);
+        }
+        let spread =
+            p.k.iter()
+                .fold(0.0f64, |a, k| a.max(k.inf().abs()).max(k.sup().abs()));
+        last = format!(
+            " (offset radius {r:.2e}, ‖I − C DF‖ = {:.3})",
+            p.contraction
+        );
+        if !spread.is_finite() || p.contraction >= 1.0 {
+            break;
+        }
+        r = (4.0 * r).max(1.5 * spread);
+    }
+    Err(MapFailure(format!(
+        "the tube's Krawczyk test did not prove a unique fixed point{last}"
+    )))
+}
+
+/// The tube's slice at parameter `c`: `m + v (c − γ̂) + Y`.
+fn slice(seg: &Segment, c: f64) -> Option<Vec<I>> {
+    let d = I::point(c) - I::point(seg.centre);
+    (0..seg.m.len())
+        .map(|l| {
+            Some(I::point(seg.m[l]) + I::point(seg.v[l]) * d + I::new(seg.y[l][0], seg.y[l][1])?)
+        })
+        .collect()
 }
 
 /// The statement, generated from the claims.
@@ -245,26 +303,35 @@ pub fn run(
     }
     let base = file.params_interval();
     let s = settings(file.order);
+    let second = second_order_tapes_of(&file.kind, index).ok_or_else(|| {
+        MapFailure(format!(
+            "--param: {} has no first-derivative model",
+            file.kind
+        ))
+    })?;
+    let maps = TubeMaps {
+        base: &tapes,
+        second: &second,
+        params: base.clone(),
+        index,
+        settings: s,
+    };
     let point_map = |v: f64| PoincareMap::new(&tapes, params_with(&base, index, I::point(v)), s);
     let mut guess = fixed_point::search(&point_map(a.inf()), &file.guess_f64())?.point;
     let mut lo = a.inf();
     let mut w = width;
     let mut segments: Vec<Segment> = Vec::new();
     let mut junctions = true;
+    // The last offset radius and width, to start the next segment's radius near its need.
+    let mut last_r: Option<(f64, f64)> = None;
     while lo < b.sup() {
         let hi = (lo + w).min(b.sup());
         let hi = if b.sup() - hi < 0.25 * w { b.sup() } else { hi };
-        let centre = 0.5 * (lo + hi);
-        let found = fixed_point::search(&point_map(centre), &guess);
-        let attempt = found.and_then(|f| {
-            let map = PoincareMap::new(
-                &tapes,
-                params_with(&base, index, I::new(lo, hi).expect("lo < hi")),
-                s,
-            )
-            .continuing(index);
-            fixed_point::prove(&map, &f.point)
+        let scale = 1.0 + guess.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let r0 = last_r.map_or(1e-12 * scale, |(r, wr)| {
+            (0.5 * r * ((hi - lo) / wr).powi(2)).max(1e-15 * scale)
         });
+        let attempt = prove_tube(&maps, (lo, hi), &guess, r0);
         let decided = matches!(&attempt, Ok(p) if p.stability.verdict != Stability::Undecided);
         match attempt {
             Ok(p) if decided || w <= min_width => {
@@ -272,6 +339,7 @@ pub fn run(
                 if let Some(prev) = segments.last() {
                     junctions &= junction(&tapes, &base, index, s, prev, &seg);
                 }
+                last_r = Some((p.y[0].sup(), hi - lo));
                 guess = p.m.clone();
                 segments.push(seg);
                 lo = hi;
@@ -314,8 +382,9 @@ pub fn run(
     Ok(doc)
 }
 
-/// The junction of two adjacent segments: at their shared endpoint, Krawczyk on `X_i ∩ X_j`
-/// proves a fixed point there, which is then the unique one of both boxes.
+/// The junction of two adjacent segments: at their shared endpoint `c`, Krawczyk on the
+/// intersection of the two slices at `c` proves a fixed point there, which is then the unique
+/// one of both slices.
 fn junction(
     tapes: &ModelTapes,
     base: &[I],
@@ -327,12 +396,10 @@ fn junction(
     if a.hi != b.lo {
         return false;
     }
-    let Some(x): Option<Vec<I>> =
-        a.x.iter()
-            .zip(&b.x)
-            .map(|(p, q)| I::new(p[0].max(q[0]), p[1].min(q[1])))
-            .collect()
-    else {
+    let (Some(sa), Some(sb)) = (slice(a, a.hi), slice(b, b.lo)) else {
+        return false;
+    };
+    let Some(x): Option<Vec<I>> = sa.iter().zip(&sb).map(|(p, q)| p.intersect(*q)).collect() else {
         return false;
     };
     let map = PoincareMap::new(tapes, params_with(base, index, I::point(a.hi)), s);
@@ -358,7 +425,11 @@ pub fn is_model_continuation(doc: &Value) -> bool {
 /// # Errors
 /// Malformed documents (unknown fields, wrong format, unknown kind or parameter, bad decimals,
 /// wrong dimensions).
-pub fn verify(doc: &Value, progress: Progress) -> Result<Vec<Check>, String> {
+pub fn verify(
+    doc: &Value,
+    selection: &Selection,
+    progress: Progress,
+) -> Result<Vec<Check>, String> {
     check_fields(doc, FIELDS)?;
     let d: ModelContinuation =
         serde_json::from_value(doc.clone()).map_err(|e| format!("malformed: {e}"))?;
@@ -393,10 +464,24 @@ pub fn verify(doc: &Value, progress: Progress) -> Result<Vec<Check>, String> {
         I::from_decimal(&d.to).map_err(|e| format!("`to`: {e}"))?,
     );
     let n = tapes.n_unknowns();
-    if d.segments.iter().any(|s| s.x.len() != n || s.m.len() != n) {
-        return Err(format!("every segment's box and m must have {n} entries"));
+    if d.segments
+        .iter()
+        .any(|s| s.x.len() != n || s.m.len() != n || s.v.len() != n || s.y.len() != n)
+    {
+        return Err(format!(
+            "every segment's box, y, m and v must have {n} entries"
+        ));
     }
+    let second = second_order_tapes_of(&d.kind, index)
+        .ok_or_else(|| format!("`kind` {} has no first-derivative model", d.kind))?;
     let s = settings(d.order);
+    let maps = TubeMaps {
+        base: &tapes,
+        second: &second,
+        params: base.clone(),
+        index,
+        settings: s,
+    };
     let mut checks = Vec::new();
     let (Some(first), Some(last)) = (d.segments.first(), d.segments.last()) else {
         checks.push(Check::new("segments", false, "no segment"));
@@ -413,23 +498,46 @@ pub fn verify(doc: &Value, progress: Progress) -> Result<Vec<Check>, String> {
             first.lo, last.hi, d.from, d.to
         ),
     ));
+    let pick = select_by(
+        d.segments.len(),
+        &|_| true,
+        &|i| d.segments[i].stability,
+        selection,
+    );
+    let total = pick.iter().filter(|&&p| p).count();
+    if total < d.segments.len() {
+        checks.push(Check::new(
+            "sample",
+            true,
+            format!(
+                "{total} of {} segments re-proved (every verdict boundary, the first and the \
+                 last, and a selection); the others and their junctions are taken as claimed",
+                d.segments.len()
+            ),
+        ));
+    }
+    let mut done = 0usize;
     for (k, seg) in d.segments.iter().enumerate() {
+        if !pick[k] {
+            continue;
+        }
+        done += 1;
         let label = format!("segment {k} [{:e}, {:e}]", seg.lo, seg.hi);
-        let Some(range) = I::new(seg.lo, seg.hi) else {
-            checks.push(Check::new(label, false, "not an interval"));
+        let y: Option<Vec<I>> = seg.y.iter().map(|v| I::new(v[0], v[1])).collect();
+        let Some(y) = y else {
+            checks.push(Check::new(
+                label,
+                false,
+                "an offset entry is not an interval",
+            ));
             continue;
         };
-        let x: Option<Vec<I>> = seg.x.iter().map(|v| I::new(v[0], v[1])).collect();
-        let Some(x) = x else {
-            checks.push(Check::new(label, false, "a box entry is not an interval"));
-            continue;
-        };
-        let map = PoincareMap::new(&tapes, params_with(&base, index, range), s).continuing(index);
-        match fixed_point::krawczyk(&map, &seg.m, &x) {
+        match maps.krawczyk((seg.lo, seg.hi), seg.centre, &seg.m, &seg.v, &y) {
             Ok(p) => {
                 let st = &p.stability;
                 let ok = p.unique
-                    && contains(&seg.return_time, p.over_box.time)
+                    && seg.x.iter().zip(&p.hull).all(|(b, h)| contains(b, *h))
+                    && contains(&seg.return_time, p.time)
                     && contains(&seg.trace, st.trace)
                     && contains(&seg.determinant, st.determinant)
                     && contains(&seg.char_at_minus_one, st.char_at_minus_one)
@@ -445,12 +553,15 @@ pub fn verify(doc: &Value, progress: Progress) -> Result<Vec<Check>, String> {
             }
             Err(e) => checks.push(Check::new(label, false, format!("re-proof failed: {e}"))),
         }
-        progress((k + 1) as f64 / d.segments.len() as f64);
+        progress(done as f64 / total.max(1) as f64);
     }
+    // The junctions at the re-proved segments' ends.
     let all_junctions = d
         .segments
         .windows(2)
-        .all(|w| junction(&tapes, &base, index, s, &w[0], &w[1]));
+        .enumerate()
+        .filter(|(i, _)| pick[*i] || pick[i + 1])
+        .all(|(_, w)| junction(&tapes, &base, index, s, &w[0], &w[1]));
     checks.push(Check::new(
         "junctions_proved",
         d.junctions_proved == all_junctions && all_junctions,
@@ -467,4 +578,73 @@ pub fn verify(doc: &Value, progress: Progress) -> Result<Vec<Check>, String> {
         "must be the statement generated from the claims",
     ));
     Ok(checks)
+}
+
+/// Join continuation documents of one model and parameter whose ranges meet end to end (each
+/// one's last segment ending exactly where the next one's first begins), proving the junction
+/// at every join; boundaries and the statement are recomputed from the joined segments.
+///
+/// # Errors
+/// Documents of different models, parameters, orders or other parameter values; ranges that do
+/// not meet exactly; an unknown kind.
+pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, String> {
+    docs.retain(|d| !d.segments.is_empty());
+    docs.sort_by(|a, b| a.segments[0].lo.total_cmp(&b.segments[0].lo));
+    let Some(first) = docs.first().cloned() else {
+        return Err("no document with a segment".into());
+    };
+    let others = |d: &ModelContinuation| {
+        let mut p = d.parameters.clone();
+        p.remove(&d.param);
+        p
+    };
+    for d in &docs {
+        if d.format_version != FORMAT_VERSION
+            || d.kind != first.kind
+            || d.param != first.param
+            || d.order != first.order
+            || others(d) != others(&first)
+        {
+            return Err("the documents are not of one model, parameter and order".into());
+        }
+    }
+    let tapes = tapes_of(&first.kind).ok_or_else(|| format!("unknown kind `{}`", first.kind))?;
+    let index = tapes
+        .parameters
+        .iter()
+        .position(|p| *p == first.param)
+        .ok_or("unknown parameter")?;
+    let mut base = Vec::new();
+    for name in &tapes.parameters {
+        base.push(I::from_decimal(&first.parameters[name]).map_err(|e| format!("`{name}`: {e}"))?);
+    }
+    let s = settings(first.order);
+    let mut segments: Vec<Segment> = Vec::new();
+    let mut junctions = true;
+    for d in &docs {
+        if let Some(prev) = segments.last() {
+            if prev.hi != d.segments[0].lo {
+                return Err(format!(
+                    "the ranges do not meet: one ends at {:e}, the next begins at {:e}",
+                    prev.hi, d.segments[0].lo
+                ));
+            }
+            junctions &= junction(&tapes, &base, index, s, prev, &d.segments[0]);
+        }
+        junctions &= d.junctions_proved;
+        segments.extend(d.segments.iter().cloned());
+    }
+    let last = docs.last().expect("one document");
+    let mut doc = ModelContinuation {
+        from: first.from.clone(),
+        to: last.to.clone(),
+        boundaries: boundaries(&segments),
+        segments,
+        junctions_proved: junctions,
+        statement: String::new(),
+        seconds: docs.iter().map(|d| d.seconds).sum(),
+        ..first
+    };
+    doc.statement = statement(&doc);
+    Ok(doc)
 }

@@ -191,6 +191,21 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
             .filter(|k| !k.holds)
             .map(|k| format!("{}: {}", k.claim, k.detail))
             .collect())
+    } else if format == walker_prove::prove::model_continuation::FORMAT {
+        // The default run re-proves a sample: every verdict boundary, the ends and two more.
+        let sample = continuation::Selection::Sample {
+            count: 2,
+            seed: "the default test run".into(),
+        };
+        let checks = walker_prove::prove::model_continuation::verify(&json, &sample, &mut |_| {})?;
+        if checks.len() < 5 {
+            return Err("verify checked nothing".into());
+        }
+        Ok(checks
+            .iter()
+            .filter(|k| !k.holds)
+            .map(|k| format!("{}: {}", k.claim, k.detail))
+            .collect())
     } else {
         Err(format!("unknown certificate format `{format}`"))
     }

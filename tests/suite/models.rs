@@ -592,3 +592,144 @@ fn pictures_of_models_are_drawn() {
         "titled, with a time axis"
     );
 }
+
+/// The first-derivative model's C¹ enclosure is a C² enclosure of the map: for the rimless
+/// wheel, `P(u) = c √(u² + K)` with `c = cos 2α` and `K = 4 sin γ sin α` (energy), so every
+/// first and second derivative in `u` and `γ` (which enters the section and the chart) has a
+/// closed form.
+#[test]
+fn the_first_derivative_model_encloses_the_rimless_wheels_second_derivatives() {
+    use walker_prove::flow::poincare::{MapSettings, PoincareMap};
+    use walker_prove::models::model::ModelTapes;
+    use walker_prove::models::second_order::SecondOrder;
+    let tapes = ModelTapes::record(&SecondOrder {
+        base: &rimless_wheel::RimlessWheel,
+        param: 0,
+    });
+    let (g, a) = (
+        I::from_decimal("0.1").unwrap(),
+        I::from_decimal("0.3").unwrap(),
+    );
+    let u = I::point(0.5);
+    let map = PoincareMap::new(&tapes, vec![g, a], MapSettings::default()).continuing(0);
+    let e = map
+        .enclose(&[u, I::point(1.0), I::point(0.0)], true)
+        .expect("enclosed");
+    let (jac, col) = (e.jacobian.unwrap(), e.param_jacobian.unwrap());
+    let one = I::point(1.0);
+    let (two, four) = (I::point(2.0), I::point(4.0));
+    let c = (two * a).cos();
+    let k = four * g.sin() * a.sin();
+    let k_g = four * g.cos() * a.sin();
+    let k_gg = -k;
+    let s = u.sqr() + k;
+    let root = s.sqrt();
+    let closed = [
+        ("P", e.unknowns[0], c * root),
+        ("P_u", e.unknowns[1], c * u / root),
+        ("P_γ", e.unknowns[2], c * k_g / (two * root)),
+        ("P_uu", jac[1][0], c * k / (s * root)),
+        ("P_γu", jac[2][0], -(c * u * k_g) / (two * s * root)),
+        ("P_uγ", col[1], -(c * u * k_g) / (two * s * root)),
+        (
+            "P_γγ",
+            col[2],
+            c / two * (k_gg / root - k_g.sqr() / (two * s * root)),
+        ),
+        ("∂P_u/∂(seed)", jac[1][1], c * u / root),
+        ("∂P/∂(seed)", jac[0][1] + one, one),
+    ];
+    for (name, enclosure, exact) in closed {
+        assert!(
+            enclosure.intersect(exact).is_some() && enclosure.wid() < 1e-9,
+            "{name}: {enclosure} against the closed form {exact}"
+        );
+    }
+}
+
+/// The tube's claims contain what a double-precision computation finds inside the segment: the
+/// fixed point lies in its slice `m + v(γ − γ̂) + K(Y)`, and the trace, determinant and
+/// `1 + tr + det` of its derivative lie in the mean-value enclosures, at several slopes across a
+/// segment near the flip, where those enclosures are far narrower than the hull's.
+#[test]
+fn the_tube_encloses_the_fixed_points_and_their_stability_across_a_segment() {
+    use walker_prove::flow::poincare::{MapSettings, PoincareMap};
+    use walker_prove::models::model_file::{second_order_tapes_of, tapes_of};
+    use walker_prove::prove::fixed_point;
+    use walker_prove::prove::tube::TubeMaps;
+    let base = tapes_of("simplest-walker").unwrap();
+    let second = second_order_tapes_of("simplest-walker", 0).unwrap();
+    let settings = MapSettings::default();
+    let maps = TubeMaps {
+        base: &base,
+        second: &second,
+        params: vec![I::point(0.015)],
+        index: 0,
+        settings,
+    };
+    let (lo, hi) = (0.01508836, 0.01508838);
+    let centre = 0.5 * (lo + hi);
+    let (m, v) = maps.steer(centre, &[0.2367, -0.2315]).unwrap();
+    let y: Vec<I> = (0..2).map(|_| I::new(-1e-12, 1e-12).unwrap()).collect();
+    let p = maps.krawczyk((lo, hi), centre, &m, &v, &y).unwrap();
+    assert!(p.unique, "K(Y) = {:?} inside Y", p.k);
+    let st = &p.stability;
+    assert!(
+        st.char_at_minus_one.wid() < 1e-4,
+        "{}",
+        st.char_at_minus_one
+    );
+    for t in [0.0, 0.3, 0.7, 1.0] {
+        let g = lo + t * (hi - lo);
+        let map = PoincareMap::new(&base, vec![I::point(g)], settings);
+        let u = fixed_point::search(&map, &m).unwrap().point;
+        for l in 0..2 {
+            let slice = I::point(m[l]) + I::point(v[l]) * (I::point(g) - I::point(centre)) + p.k[l];
+            assert!(
+                slice.inflate(0.0, 1e-13).contains(u[l]),
+                "γ = {g}: {} ∉ {slice}",
+                u[l]
+            );
+        }
+        let ui: Vec<I> = u.iter().map(|&x| I::point(x)).collect();
+        let dp = map.enclose(&ui, true).unwrap().jacobian.unwrap();
+        let tr = dp[0][0] + dp[1][1];
+        let det = dp[0][0] * dp[1][1] - dp[0][1] * dp[1][0];
+        let pm1 = I::point(1.0) + tr + det;
+        for (name, at_point, tube) in [
+            ("trace", tr, st.trace),
+            ("determinant", det, st.determinant),
+            ("1 + tr + det", pm1, st.char_at_minus_one),
+        ] {
+            assert!(
+                tube.inflate(0.0, 1e-9).contains(at_point.mid()),
+                "γ = {g}: {name} {at_point} ∉ {tube}"
+            );
+        }
+    }
+}
+
+/// The shipped continuation proves the loss of stability in an interval of width at most 1e-6:
+/// stable segments below it, flip-unstable ones above (1 + tr + det certainly negative), one
+/// branch throughout; its boundaries are the ones its verdicts imply.
+#[test]
+fn the_shipped_continuation_locates_the_flip_to_within_a_millionth() {
+    let path = project("proofs/simplest-walker/certificate-continuation-flip.json");
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let b = &doc["boundaries"].as_array().unwrap()[0];
+    assert_eq!(b["below"], "asymptotically stable");
+    assert_eq!(b["above"], "unstable");
+    let (lo, hi) = (b["lo"].as_f64().unwrap(), b["hi"].as_f64().unwrap());
+    assert!(hi - lo <= 1e-6 && lo < hi, "[{lo}, {hi}]");
+    assert_eq!(doc["junctions_proved"], true);
+    for s in doc["segments"].as_array().unwrap() {
+        let (a, z) = (s["lo"].as_f64().unwrap(), s["hi"].as_f64().unwrap());
+        let pm1 = interval(&s["char_at_minus_one"]);
+        if z <= lo {
+            assert_eq!(s["stability"], "asymptotically stable");
+        } else if a >= hi {
+            assert_eq!(s["stability"], "unstable");
+            assert!(pm1.sup() < 0.0, "above the flip 1 + tr + det < 0: {pm1}");
+        }
+    }
+}
