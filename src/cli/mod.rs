@@ -102,6 +102,9 @@ enum Command {
         samples: usize,
         #[arg(long, value_enum, default_value = "csv")]
         format: Format,
+        /// Model files: start from these unknowns instead of the guess (comma-separated).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        start: Option<Vec<f64>>,
     },
     /// The paper's Fig. 3: RK4 root error against step size (f64); writes convergence.svg and
     /// convergence.csv into DIR.
@@ -173,7 +176,15 @@ pub fn run() -> ExitCode {
             duration,
             samples,
             format,
-        } => cmd_simulate(&file, half_phi, torso_rate, duration, samples, format),
+            start,
+        } => {
+            if let Some(code) =
+                models::simulate_if_model(&file, start.as_deref(), matches!(format, Format::Json))
+            {
+                return code;
+            }
+            cmd_simulate(&file, half_phi, torso_rate, duration, samples, format)
+        }
         Command::Convergence {
             file,
             out,

@@ -491,3 +491,135 @@ pub fn merge_if_model(inputs: &[String], out: Option<&str>) -> Option<ExitCode> 
         ExitCode::from(NEGATIVE)
     })
 }
+
+/// `simulate` on a model file; `None` if the file is the walker's. One application of the map
+/// (the period's steps) in doubles from the guess, or from `start` (the unknowns), sampled within
+/// every Taylor step; `json` or CSV on stdout.
+pub fn simulate_if_model(path: &str, start: Option<&[f64]>, json_out: bool) -> Option<ExitCode> {
+    let file = match model_file(path)? {
+        Ok(f) => f,
+        Err(c) => return Some(c),
+    };
+    let tapes = file.tapes();
+    let u = start.map_or_else(|| file.guess_f64(), <[f64]>::to_vec);
+    if u.len() != tapes.n_unknowns() || !u.iter().all(|v| v.is_finite()) {
+        eprintln!(
+            "error: the start needs {} finite values ({})",
+            tapes.n_unknowns(),
+            tapes.unknowns.join(", ")
+        );
+        return Some(ExitCode::from(BAD_INPUT));
+    }
+    let orbit = mc::map_of(&file, &tapes).and_then(|map| map.float_orbit(&u, 10));
+    let samples = match orbit {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("simulate: {e}");
+            return Some(ExitCode::from(NEGATIVE));
+        }
+    };
+    if json_out {
+        let rows: Vec<Value> = samples
+            .iter()
+            .map(|(t, x)| json!({"t": t, "state": x}))
+            .collect();
+        println!(
+            "{}",
+            json!({"kind": file.kind, "variables": tapes.variables, "start": u, "samples": rows})
+        );
+    } else {
+        println!("t,{}", tapes.variables.join(","));
+        for (t, x) in &samples {
+            let row: Vec<String> = x.iter().map(|v| format!("{v:.15e}")).collect();
+            println!("{t:.15e},{}", row.join(","));
+        }
+    }
+    Some(ExitCode::SUCCESS)
+}
+
+/// `enclose` on a model file; `None` if the file is the walker's. The validated map with its
+/// derivative over the box of radius `radius` around the guess: the image, `P(u) − u`, the return
+/// time, the transversality at the crossing and `DP`.
+pub fn enclose_if_model(
+    path: &str,
+    radius: f64,
+    order: Option<usize>,
+    precision: Option<u32>,
+    json_out: bool,
+) -> Option<ExitCode> {
+    let mut file = match model_file(path)? {
+        Ok(f) => f,
+        Err(c) => return Some(c),
+    };
+    if precision.is_some_and(|p| p != 53) {
+        eprintln!("error: --precision above 53 is not available for models yet");
+        return Some(ExitCode::from(BAD_INPUT));
+    }
+    if !(radius.is_finite() && radius >= 0.0) {
+        eprintln!("error: --radius must be a non-negative number");
+        return Some(ExitCode::from(BAD_INPUT));
+    }
+    if let Some(o) = order {
+        if !ORDERS.contains(&o) {
+            eprintln!(
+                "error: --order must be in {}..={}",
+                ORDERS.start(),
+                ORDERS.end()
+            );
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+        file.order = o;
+    }
+    let tapes = file.tapes();
+    let guess = file.guess_f64();
+    let x: Vec<I> = guess
+        .iter()
+        .map(|&v| I::new(v - radius, v + radius).expect("finite"))
+        .collect();
+    let e = match mc::map_of(&file, &tapes).and_then(|map| map.enclose(&x, true)) {
+        Ok(e) => e,
+        Err(err) => {
+            if json_out {
+                println!("{}", json!({"enclosed": false, "reason": err.to_string()}));
+            }
+            eprintln!("enclose: {err}");
+            return Some(ExitCode::from(NEGATIVE));
+        }
+    };
+    let residual: Vec<I> = e.unknowns.iter().zip(&x).map(|(&a, &b)| a - b).collect();
+    let dp = e.jacobian.clone().unwrap_or_default();
+    if json_out {
+        println!(
+            "{}",
+            json!({
+                "enclosed": true, "kind": file.kind, "unknowns": tapes.unknowns,
+                "box": x.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
+                "image": e.unknowns.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
+                "residual": residual.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
+                "return_time": ij(e.time), "transversality": ij(e.transversality),
+                "derivative": dp.iter().map(|r| r.iter().map(|&v| ij(v)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                "steps": e.steps,
+            })
+        );
+    } else {
+        println!(
+            "{} ({path}), box of radius {radius:e} around the guess:",
+            file.kind
+        );
+        for (k, name) in tapes.unknowns.iter().enumerate() {
+            println!(
+                "  {name}: P ∈ {}, P − u ∈ {} (width {:.1e})",
+                e.unknowns[k],
+                residual[k],
+                residual[k].wid()
+            );
+        }
+        println!("  return time ∈ {}, ∇g·f ∈ {}", e.time, e.transversality);
+        for row in &dp {
+            let cells: Vec<String> = row.iter().map(|v| v.to_string()).collect();
+            println!("  DP row: {}", cells.join("  "));
+        }
+        println!("  {} steps", e.steps);
+    }
+    Some(ExitCode::SUCCESS)
+}

@@ -171,17 +171,24 @@ pub fn run(c: ProofCommand) -> ExitCode {
             jacobian_order,
             wrapping,
             precision,
-        } => cmd_enclose(
-            &file,
-            radius,
-            order,
-            json,
-            trace,
-            step_tolerance,
-            jacobian_order,
-            wrapping,
-            precision,
-        ),
+        } => {
+            if let Some(code) =
+                crate::cli::models::enclose_if_model(&file, radius, order, precision, json)
+            {
+                return code;
+            }
+            cmd_enclose(
+                &file,
+                radius,
+                order,
+                json,
+                trace,
+                step_tolerance,
+                jacobian_order,
+                wrapping,
+                precision,
+            )
+        }
     }
 }
 

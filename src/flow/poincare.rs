@@ -882,6 +882,9 @@ impl<'a> PoincareMap<'a> {
         let mut time = I::point(0.0);
         let mut steps = 0;
         let mut split_steps = 0;
+        // A cap on the next step after one that could not exclude a crossing, and how often.
+        let mut h_cap: Option<f64> = None;
+        let mut shortened = 0;
         loop {
             if steps >= self.settings.max_steps || time.inf() > self.settings.max_time {
                 return fail(format!(
@@ -899,6 +902,9 @@ impl<'a> PoincareMap<'a> {
                 return fail("the state left the range of doubles");
             }
             let mut h = self.step_size(&centre_f);
+            if let Some(cap) = h_cap {
+                h = h.min(cap);
+            }
             let predicted = self.predicted_crossing(&centre_f, h, time.mid());
             if let Some(tc) = predicted {
                 if tc > 0.8 * h {
@@ -942,6 +948,14 @@ impl<'a> PoincareMap<'a> {
             if from < h && !self.no_counting_zero(&whole) {
                 split_steps += 1;
                 if !self.clear_over(&st, (from, h), &basis, &r, 6) {
+                    // Steering: a step ending just before a crossing (where g's enclosure
+                    // already reaches 0) is redone shorter, so that the crossing falls well
+                    // inside a later step.
+                    if shortened < 4 {
+                        shortened += 1;
+                        h_cap = Some(0.5 * h);
+                        continue;
+                    }
                     return fail(format!(
                         "a crossing that may count is not excluded in the step from t ≈ {:.6} \
                          (length {h:.3e})",
@@ -949,6 +963,7 @@ impl<'a> PoincareMap<'a> {
                     ));
                 }
             }
+            h_cap = None;
             // Advance the set and the C¹ part: x(h) ∈ T(c, h) + x_p(U) h^p + J(H, h) B r.
             let p = self.settings.order;
             let hp = I::point(h);

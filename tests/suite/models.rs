@@ -733,3 +733,43 @@ fn the_shipped_continuation_locates_the_flip_to_within_a_millionth() {
         }
     }
 }
+
+/// `simulate` and `enclose` on a model file, through the binary: the validated image of the
+/// guess contains where the double-precision orbit from it meets the section; bad options exit 2.
+#[test]
+fn simulate_and_enclose_run_on_model_files() {
+    let vdp = project("proofs/van-der-pol/params.toml");
+    let o = run(&["simulate", &vdp]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,x,y"));
+    let last: Vec<f64> = lines
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let o = run(&["enclose", &vdp, "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    let y = interval(&j["image"][1]);
+    assert!(
+        y.inflate(0.0, 1e-9).contains(last[2]) && y.wid() < 1e-9,
+        "{y} against the orbit's {}",
+        last[2]
+    );
+    assert!(interval(&j["return_time"])
+        .inflate(0.0, 1e-9)
+        .contains(last[0]));
+    let o = run(&["enclose", &vdp, "--radius", "1e-6", "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(json(&o)["derivative"].as_array().unwrap().len(), 2);
+    for bad in [
+        vec!["enclose", &vdp, "--precision", "128"],
+        vec!["enclose", &vdp, "--radius", "-1"],
+        vec!["simulate", &vdp, "--start", "0"],
+    ] {
+        assert_eq!(code(&run(&bad)), 2, "{bad:?}");
+    }
+}
