@@ -250,6 +250,68 @@ fn map_for<'a>(
     PoincareMap::new(tapes, params, s).iterated(period)
 }
 
+/// The recorded model a document names (by `kind`, and for kind `ode` by its formulas as
+/// written), with its parameters' exact enclosures (the named ones in the tape's order, then the
+/// formulas' decimal constants).
+///
+/// # Errors
+/// An unknown kind, formulas that do not parse or do not go with the kind, parameters that are
+/// not exactly the model's, bad decimals.
+pub fn recorded_model(
+    kind: &str,
+    formulas: Option<&crate::models::formula::Formulas>,
+    parameters: &std::collections::BTreeMap<String, String>,
+) -> Result<
+    (
+        ModelTapes,
+        Option<crate::models::formula::FormulaModel>,
+        Vec<I>,
+    ),
+    String,
+> {
+    let names: Vec<String> = parameters.keys().cloned().collect();
+    let formula_model = match (kind, formulas) {
+        ("ode", Some(f)) => Some(
+            crate::models::formula::FormulaModel::parse(f, &names)
+                .map_err(|e| format!("`formulas`: {e}"))?,
+        ),
+        ("ode", None) => return Err("kind ode needs `formulas`".into()),
+        (_, Some(_)) => return Err("`formulas` go with kind ode only".into()),
+        _ => None,
+    };
+    let tapes = match &formula_model {
+        Some(m) => ModelTapes::record(m),
+        None => tapes_of(kind).ok_or_else(|| format!("unknown model kind `{kind}`"))?,
+    };
+    let mut expected: Vec<&String> = tapes
+        .parameters
+        .iter()
+        .filter(|p| !p.starts_with('#'))
+        .collect();
+    expected.sort();
+    if names.iter().ne(expected.iter().copied()) {
+        return Err(format!(
+            "`parameters` must name exactly: {}",
+            tapes
+                .parameters
+                .iter()
+                .filter(|p| !p.starts_with('#'))
+                .cloned()
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    let mut params = Vec::new();
+    for name in tapes.parameters.iter().filter(|p| !p.starts_with('#')) {
+        let text = &parameters[name];
+        params.push(I::from_decimal(text).map_err(|e| format!("parameter `{name}`: {e}"))?);
+    }
+    for d in formula_model.iter().flat_map(|m| m.decimals.iter()) {
+        params.push(I::from_decimal(d).map_err(|e| format!("constant `{d}`: {e}"))?);
+    }
+    Ok((tapes, formula_model, params))
+}
+
 /// The map's `min_time` for a file: for an ODE (whose guess lies on the section) half the return
 /// time from the guess, rounded to six digits (steering that becomes part of the map's
 /// definition, recorded as an input); zero for models with a reset.
@@ -370,22 +432,8 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             "unsupported format (this tool reads {FORMAT} version {FORMAT_VERSION})"
         ));
     }
-    let names: Vec<String> = cert.parameters.keys().cloned().collect();
-    let formula_model = match (&cert.kind[..], &cert.formulas) {
-        ("ode", Some(f)) => Some(
-            crate::models::formula::FormulaModel::parse(f, &names)
-                .map_err(|e| format!("`formulas`: {e}"))?,
-        ),
-        ("ode", None) => return Err("kind ode needs `formulas`".into()),
-        (_, Some(_)) => return Err("`formulas` go with kind ode only".into()),
-        _ => None,
-    };
-    let tapes = match &formula_model {
-        Some(m) => ModelTapes::record(m),
-        None => {
-            tapes_of(&cert.kind).ok_or_else(|| format!("unknown model kind `{}`", cert.kind))?
-        }
-    };
+    let (tapes, _formula_model, params) =
+        recorded_model(&cert.kind, cert.formulas.as_ref(), &cert.parameters)?;
     if !(cert.min_time.is_finite() && cert.min_time >= 0.0) {
         return Err("`min_time` must be a non-negative number".into());
     }
@@ -395,32 +443,6 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             ORDERS.start(),
             ORDERS.end()
         ));
-    }
-    let names: Vec<&String> = cert.parameters.keys().collect();
-    let mut expected: Vec<String> = tapes
-        .parameters
-        .iter()
-        .filter(|p| !p.starts_with('#'))
-        .cloned()
-        .collect();
-    expected.sort();
-    if names
-        .iter()
-        .map(|s| s.as_str())
-        .ne(expected.iter().map(String::as_str))
-    {
-        return Err(format!(
-            "`parameters` must name exactly: {}",
-            tapes.parameters.join(", ")
-        ));
-    }
-    let mut params = Vec::new();
-    for name in tapes.parameters.iter().filter(|p| !p.starts_with('#')) {
-        let text = &cert.parameters[name];
-        params.push(I::from_decimal(text).map_err(|e| format!("parameter `{name}`: {e}"))?);
-    }
-    for d in formula_model.iter().flat_map(|m| m.decimals.iter()) {
-        params.push(I::from_decimal(d).map_err(|e| format!("constant `{d}`: {e}"))?);
     }
     let m = tapes.n_unknowns();
     let c = &cert.claims;

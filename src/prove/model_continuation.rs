@@ -16,7 +16,7 @@
 use crate::arith::interval::Interval as I;
 use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
 use crate::models::model::ModelTapes;
-use crate::models::model_file::{second_order_tapes_of, tapes_of, ModelFile, ORDERS};
+use crate::models::model_file::{second_order_tapes_of, ModelFile, ORDERS};
 use crate::prove::continuation::{select_by, Selection};
 use crate::prove::document::{check_fields, Check};
 use crate::prove::fixed_point::{self, Stability};
@@ -43,6 +43,8 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("from", Kind::Input, "the range's start (decimal): the first segment must start at or below it"),
         field("to", Kind::Input, "the range's end (decimal): the last segment must end at or above it"),
         field("order", Kind::Input, "the Taylor order, re-run"),
+        field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
+        field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
         field("segments", Kind::Claim, "each segment re-proved"),
         field("segments[].lo", Kind::Claim, "the segment's start (exact double); must equal the previous segment's end"),
         field("segments[].hi", Kind::Claim, "the segment's end (exact double)"),
@@ -113,6 +115,9 @@ pub struct ModelContinuation {
     pub from: String,
     pub to: String,
     pub order: usize,
+    pub min_time: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formulas: Option<crate::models::formula::Formulas>,
     pub segments: Vec<Segment>,
     pub junctions_proved: bool,
     pub boundaries: Vec<Boundary>,
@@ -121,10 +126,28 @@ pub struct ModelContinuation {
     pub seconds: f64,
 }
 
-fn settings(order: usize) -> MapSettings {
+fn settings(order: usize, min_time: f64) -> MapSettings {
     MapSettings {
         order,
+        min_time,
         ..MapSettings::default()
+    }
+}
+
+/// The first-derivative model of a recorded one, in parameter `index`.
+fn second_order(
+    kind: &str,
+    formula_model: Option<&crate::models::formula::FormulaModel>,
+    index: usize,
+) -> Option<ModelTapes> {
+    match formula_model {
+        Some(m) => Some(ModelTapes::record(
+            &crate::models::second_order::SecondOrder {
+                base: m,
+                param: index,
+            },
+        )),
+        None => second_order_tapes_of(kind, index),
     }
 }
 
@@ -283,17 +306,12 @@ pub fn run(
     progress: Progress,
 ) -> Result<ModelContinuation, MapFailure> {
     let start = std::time::Instant::now();
-    if file.formulas.is_some() {
-        // Its map needs `min_time` and the formulas in the document; neither is carried yet.
-        return Err(MapFailure(
-            "--param: continuation of formula (kind = \"ode\") models is not available yet".into(),
-        ));
-    }
     let tapes = file.tapes();
+    let formula_model = file.formula_model();
     let index = tapes
         .parameters
         .iter()
-        .position(|p| p == param)
+        .position(|p| p == param && !p.starts_with('#'))
         .ok_or_else(|| MapFailure(format!("--param {param}: not a parameter of {}", file.kind)))?;
     let (Ok(a), Ok(b)) = (I::from_decimal(from), I::from_decimal(to)) else {
         return Err(MapFailure("--from and --to must be decimals".into()));
@@ -302,8 +320,9 @@ pub fn run(
         return Err(MapFailure("--from must be below --to".into()));
     }
     let base = file.params_interval();
-    let s = settings(file.order);
-    let second = second_order_tapes_of(&file.kind, index).ok_or_else(|| {
+    let min_time = crate::prove::model_certificate::min_time_for(file, &tapes)?;
+    let s = settings(file.order, min_time);
+    let second = second_order(&file.kind, formula_model.as_ref(), index).ok_or_else(|| {
         MapFailure(format!(
             "--param: {} has no first-derivative model",
             file.kind
@@ -371,6 +390,8 @@ pub fn run(
         from: from.into(),
         to: to.into(),
         order: file.order,
+        min_time,
+        formulas: file.formulas.clone(),
         boundaries: boundaries(&segments),
         segments,
         junctions_proved: junctions,
@@ -438,27 +459,22 @@ pub fn verify(
             "unsupported format (this tool reads {FORMAT} version {FORMAT_VERSION})"
         ));
     }
-    let tapes = tapes_of(&d.kind).ok_or_else(|| format!("unknown model kind `{}`", d.kind))?;
     if !ORDERS.contains(&d.order) {
         return Err("`order` out of range".into());
     }
-    let mut expected = tapes.parameters.clone();
-    expected.sort();
-    if d.parameters.keys().ne(expected.iter()) {
-        return Err(format!(
-            "`parameters` must name exactly: {}",
-            tapes.parameters.join(", ")
-        ));
+    if !(d.min_time.is_finite() && d.min_time >= 0.0) {
+        return Err("`min_time` must be a non-negative number".into());
     }
+    let (tapes, formula_model, base) = crate::prove::model_certificate::recorded_model(
+        &d.kind,
+        d.formulas.as_ref(),
+        &d.parameters,
+    )?;
     let index = tapes
         .parameters
         .iter()
-        .position(|p| *p == d.param)
+        .position(|p| *p == d.param && !p.starts_with('#'))
         .ok_or_else(|| format!("`param` {} is not a parameter", d.param))?;
-    let mut base = Vec::new();
-    for name in &tapes.parameters {
-        base.push(I::from_decimal(&d.parameters[name]).map_err(|e| format!("`{name}`: {e}"))?);
-    }
     let (from, to) = (
         I::from_decimal(&d.from).map_err(|e| format!("`from`: {e}"))?,
         I::from_decimal(&d.to).map_err(|e| format!("`to`: {e}"))?,
@@ -472,9 +488,9 @@ pub fn verify(
             "every segment's box, y, m and v must have {n} entries"
         ));
     }
-    let second = second_order_tapes_of(&d.kind, index)
+    let second = second_order(&d.kind, formula_model.as_ref(), index)
         .ok_or_else(|| format!("`kind` {} has no first-derivative model", d.kind))?;
-    let s = settings(d.order);
+    let s = settings(d.order, d.min_time);
     let maps = TubeMaps {
         base: &tapes,
         second: &second,
@@ -603,22 +619,24 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
             || d.kind != first.kind
             || d.param != first.param
             || d.order != first.order
+            || d.min_time != first.min_time
+            || d.formulas != first.formulas
             || others(d) != others(&first)
         {
             return Err("the documents are not of one model, parameter and order".into());
         }
     }
-    let tapes = tapes_of(&first.kind).ok_or_else(|| format!("unknown kind `{}`", first.kind))?;
+    let (tapes, _, base) = crate::prove::model_certificate::recorded_model(
+        &first.kind,
+        first.formulas.as_ref(),
+        &first.parameters,
+    )?;
     let index = tapes
         .parameters
         .iter()
         .position(|p| *p == first.param)
         .ok_or("unknown parameter")?;
-    let mut base = Vec::new();
-    for name in &tapes.parameters {
-        base.push(I::from_decimal(&first.parameters[name]).map_err(|e| format!("`{name}`: {e}"))?);
-    }
-    let s = settings(first.order);
+    let s = settings(first.order, first.min_time);
     let mut segments: Vec<Segment> = Vec::new();
     let mut junctions = true;
     for d in &docs {

@@ -714,7 +714,7 @@ fn the_tube_encloses_the_fixed_points_and_their_stability_across_a_segment() {
 /// branch throughout; its boundaries are the ones its verdicts imply.
 #[test]
 fn the_shipped_continuation_locates_the_flip_to_within_a_millionth() {
-    let path = project("proofs/simplest-walker/certificate-continuation-flip.json");
+    let path = project("proofs/simplest-walker/certificate-continuation-slope.json");
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let b = &doc["boundaries"].as_array().unwrap()[0];
     assert_eq!(b["below"], "asymptotically stable");
@@ -772,4 +772,60 @@ fn simulate_and_enclose_run_on_model_files() {
     ] {
         assert_eq!(code(&run(&bad)), 2, "{bad:?}");
     }
+}
+
+/// `continue` on a formula file, in two pieces that meet at an exact double, joined by
+/// `continue-merge` (the junction at the join proved) and re-verified; pieces with a gap between
+/// them are refused.
+#[test]
+fn formula_files_continue_in_pieces_that_merge_and_verify() {
+    let d = scratch("ode-continuation");
+    let vdp = project("proofs/van-der-pol/params.toml");
+    let join = "1.000005"; // not a double: its enclosure's ends differ
+    let exact = "1.0000050000000000327560201185406185686588287353515625"; // the double above it
+    let piece = |from: &str, to: &str, name: &str| {
+        let path = d.join(name).to_string_lossy().into_owned();
+        let o = run(&[
+            "continue",
+            &vdp,
+            "--param",
+            "mu",
+            "--from",
+            from,
+            "--to",
+            to,
+            "--width",
+            "2e-6",
+            "--min-width",
+            "1e-9",
+            "--max-width",
+            "4e-6",
+            "-o",
+            &path,
+        ]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        path
+    };
+    let a = piece("1", exact, "a.json");
+    let b = piece(exact, "1.00001", "b.json");
+    let merged = d.join("merged.json").to_string_lossy().into_owned();
+    let o = run(&["continue-merge", &a, &b, "-o", &merged]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&merged).unwrap()).unwrap();
+    assert_eq!(doc["formulas"]["field"][1], "mu*(1 - x^2)*y - x");
+    assert!(doc["min_time"].as_f64().unwrap() > 0.0);
+    assert!(doc["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|s| s["stability"] == "asymptotically stable"));
+    assert_eq!(code(&run(&["verify", &merged])), 0);
+    let c = piece(join, "1.00001", "c.json");
+    let o = run(&["continue-merge", &a, &c, "-o", &merged]);
+    assert_eq!(code(&o), 2, "a gap of one ulp is refused: {}", stderr(&o));
+    // The hidden decimal constants of the formulas are not parameters to continue in.
+    let o = run(&[
+        "continue", &vdp, "--param", "#0", "--from", "1", "--to", "1.1",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
 }
