@@ -28,6 +28,22 @@ fn model_file(path: &str) -> Option<Result<ModelFile, ExitCode>> {
     }))
 }
 
+/// `--order`, checked against [`ORDERS`], replacing the file's.
+fn set_order(file: &mut ModelFile, order: Option<usize>) -> Result<(), ExitCode> {
+    if let Some(o) = order {
+        if !ORDERS.contains(&o) {
+            eprintln!(
+                "error: --order must be in {}..={}",
+                ORDERS.start(),
+                ORDERS.end()
+            );
+            return Err(ExitCode::from(BAD_INPUT));
+        }
+        file.order = o;
+    }
+    Ok(())
+}
+
 /// `search` on a model file; `None` if the file is the walker's.
 pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
     let file = match model_file(path)? {
@@ -95,16 +111,8 @@ pub fn certify_if_model(
         );
         return Some(ExitCode::from(BAD_INPUT));
     }
-    if let Some(o) = order {
-        if !ORDERS.contains(&o) {
-            eprintln!(
-                "error: --order must be in {}..={}",
-                ORDERS.start(),
-                ORDERS.end()
-            );
-            return Some(ExitCode::from(BAD_INPUT));
-        }
-        file.order = o;
+    if let Err(code) = set_order(&mut file, order) {
+        return Some(code);
     }
     let run = match mc::certify(&file) {
         Ok(r) => r,
@@ -559,16 +567,8 @@ pub fn enclose_if_model(
         eprintln!("error: --radius must be a non-negative number");
         return Some(ExitCode::from(BAD_INPUT));
     }
-    if let Some(o) = order {
-        if !ORDERS.contains(&o) {
-            eprintln!(
-                "error: --order must be in {}..={}",
-                ORDERS.start(),
-                ORDERS.end()
-            );
-            return Some(ExitCode::from(BAD_INPUT));
-        }
-        file.order = o;
+    if let Err(code) = set_order(&mut file, order) {
+        return Some(code);
     }
     let tapes = file.tapes();
     let guess = file.guess_f64();

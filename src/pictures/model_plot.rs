@@ -337,30 +337,13 @@ fn draw_model_branch(
         Stability::Unstable => SWING,
         Stability::Undecided => GREY,
     };
-    let digits = (-(x1 - x0).log10()).ceil().max(0.0) as usize + 2;
     let (y0, y1) = range(segs.iter().flat_map(|s| s.char_at_minus_one));
-    let mut chart = ChartBuilder::on(&top)
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .caption(
-            "1 + tr DP + det DP, enclosed over each segment (blue: stable, orange: unstable, grey: undecided)",
-            (FONT, 14),
-        )
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_labels(6)
-        .x_desc(doc.param.as_str())
-        .x_label_formatter(&|v| format!("{v:.digits$}"))
-        .y_label_formatter(&|v| format!("{v:.4}"))
-        .draw()?;
-    for b in &doc.boundaries {
-        chart.draw_series(std::iter::once(Rectangle::new(
-            [(b.lo, y0), (b.hi, y1)],
-            RGBColor(250, 220, 120).filled(),
-        )))?;
-    }
+    let mut chart = branch_panel(
+        &top,
+        "1 + tr DP + det DP, enclosed over each segment (blue: stable, orange: unstable, grey: undecided)",
+        doc,
+        (x0, x1, y0, y1),
+    )?;
     chart.draw_series(segs.iter().map(|s| {
         Rectangle::new(
             [
@@ -394,28 +377,12 @@ fn draw_model_branch(
         }
     };
     let (m0, m1) = range(segs.iter().map(modulus).chain([1.0]));
-    let mut chart = ChartBuilder::on(&bottom)
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .caption(
-            "largest multiplier modulus (from the enclosures' midpoints; the verdicts above are the proof)",
-            (FONT, 14),
-        )
-        .build_cartesian_2d(x0..x1, m0..m1)?;
-    chart
-        .configure_mesh()
-        .x_labels(6)
-        .x_desc(doc.param.as_str())
-        .x_label_formatter(&|v| format!("{v:.digits$}"))
-        .y_label_formatter(&|v| format!("{v:.4}"))
-        .draw()?;
-    for b in &doc.boundaries {
-        chart.draw_series(std::iter::once(Rectangle::new(
-            [(b.lo, m0), (b.hi, m1)],
-            RGBColor(250, 220, 120).filled(),
-        )))?;
-    }
+    let mut chart = branch_panel(
+        &bottom,
+        "largest multiplier modulus (from the enclosures' midpoints; the verdicts above are the proof)",
+        doc,
+        (x0, x1, m0, m1),
+    )?;
     chart.draw_series(LineSeries::new([(x0, 1.0), (x1, 1.0)], BLACK))?;
     for b in &doc.boundaries {
         let x = 0.5 * (b.lo + b.hi);
@@ -427,4 +394,41 @@ fn draw_model_branch(
     }))?;
     root.present()?;
     Ok(())
+}
+
+type BranchChart<'a> = ChartContext<
+    'a,
+    SVGBackend<'a>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// One panel of the model branch figure: axes in plain decimals (as many digits as the range
+/// needs), the boundary intervals shaded.
+fn branch_panel<'a>(
+    area: &DrawingArea<SVGBackend<'a>, plotters::coord::Shift>,
+    caption: &str,
+    doc: &crate::prove::model_continuation::ModelContinuation,
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+) -> Result<BranchChart<'a>, Box<dyn std::error::Error>> {
+    let digits = (-(x1 - x0).log10()).ceil().max(0.0) as usize + 2;
+    let mut chart = ChartBuilder::on(area)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .caption(caption, (FONT, 14))
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .x_desc(doc.param.as_str())
+        .x_label_formatter(&|v| format!("{v:.digits$}"))
+        .y_label_formatter(&|v| format!("{v:.4}"))
+        .draw()?;
+    for b in &doc.boundaries {
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(b.lo, y0), (b.hi, y1)],
+            RGBColor(250, 220, 120).filled(),
+        )))?;
+    }
+    Ok(chart)
 }

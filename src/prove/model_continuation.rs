@@ -436,6 +436,32 @@ fn junction(
     fixed_point::krawczyk(&map, &m, &x).is_ok_and(|p| p.unique)
 }
 
+/// The document's recorded model, its parameters' enclosures and the continued parameter's
+/// index.
+fn recorded(
+    d: &ModelContinuation,
+) -> Result<
+    (
+        ModelTapes,
+        Option<crate::models::formula::FormulaModel>,
+        Vec<I>,
+        usize,
+    ),
+    String,
+> {
+    let (tapes, formula_model, base) = crate::prove::model_certificate::recorded_model(
+        &d.kind,
+        d.formulas.as_ref(),
+        &d.parameters,
+    )?;
+    let index = tapes
+        .parameters
+        .iter()
+        .position(|p| *p == d.param && !p.starts_with('#'))
+        .ok_or_else(|| format!("`param` {} is not a parameter", d.param))?;
+    Ok((tapes, formula_model, base, index))
+}
+
 /// Whether `doc` is a model continuation (by its `format`).
 pub fn is_model_continuation(doc: &Value) -> bool {
     doc.get("format").and_then(Value::as_str) == Some(FORMAT)
@@ -465,16 +491,7 @@ pub fn verify(
     if !(d.min_time.is_finite() && d.min_time >= 0.0) {
         return Err("`min_time` must be a non-negative number".into());
     }
-    let (tapes, formula_model, base) = crate::prove::model_certificate::recorded_model(
-        &d.kind,
-        d.formulas.as_ref(),
-        &d.parameters,
-    )?;
-    let index = tapes
-        .parameters
-        .iter()
-        .position(|p| *p == d.param && !p.starts_with('#'))
-        .ok_or_else(|| format!("`param` {} is not a parameter", d.param))?;
+    let (tapes, formula_model, base, index) = recorded(&d)?;
     let (from, to) = (
         I::from_decimal(&d.from).map_err(|e| format!("`from`: {e}"))?,
         I::from_decimal(&d.to).map_err(|e| format!("`to`: {e}"))?,
@@ -626,16 +643,7 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
             return Err("the documents are not of one model, parameter and order".into());
         }
     }
-    let (tapes, _, base) = crate::prove::model_certificate::recorded_model(
-        &first.kind,
-        first.formulas.as_ref(),
-        &first.parameters,
-    )?;
-    let index = tapes
-        .parameters
-        .iter()
-        .position(|p| *p == first.param)
-        .ok_or("unknown parameter")?;
+    let (tapes, _, base, index) = recorded(&first)?;
     let s = settings(first.order, first.min_time);
     let mut segments: Vec<Segment> = Vec::new();
     let mut junctions = true;
