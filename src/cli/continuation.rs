@@ -61,7 +61,8 @@ pub enum ContinueCommand {
         #[command(flatten)]
         outputs: Outputs,
     },
-    /// Join the documents of shards 0..n of one `continue` run into one.
+    /// Join the documents of shards 0..n of one `continue` run into one; for model files, pieces
+    /// whose ranges meet at an exact double (the junction at each join is proved).
     ContinueMerge {
         /// The shards' documents.
         #[arg(required = true)]

@@ -97,9 +97,9 @@ enum Command {
         /// Duration (default: one full step, twice the time to the section).
         #[arg(long)]
         duration: Option<f64>,
-        /// Number of output samples.
-        #[arg(long, default_value_t = 200)]
-        samples: usize,
+        /// Number of output samples (the walker; default 200).
+        #[arg(long)]
+        samples: Option<usize>,
         #[arg(long, value_enum, default_value = "csv")]
         format: Format,
         /// Model files: start from these unknowns instead of the guess (comma-separated).
@@ -178,12 +178,30 @@ pub fn run() -> ExitCode {
             format,
             start,
         } => {
-            if let Some(code) =
-                models::simulate_if_model(&file, start.as_deref(), matches!(format, Format::Json))
-            {
+            let walker_only = half_phi.is_some()
+                || torso_rate.is_some()
+                || duration.is_some()
+                || samples.is_some();
+            if let Some(code) = models::simulate_if_model(
+                &file,
+                start.as_deref(),
+                walker_only,
+                matches!(format, Format::Json),
+            ) {
                 return code;
             }
-            cmd_simulate(&file, half_phi, torso_rate, duration, samples, format)
+            if start.is_some() {
+                eprintln!("error: --start is for model files; the walker's start is --half-phi and --torso-rate");
+                return ExitCode::from(BAD_INPUT);
+            }
+            cmd_simulate(
+                &file,
+                half_phi,
+                torso_rate,
+                duration,
+                samples.unwrap_or(200),
+                format,
+            )
         }
         Command::Convergence {
             file,

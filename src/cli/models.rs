@@ -503,11 +503,23 @@ pub fn merge_if_model(inputs: &[String], out: Option<&str>) -> Option<ExitCode> 
 /// `simulate` on a model file; `None` if the file is the walker's. One application of the map
 /// (the period's steps) in doubles from the guess, or from `start` (the unknowns), sampled within
 /// every Taylor step; `json` or CSV on stdout.
-pub fn simulate_if_model(path: &str, start: Option<&[f64]>, json_out: bool) -> Option<ExitCode> {
+pub fn simulate_if_model(
+    path: &str,
+    start: Option<&[f64]>,
+    walker_options: bool,
+    json_out: bool,
+) -> Option<ExitCode> {
     let file = match model_file(path)? {
         Ok(f) => f,
         Err(c) => return Some(c),
     };
+    if walker_options {
+        eprintln!(
+            "error: --half-phi, --torso-rate, --duration and --samples are the walker's; a model's \
+             start is --start, and it runs one application of its map"
+        );
+        return Some(ExitCode::from(BAD_INPUT));
+    }
     let tapes = file.tapes();
     let u = start.map_or_else(|| file.guess_f64(), <[f64]>::to_vec);
     if u.len() != tapes.n_unknowns() || !u.iter().all(|v| v.is_finite()) {
@@ -553,12 +565,20 @@ pub fn enclose_if_model(
     radius: f64,
     order: Option<usize>,
     precision: Option<u32>,
+    walker_options: bool,
     json_out: bool,
 ) -> Option<ExitCode> {
     let mut file = match model_file(path)? {
         Ok(f) => f,
         Err(c) => return Some(c),
     };
+    if walker_options {
+        eprintln!(
+            "error: --trace, --step-tolerance, --jacobian-order and --wrapping are the walker's \
+             integrator's; a model's map takes --order"
+        );
+        return Some(ExitCode::from(BAD_INPUT));
+    }
     if precision.is_some_and(|p| p != 53) {
         eprintln!("error: --precision above 53 is not available for models yet");
         return Some(ExitCode::from(BAD_INPUT));

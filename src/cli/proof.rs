@@ -98,9 +98,9 @@ pub enum ProofCommand {
         /// Taylor order of the flow's Jacobian (default 10, at most the Taylor order).
         #[arg(long)]
         jacobian_order: Option<usize>,
-        /// Wrapping control of the Lohner set.
-        #[arg(long, value_enum, default_value = "parallelepiped")]
-        wrapping: WrappingArg,
+        /// Wrapping control of the Lohner set (default: parallelepiped).
+        #[arg(long, value_enum)]
+        wrapping: Option<WrappingArg>,
         /// Print the enclosure widths at every step.
         #[arg(long)]
         trace: bool,
@@ -172,9 +172,16 @@ pub fn run(c: ProofCommand) -> ExitCode {
             wrapping,
             precision,
         } => {
-            if let Some(code) =
-                crate::cli::models::enclose_if_model(&file, radius, order, precision, json)
-            {
+            let walker_only =
+                trace || step_tolerance.is_some() || jacobian_order.is_some() || wrapping.is_some();
+            if let Some(code) = crate::cli::models::enclose_if_model(
+                &file,
+                radius,
+                order,
+                precision,
+                walker_only,
+                json,
+            ) {
                 return code;
             }
             cmd_enclose(
@@ -185,7 +192,7 @@ pub fn run(c: ProofCommand) -> ExitCode {
                 trace,
                 step_tolerance,
                 jacobian_order,
-                wrapping,
+                wrapping.unwrap_or(WrappingArg::Parallelepiped),
                 precision,
             )
         }

@@ -142,6 +142,29 @@ fn show(s: &Stored) -> String {
     format!("[{:e}, {:e}]", s[0], s[1])
 }
 
+/// The model as a statement names it: the formulas for kind `ode`, else the kind.
+pub fn describe_model(kind: &str, formulas: Option<&crate::models::formula::Formulas>) -> String {
+    match formulas {
+        Some(f) => format!(
+            "the ODE ({})' = ({}) with the section {} = 0 crossed {}",
+            f.variables.join(", "),
+            f.field.join(", "),
+            f.section,
+            f.direction
+        ),
+        None => format!("the {kind} model"),
+    }
+}
+
+/// `" after time T"` for a map whose crossings count only after `T` (nothing for `T = 0`).
+pub fn after_time(min_time: f64) -> String {
+    if min_time > 0.0 {
+        format!(" after time {min_time}")
+    } else {
+        String::new()
+    }
+}
+
 /// The statement, generated from the claims (and nothing else).
 pub fn statement(
     kind: &str,
@@ -182,22 +205,9 @@ pub fn statement(
         "For {} with {} (each decimal exactly), {what} from the unknowns to the first counting \
          crossing of the section{}{} has exactly one fixed point in the box {}; its return time \
          lies in {}; the crossing is transversal and satisfies the counting rule; {stab}.",
-        match formulas {
-            Some(f) => format!(
-                "the ODE ({})' = ({}) with the section {} = 0 crossed {}",
-                f.variables.join(", "),
-                f.field.join(", "),
-                f.section,
-                f.direction
-            ),
-            None => format!("the {kind} model"),
-        },
+        describe_model(kind, formulas),
         params.join(", "),
-        if min_time > 0.0 {
-            format!(" after time {min_time}")
-        } else {
-            String::new()
-        },
+        after_time(min_time),
         if tapes.has_reset {
             " (then the reset)"
         } else {

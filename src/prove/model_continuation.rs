@@ -251,15 +251,28 @@ pub fn statement(doc: &ModelContinuation) -> String {
     if !doc.junctions_proved {
         return "nothing is proved about a branch: a junction is not proved".into();
     }
+    let others: Vec<String> = doc
+        .parameters
+        .iter()
+        .filter(|(k, _)| **k != doc.param)
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect();
     let mut s = format!(
-        "For the {} model, for every {} in [{:e}, {:e}] (which contains [{}, {}]), the map has \
-         exactly one fixed point in the tube of {} boxes, one branch;",
-        doc.kind,
+        "For {}{}, for every {} in [{:e}, {:e}] (which contains [{}, {}]), the map to the first \
+         counting crossing of the section{} has exactly one fixed point in the tube of {} \
+         boxes, one branch;",
+        crate::prove::model_certificate::describe_model(&doc.kind, doc.formulas.as_ref()),
+        if others.is_empty() {
+            String::new()
+        } else {
+            format!(" with {} (each decimal exactly)", others.join(", "))
+        },
         doc.param,
         first.lo,
         last.hi,
         doc.from,
         doc.to,
+        crate::prove::model_certificate::after_time(doc.min_time),
         doc.segments.len()
     );
     // Maximal runs of one verdict.

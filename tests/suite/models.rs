@@ -769,6 +769,16 @@ fn simulate_and_enclose_run_on_model_files() {
         vec!["enclose", &vdp, "--precision", "128"],
         vec!["enclose", &vdp, "--radius", "-1"],
         vec!["simulate", &vdp, "--start", "0"],
+        // The walker's options are refused on a model file, and a model's on the walker's.
+        vec!["enclose", &vdp, "--trace"],
+        vec!["enclose", &vdp, "--wrapping", "qr"],
+        vec!["simulate", &vdp, "--samples", "5"],
+        vec![
+            "simulate",
+            &project("proofs/gomes-ruina-2005/params.toml"),
+            "--start",
+            "1,2",
+        ],
     ] {
         assert_eq!(code(&run(&bad)), 2, "{bad:?}");
     }
