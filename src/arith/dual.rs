@@ -133,6 +133,16 @@ impl<S: Scalar, const N: usize> Scalar for Dual<S, N> {
         (Dual { v: s, d: ds }, Dual { v: c, d: dc })
     }
 
+    /// `(√u)' = u' / (2√u)`.
+    fn sqrt(&self) -> Self {
+        let r = self.v.sqrt();
+        let two_r = r.clone() + r.clone();
+        Dual {
+            d: array::from_fn(|i| self.d[i].clone() / two_r.clone()),
+            v: r,
+        }
+    }
+
     /// `(u²)' = 2u·u'`, with the value from `S::sqr` (tight for intervals).
     fn sqr(&self) -> Self {
         let two_v = self.v.clone() + self.v.clone();
@@ -269,6 +279,14 @@ impl<S: Scalar> Scalar for DualVec<S> {
         let ds = self.d.iter().map(|d| c.clone() * d.clone()).collect();
         let dc = self.d.iter().map(|d| -(s.clone() * d.clone())).collect();
         (DualVec { v: s, d: ds }, DualVec { v: c, d: dc })
+    }
+    fn sqrt(&self) -> Self {
+        let r = self.v.sqrt();
+        let two_r = r.clone() + r.clone();
+        DualVec {
+            d: self.d.iter().map(|d| d.clone() / two_r.clone()).collect(),
+            v: r,
+        }
     }
     fn sqr(&self) -> Self {
         let two_v = self.v.clone() + self.v.clone();

@@ -532,6 +532,16 @@ impl Scalar for Interval {
         Interval::sin_cos(*self)
     }
 
+    /// `√x` if `self` is certainly positive (inari's outward-rounded `sqrt`), else the whole line.
+    #[inline]
+    fn sqrt(&self) -> Self {
+        if !self.0.is_empty() && self.inf() > 0.0 {
+            Interval(self.0.sqrt())
+        } else {
+            Self::ENTIRE
+        }
+    }
+
     #[inline]
     fn sqr(&self) -> Self {
         Interval::sqr(*self)

@@ -1494,6 +1494,26 @@ impl MpInterval {
         }
     }
 
+    /// `√X` at precision `p` if `X` is certainly positive (`lo > 0`), else the entire line.
+    ///
+    /// # Soundness
+    ///
+    /// `√` is increasing: the upper endpoint is [`sqrt_up`] of `hi` (an upper bound of `√hi`),
+    /// and the lower one is `lo / u` rounded down with `u = sqrt_up(lo) ≥ √lo`, so that
+    /// `lo / u ≤ lo / √lo = √lo`.
+    fn sqrt_p(&self, p: u32) -> MpInterval {
+        if self.is_entire() || self.lo.is_zero() || self.lo.is_sign_negative() {
+            return MpInterval::entire();
+        }
+        let up_lo = sqrt_up(&self.lo, p);
+        let up_hi = if self.is_thin() {
+            up_lo
+        } else {
+            sqrt_up(&self.hi, p)
+        };
+        MpInterval::raw(div_r(&self.lo, &up_lo, Round::Down, p), up_hi)
+    }
+
     fn scale2(&self, k: i64) -> MpInterval {
         if self.is_entire() {
             return MpInterval::entire();
@@ -1741,6 +1761,34 @@ fn sin_cos_point(x: &MpFloat, p: u32) -> (MpInterval, MpInterval) {
     (s.round_out(p).clamp_unit(), c.round_out(p).clamp_unit())
 }
 
+/// An upper bound of `√x` for a finite `x > 0`, within a few ulps at precision `p`.
+///
+/// # Soundness
+///
+/// For any `s > 0`, `(s + x/s)/2 ≥ √x` (arithmetic–geometric mean inequality). Every Newton
+/// step here is computed with upward rounding, so each iterate after the first is at least the
+/// exact `(s + x/s)/2` and hence `≥ √x`, whatever the start. The start (a double's square root of
+/// `x` scaled to `[1/2, 2)`) only decides how many steps reach full precision.
+fn sqrt_up(x: &MpFloat, p: u32) -> MpFloat {
+    debug_assert!(x.is_finite() && !x.is_zero() && !x.is_sign_negative());
+    let top = x.exp + 64 * i64::from(x.len);
+    let k = top.div_euclid(2);
+    let y = x.scale2(-2 * k).to_f64(Round::Up);
+    let mut s = MpFloat::from_f64(y.sqrt()).scale2(k);
+    // 53 correct bits at the start, doubling per step; two more steps absorb the rounding.
+    let mut steps = 2;
+    let mut bits = 53;
+    while bits < p {
+        bits *= 2;
+        steps += 1;
+    }
+    for _ in 0..steps {
+        let q = div_r(x, &s, Round::Up, p);
+        s = add_r(&s, &q, Round::Up, p).scale2(-1);
+    }
+    s
+}
+
 /// `x^n` rounded up, for `x ≥ 0` (binary powering at precision `p`).
 fn pow_up(x: &MpFloat, mut n: u64, p: u32) -> MpFloat {
     let mut result = MpFloat::from_i64(1);
@@ -1964,6 +2012,12 @@ impl crate::arith::scalar::Scalar for MpInterval {
     /// All results are intersected with `[−1, 1]`.
     fn sin_cos(&self) -> (Self, Self) {
         self.sin_cos_p(precision())
+    }
+
+    /// `√X` at the working precision if `X` is certainly positive, else the entire line (see
+    /// `sqrt_p`).
+    fn sqrt(&self) -> Self {
+        self.sqrt_p(precision())
     }
 
     /// Tight square: `[min x², max x²]` over the interval, never negative.

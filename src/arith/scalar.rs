@@ -35,6 +35,12 @@ pub trait Scalar:
     /// compute them jointly.
     fn sin_cos(&self) -> (Self, Self);
 
+    /// `√x`. Interval implementations enclose `√x` for every `x` in the operand when the operand
+    /// is certainly positive (`inf > 0`, where `√` is analytic), and return no information (the
+    /// whole line) otherwise: the domain is never restricted silently, so a proof that meets
+    /// `√` of a set reaching 0 or below fails instead of holding on a part of the set.
+    fn sqrt(&self) -> Self;
+
     /// `x²`. Interval implementations should return the tight square (never negative).
     fn sqr(&self) -> Self {
         self.clone() * self.clone()
@@ -52,6 +58,10 @@ impl Scalar for f64 {
     #[inline]
     fn sin_cos(&self) -> (Self, Self) {
         f64::sin_cos(*self)
+    }
+    #[inline]
+    fn sqrt(&self) -> Self {
+        f64::sqrt(*self)
     }
     #[inline]
     fn sqr(&self) -> Self {

@@ -4,7 +4,7 @@
 //! elementary operations to a [`Tape`]. The tape is then replayed order by order over any
 //! coefficient [`Scalar`] (f64, intervals, duals of intervals, multiprecision intervals): the
 //! k-th Taylor coefficient of every intermediate quantity follows from the lower ones by the usual
-//! O(k) recurrences for +, −, ×, ÷, sin and cos (Moore 1966; Jorba & Zou 2005, §2). At order 0 the
+//! O(k) recurrences for +, −, ×, ÷, √, sin and cos (Moore 1966; Jorba & Zou 2005, §2). At order 0 the
 //! replay is plain evaluation. Every coefficient is computed by the coefficient type's own
 //! arithmetic, so over an interval type the replay encloses the true coefficients.
 
@@ -28,6 +28,8 @@ pub enum Op {
     Div(usize, usize),
     Neg(usize),
     Sqr(usize),
+    /// `√` of the operand.
+    Sqrt(usize),
     /// `sin` of the operand; always immediately followed by the matching [`Op::Cos`].
     Sin(usize),
     Cos(usize),
@@ -95,6 +97,9 @@ impl Scalar for Rec {
     fn sqr(&self) -> Self {
         push(Op::Sqr(self.0))
     }
+    fn sqrt(&self) -> Self {
+        push(Op::Sqrt(self.0))
+    }
     fn mag(&self) -> f64 {
         f64::NAN
     }
@@ -135,7 +140,7 @@ impl Tape {
                 Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
                     constant[a] && constant[b]
                 }
-                Op::Neg(a) | Op::Sqr(a) | Op::Sin(a) | Op::Cos(a) => constant[a],
+                Op::Neg(a) | Op::Sqr(a) | Op::Sqrt(a) | Op::Sin(a) | Op::Cos(a) => constant[a],
             };
             constant.push(c);
         }
@@ -194,6 +199,21 @@ pub fn quotient_coefficient<C: Scalar>(a: &[C], b: &[C], q: &[C], k: usize) -> C
         s = s - b[j].clone() * q[k - j].clone();
     }
     s / b[0].clone()
+}
+
+/// The k-th coefficient (k ≥ 1) of `r = √a`, given `r_0..r_{k−1}`:
+/// `r_k = (a_k − Σ_{j=1..k−1} r_j r_{k−j}) / (2 r_0)` (from `r² = a`).
+#[inline]
+pub fn sqrt_coefficient<C: Scalar>(a: &[C], r: &[C], k: usize) -> C {
+    let mut s = C::zero();
+    for j in 1..k.div_ceil(2) {
+        s = s + r[j].clone() * r[k - j].clone();
+    }
+    s = s.clone() + s;
+    if k.is_multiple_of(2) && k > 0 {
+        s = s + r[k / 2].sqr();
+    }
+    (a[k].clone() - s) / (r[0].clone() + r[0].clone())
 }
 
 /// The k-th coefficients (k ≥ 1) of `sin a` and `cos a` from the lower ones:
@@ -311,6 +331,13 @@ impl<'t, C: Scalar> TapeEval<'t, C> {
                 }
             }
             Op::Sqr(a) => square_coefficient(&self.coef[a], k),
+            Op::Sqrt(a) => {
+                if k == 0 {
+                    self.coef[a][0].sqrt()
+                } else {
+                    sqrt_coefficient(&self.coef[a], &self.coef[n], k)
+                }
+            }
             Op::Sin(a) => {
                 let (s, c) = if k == 0 {
                     self.coef[a][0].sin_cos()

@@ -26,8 +26,8 @@ use num_traits::{One, Zero};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 pub use crate::arith::tape::{
-    product_coefficient, quotient_coefficient, sin_cos_coefficient, square_coefficient, Op, Rec,
-    Tape, TapeEval,
+    product_coefficient, quotient_coefficient, sin_cos_coefficient, sqrt_coefficient,
+    square_coefficient, Op, Rec, Tape, TapeEval,
 };
 
 impl Tape {
@@ -289,6 +289,15 @@ impl<S: Scalar> Scalar for Jet<S> {
             (s[k], c[k]) = sin_cos_coefficient(&self.0, &s, &c, k);
         }
         (Jet(s), Jet(c))
+    }
+    fn sqrt(&self) -> Self {
+        let n = self.0.len();
+        let mut r = vec![S::zero(); n];
+        r[0] = self.0[0].sqrt();
+        for k in 1..n {
+            r[k] = sqrt_coefficient(&self.0, &r, k);
+        }
+        Jet(r)
     }
     fn sqr(&self) -> Self {
         Jet((0..self.0.len())

@@ -1,7 +1,7 @@
 //! Models from formulas: an ODE `ẋ = f(x)` written as text, parsed once, evaluated over any
 //! [`Scalar`] (so recorded into the same tapes as a Rust model).
 //!
-//! Grammar: `+ − * /`, `^` with an integer exponent, unary minus, `sin`, `cos`, parentheses,
+//! Grammar: `+ − * /`, `^` with an integer exponent, unary minus, `sin`, `cos`, `sqrt`, parentheses,
 //! numbers, parameters and variables. A number that is not exactly a double (`0.1`) is enclosed
 //! from its decimal text like a parameter, never rounded to a double; integers and other exact
 //! doubles are exact constants.
@@ -35,6 +35,9 @@ pub enum Expr {
     Pow(Box<Expr>, i32),
     Sin(Box<Expr>),
     Cos(Box<Expr>),
+    /// `√`, defined (for proofs) where the argument is certainly positive: on a set reaching 0
+    /// or below its enclosure is the whole line, so no proof goes through there.
+    Sqrt(Box<Expr>),
 }
 
 impl Expr {
@@ -65,6 +68,10 @@ impl Expr {
             ),
             Sin(x) => Mul(b(Cos(x.clone())), b(x.derivative(v))),
             Cos(x) => Neg(b(Mul(b(Sin(x.clone())), b(x.derivative(v))))),
+            Sqrt(x) => Div(
+                b(x.derivative(v)),
+                b(Mul(b(Exact(2.0)), b(Sqrt(x.clone())))),
+            ),
         }
     }
 
@@ -103,9 +110,13 @@ impl Expr {
             }
             Expr::Sin(a) => a.eval(p, x).sin_cos().0,
             Expr::Cos(a) => a.eval(p, x).sin_cos().1,
+            Expr::Sqrt(a) => a.eval(p, x).sqrt(),
         }
     }
 }
+
+/// The function names of the grammar (never names of variables or parameters).
+pub const FUNCTIONS: [&str; 3] = ["sin", "cos", "sqrt"];
 
 /// A parse error, with the byte position in the formula.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,7 +241,7 @@ impl Parser<'_> {
                         .map_or(1, char::len_utf8);
                 }
                 let name = &self.text[start..self.pos];
-                if name == "sin" || name == "cos" {
+                if FUNCTIONS.contains(&name) {
                     if !self.eat('(') {
                         return self.err(format!("`{name}` takes an argument in parentheses"));
                     }
@@ -238,10 +249,10 @@ impl Parser<'_> {
                     if !self.eat(')') {
                         return self.err("expected `)`");
                     }
-                    return Ok(if name == "sin" {
-                        Expr::Sin(Box::new(a))
-                    } else {
-                        Expr::Cos(Box::new(a))
+                    return Ok(match name {
+                        "sin" => Expr::Sin(Box::new(a)),
+                        "cos" => Expr::Cos(Box::new(a)),
+                        _ => Expr::Sqrt(Box::new(a)),
                     });
                 }
                 if let Some(i) = self.variables.iter().position(|v| v == name) {
@@ -252,7 +263,7 @@ impl Parser<'_> {
                 }
                 self.pos = start;
                 self.err(format!(
-                    "unknown name `{name}` (variables: {}; parameters: {}; functions: sin, cos)",
+                    "unknown name `{name}` (variables: {}; parameters: {}; functions: sin, cos, sqrt)",
                     self.variables.join(", "),
                     self.parameters.join(", ")
                 ))
@@ -354,14 +365,19 @@ impl FormulaModel {
         if vars.is_empty() {
             return Err("`variables` must name at least one variable".into());
         }
+        if let Some(f) = parameters.iter().find(|p| FUNCTIONS.contains(&p.as_str())) {
+            return Err(format!(
+                "parameter `{f}`: the name of a function ({})",
+                FUNCTIONS.join(", ")
+            ));
+        }
         for (i, v) in vars.iter().enumerate() {
             let ok = v
                 .chars()
                 .next()
                 .is_some_and(|c| c.is_alphabetic() || c == '_')
                 && v.chars().all(|c| c.is_alphanumeric() || c == '_')
-                && v != "sin"
-                && v != "cos";
+                && !FUNCTIONS.contains(&v.as_str());
             if !ok || vars[..i].contains(v) || parameters.contains(v) {
                 return Err(format!(
                     "variable `{v}`: a new name of letters, digits and _"
@@ -483,7 +499,7 @@ mod tests {
     fn derivatives_match_differences() {
         let vars = names(&["x", "y"]);
         let e = parse(
-            "sin(x*y)/(1 + x^2) - cos(y)^-2",
+            "sin(x*y)/(1 + x^2) - cos(y)^-2 + sqrt(x^2 + y^4 + 1)*y",
             &vars,
             &[],
             &mut Vec::new(),

@@ -202,11 +202,15 @@ pub fn statement(
         None => "the map",
     };
     format!(
-        "For {} with {} (each decimal exactly), {what} from the unknowns to the first counting \
+        "For {}{}, {what} from the unknowns to the first counting \
          crossing of the section{}{} has exactly one fixed point in the box {}; its return time \
          lies in {}; the crossing is transversal and satisfies the counting rule; {stab}.",
         describe_model(kind, formulas),
-        params.join(", "),
+        if params.is_empty() {
+            String::new()
+        } else {
+            format!(" with {} (each decimal exactly)", params.join(", "))
+        },
         after_time(min_time),
         if tapes.has_reset {
             " (then the reset)"

@@ -486,6 +486,52 @@ fn formula_files_van_der_pol_and_the_brusselator_certify() {
     assert_eq!(j["stability"], "asymptotically stable");
 }
 
+/// `ẋ = x(1 − r) − y`, `ẏ = y(1 − r) + x` with `r = √(x² + y²)`: in polar form `ṙ = r(1 − r)`,
+/// `θ̇ = 1`, so the cycle is the unit circle, it meets `x = 0` upwards at `(0, −1)`, its period is
+/// `2π` and its multiplier `e^(−2π)` (from `ṙ`'s derivative −1 at `r = 1`).
+const ROUND_CYCLE: &str = r#"
+[model]
+kind = "ode"
+variables = ["x", "y"]
+field = ["x*(1 - sqrt(x^2 + y^2)) - y", "y*(1 - sqrt(x^2 + y^2)) + x"]
+[section]
+function = "x"
+direction = "increasing"
+[guess]
+point = [0, -1.01]
+"#;
+
+#[test]
+fn a_formula_with_square_roots_certifies_its_closed_form_cycle() {
+    let dir = scratch("sqrt-cycle");
+    let file = write(&dir, "round.toml", ROUND_CYCLE);
+    let o = run(&["certify", &file, "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    let b: Vec<I> = (0..2).map(|k| interval(&j["box"][k])).collect();
+    assert!(b[0].contains(0.0) && b[1].contains(-1.0), "box {b:?}");
+    assert!(b[1].wid() < 1e-10, "box {b:?}");
+    let period = interval(&j["return_time"]);
+    assert!(
+        period.contains(std::f64::consts::TAU) && period.wid() < 1e-10,
+        "{period}"
+    );
+    let decay = (-std::f64::consts::TAU).exp();
+    let ms: Vec<I> = (0..2)
+        .map(|k| interval(&j["multipliers"]["real"][k]))
+        .collect();
+    assert!(
+        ms.iter().any(|m| m.contains(decay) && m.wid() < 1e-9),
+        "{ms:?} vs e^(−2π) = {decay}"
+    );
+    assert_eq!(j["stability"], "asymptotically stable");
+    // A guess at the origin, where √ is not analytic: a negative answer (exit 1), not a crash.
+    let near_origin = ROUND_CYCLE.replace("[0, -1.01]", "[0, -1e-300]");
+    let file = write(&dir, "origin.toml", &near_origin);
+    let o = run(&["certify", &file]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+}
+
 #[test]
 fn formula_files_refuse_bad_formulas_and_forged_formulas() {
     let d = scratch("formulas");

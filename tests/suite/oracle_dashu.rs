@@ -1248,3 +1248,124 @@ fn mp_interval_sin_cos_intervals() {
         t0.elapsed().as_secs_f64()
     );
 }
+
+/// How many `p`-bit steps `hi` lies above the tightest upper bound of `√b` (`hi² ≥ b` is
+/// asserted), and `lo` below the tightest lower bound of `√a` (`lo² ≤ a` asserted), counted
+/// exactly by squaring the stepped endpoints.
+fn sqrt_steps(lo: &Dy, hi: &Dy, a: &Dy, b: &Dy, p: u32) -> (usize, usize) {
+    assert!(lo.mul(lo).le(a), "lo² > a: lo = {lo:?}, a = {a:?}");
+    assert!(b.le(&hi.mul(hi)), "hi² < b: hi = {hi:?}, b = {b:?}");
+    let mut up_steps = 0;
+    let mut h = hi.next_down_p(p);
+    while !h.is_zero() && b.le(&h.mul(&h)) {
+        up_steps += 1;
+        h = h.next_down_p(p);
+    }
+    let mut down_steps = 0;
+    let mut l = lo.next_up_p(p);
+    while l.mul(&l).le(a) {
+        down_steps += 1;
+        l = l.next_up_p(p);
+    }
+    (down_steps, up_steps)
+}
+
+#[test]
+fn sqrt_is_sound_and_tight_over_the_whole_range() {
+    let t0 = Instant::now();
+    let mut rng = Rng(0x5a27_0000_0000_0001);
+    let mut n = 0;
+    // MpInterval at 24 … 512 bits: thin and wide operands with exponents up to ±3000 (far outside
+    // the doubles' range), and exact squares; within 2 p-bit steps of the tightest bounds.
+    for p in [24, 53, 64, 113, 128, 256, 512] {
+        with_precision(p, || {
+            for i in 0..400 {
+                let er = if i % 4 == 0 { 3000 } else { 40 };
+                let mut a = random_dy(&mut rng, p, er);
+                if a.m < IBig::ZERO {
+                    a = a.neg();
+                }
+                let a = if i % 7 == 0 {
+                    // an exact square of a p/2-bit number: √ is then a p-bit number
+                    let r = random_dy(&mut rng, p / 2, 40);
+                    r.mul(&r)
+                } else {
+                    a
+                };
+                let x = mp_of(&a);
+                let r = x.sqrt();
+                let (lo, hi) = bounds(&r);
+                let (d, u) = sqrt_steps(&lo, &hi, &a, &a, p);
+                assert!(d <= 2 && u <= 2, "p = {p}: √{a:?} = {r:?}: {d}, {u} steps");
+                let mut c = random_dy(&mut rng, p, 40);
+                if c.m < IBig::ZERO {
+                    c = c.neg();
+                }
+                let w = x.hull(&mp_of(&c));
+                let (wa, wb) = bounds(&w);
+                let (lo, hi) = bounds(&w.sqrt());
+                let (d, u) = sqrt_steps(&lo, &hi, &wa, &wb, p);
+                assert!(d <= 2 && u <= 2, "p = {p}: √{w:?}: {d}, {u} steps");
+                n += 2;
+            }
+            // No information where √ is not analytic on the whole operand.
+            for x in [
+                MpInterval::from_f64_interval(0.0, 0.0),
+                MpInterval::from_f64_interval(-0.0, 4.0),
+                MpInterval::from_f64_interval(-1.0, 4.0),
+                MpInterval::from_f64_interval(-2.0, -1.0),
+                MpInterval::entire(),
+            ] {
+                assert!(x.sqrt().is_entire(), "√{x:?} must be the entire line");
+            }
+        });
+    }
+    // Doubles (inari's √ behind `Scalar::sqrt`): the tightest bounds over the whole range,
+    // subnormals to MAX, and no information at or below 0 or for NaN-free unbounded operands'
+    // negative parts.
+    let mut points = vec![
+        f64::from_bits(1),
+        f64::MIN_POSITIVE,
+        f64::MIN_POSITIVE / 3.0,
+        0.5,
+        1.0,
+        2.0,
+        4.0,
+        f64::MAX,
+    ];
+    for _ in 0..2_000 {
+        let e = rng.below(2098) as i32 - 1074;
+        points.push(rng.range(1.0, 2.0) * 2f64.powi(e));
+    }
+    for &x in points.iter().filter(|x| **x > 0.0 && x.is_finite()) {
+        let r = Scalar::sqrt(&Interval::point(x));
+        let (lo, hi) = (r.inf(), r.sup());
+        let a = Dy::of_f64(x);
+        let (l, h) = (Dy::of_f64(lo), Dy::of_f64(hi));
+        assert!(l.mul(&l).le(&a) && a.le(&h.mul(&h)), "√{x:e} = {r:?}");
+        let (l1, h1) = (Dy::of_f64(lo.next_up()), Dy::of_f64(hi.next_down()));
+        assert!(
+            a.lt(&l1.mul(&l1)) && h1.mul(&h1).lt(&a),
+            "√{x:e} = {r:?} is not the tightest"
+        );
+        n += 1;
+    }
+    for (a, b) in [
+        (0.0, 0.0),
+        (-0.0, 1.0),
+        (-1.0, 1.0),
+        (-f64::MAX, -f64::MIN_POSITIVE),
+    ] {
+        let r = Scalar::sqrt(&Interval::new(a, b).expect("a valid interval"));
+        assert_eq!(r, Interval::ENTIRE, "√[{a}, {b}]");
+    }
+    let r = Scalar::sqrt(&Interval::new(4.0, f64::INFINITY).expect("a valid interval"));
+    assert!(
+        r.inf() == 2.0 && r.sup() == f64::INFINITY,
+        "√[4, ∞] = {r:?}"
+    );
+    println!(
+        "oracle: {n} square roots (MpInterval at 24 … 512 bits and doubles), sound and within 2 steps of the tightest ({:.2} s)",
+        t0.elapsed().as_secs_f64()
+    );
+}

@@ -309,6 +309,9 @@ impl Scalar for Sym {
         );
         Sym::ratio(scaled as i128, 1024)
     }
+    fn sqrt(&self) -> Sym {
+        panic!("the model under test takes no square roots")
+    }
     fn sin_cos(&self) -> (Sym, Sym) {
         TRIG.with(|t| {
             t.borrow()

@@ -147,6 +147,9 @@ impl Scalar for Q {
             q
         }
     }
+    fn sqrt(&self) -> Q {
+        panic!("the model under test takes no square roots")
+    }
     fn sin_cos(&self) -> (Q, Q) {
         TRIG.with(|t| {
             t.borrow()
