@@ -386,7 +386,7 @@ pub fn plot_if_model(path: &str, out: &str, walk_steps: Option<usize>) -> Option
             .map_err(|e| e.to_string())?;
         written.push(orbit.display().to_string());
         if file.kind == "simplest-walker" {
-            let slope = &file.parameters[0].1.text;
+            let slope = file.parameters[0].1.text();
             let gait = dir.join("gait.svg");
             let title = format!("The simplest walker on the slope {slope}: one period of the gait");
             model_plot::simplest_walker_figure(&map, &found.point, &title, &gait)

@@ -1,5 +1,6 @@
 //! The parameter file of a model other than the Gomes–Ruina walker: `[model] kind = "…"`, the
-//! model's parameters (decimal text kept exactly), `[guess]` with one key per unknown, and an
+//! model's parameters (decimal text kept exactly; a range `[lo, hi]` means every value in it),
+//! `[guess]` with one key per unknown, and an
 //! optional `[certify]` with `order` and `period` (2: an orbit of period two, a fixed point of
 //! the two-step map). A file without `kind` is the Gomes–Ruina walker's
 //! ([`crate::models::gomes_ruina::params`]).
@@ -16,8 +17,8 @@
 use crate::arith::interval::Interval;
 use crate::models::formula::{FormulaModel, Formulas};
 use crate::models::gomes_ruina::params::{
-    check_keys, line_of, number, number_from_value, positive_integer, table_line, toml_document,
-    InputError, Number,
+    check_keys, line_of, number, number_from_value, param_value, param_value_from_value,
+    positive_integer, table_line, toml_document, InputError, Number, ParamValue,
 };
 use crate::models::model::ModelTapes;
 use crate::models::second_order::SecondOrder;
@@ -40,8 +41,9 @@ pub struct ModelFile {
     pub path: String,
     /// The model kind.
     pub kind: String,
-    /// The parameters as written, in the model's order.
-    pub parameters: Vec<(String, Number)>,
+    /// The parameters as written (a decimal, or a range `[lo, hi]` meaning every value in it),
+    /// in the model's order.
+    pub parameters: Vec<(String, ParamValue)>,
     /// The guess, one number per unknown, in the model's order.
     pub guess: Vec<Number>,
     /// The Taylor order.
@@ -163,7 +165,7 @@ impl ModelFile {
                     table_line(model_t, source)
                 ))
             })?;
-            let n = number(item, &format!("model.{name}"), source, &err)?;
+            let n = param_value(item, &format!("model.{name}"), source, &err)?;
             parameters.push((name.clone(), n));
         }
         for &(name, lo, hi) in physical_ranges(&kind) {
@@ -171,11 +173,12 @@ impl ModelFile {
                 .iter()
                 .find(|(k, _)| k == name)
                 .expect("ranges name parameters");
-            let x = Interval::from_decimal(&n.text).expect("checked by number()");
+            let x = n.enclosure();
             if !(x.inf() >= lo && x.sup() <= hi) {
                 return Err(err(format!(
                     "`model.{name}` (line {}) = {} is outside the physical range [{lo}, {hi}]",
-                    n.line, n.text
+                    n.lo.line,
+                    n.text()
                 )));
             }
         }
@@ -240,11 +243,7 @@ impl ModelFile {
     /// The parameters' exact enclosures (for an `ode` file, followed by the formulas' decimal
     /// constants).
     pub fn params_interval(&self) -> Vec<Interval> {
-        let mut p: Vec<Interval> = self
-            .parameters
-            .iter()
-            .map(|(_, n)| Interval::from_decimal(&n.text).expect("checked by parse"))
-            .collect();
+        let mut p: Vec<Interval> = self.parameters.iter().map(|(_, n)| n.enclosure()).collect();
         if let Some(m) = self.formula_model() {
             p.extend(
                 m.decimals
@@ -328,7 +327,7 @@ fn parse_ode(
     )?;
     let variables = string_list(model_t, "variables", "model", source, err)?;
     let field = string_list(model_t, "field", "model", source, err)?;
-    let mut parameters: Vec<(String, Number)> = Vec::new();
+    let mut parameters: Vec<(String, ParamValue)> = Vec::new();
     if let Some(item) = model_t.get("parameters") {
         let Some(table) = item.as_inline_table() else {
             return Err(err(format!(
@@ -339,7 +338,7 @@ fn parse_ode(
         for (k, v) in table.iter() {
             parameters.push((
                 k.to_string(),
-                number_from_value(v, &format!("model.parameters.{k}"), source, err)?,
+                param_value_from_value(v, &format!("model.parameters.{k}"), source, err)?,
             ));
         }
     }

@@ -25,7 +25,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("format", Kind::Input, "must name this format"),
         field("format_version", Kind::Input, "must be this version"),
         field("kind", Kind::Input, "the model, recorded anew from this tool's code"),
-        field("parameters", Kind::Input, "each decimal text re-enclosed exactly"),
+        field("parameters", Kind::Input, "each decimal text, or range `[lo, hi]` (every value in it), re-enclosed exactly"),
         field("order", Kind::Input, "the Taylor order, re-run"),
         field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
         field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
@@ -142,6 +142,33 @@ fn show(s: &Stored) -> String {
     format!("[{:e}, {:e}]", s[0], s[1])
 }
 
+/// The parameters of a statement, from their recorded texts: " with a = 1 and every
+/// mu ∈ [0.99, 1.01] (each decimal exactly)", or nothing for a model without parameters.
+pub fn parameter_phrase<'a>(parameters: impl Iterator<Item = (&'a str, &'a str)>) -> String {
+    let (mut points, mut ranges) = (Vec::new(), Vec::new());
+    for (k, v) in parameters {
+        if v.trim_start().starts_with('[') {
+            ranges.push(format!("{k} ∈ {v}"));
+        } else {
+            points.push(format!("{k} = {v}"));
+        }
+    }
+    let ranges = if ranges.is_empty() {
+        String::new()
+    } else {
+        format!("every {}", ranges.join(" and every "))
+    };
+    match (points.is_empty(), ranges.is_empty()) {
+        (true, true) => String::new(),
+        (false, true) => format!(" with {} (each decimal exactly)", points.join(", ")),
+        (true, false) => format!(" with {ranges} (each decimal exactly)"),
+        (false, false) => format!(
+            " with {} and {ranges} (each decimal exactly)",
+            points.join(", ")
+        ),
+    }
+}
+
 /// The model as a statement names it: the formulas for kind `ode`, else the kind.
 pub fn describe_model(kind: &str, formulas: Option<&crate::models::formula::Formulas>) -> String {
     match formulas {
@@ -177,10 +204,7 @@ pub fn statement(
     if !c.unique {
         return "nothing is proved: K(X) is not inside X".into();
     }
-    let params: Vec<String> = parameters
-        .iter()
-        .map(|(k, v)| format!("{k} = {v}"))
-        .collect();
+    let params = parameter_phrase(parameters.iter().map(|(k, v)| (k.as_str(), v.as_str())));
     let bx: Vec<String> = tapes
         .unknowns
         .iter()
@@ -202,15 +226,10 @@ pub fn statement(
         None => "the map",
     };
     format!(
-        "For {}{}, {what} from the unknowns to the first counting \
+        "For {}{params}, {what} from the unknowns to the first counting \
          crossing of the section{}{} has exactly one fixed point in the box {}; its return time \
          lies in {}; the crossing is transversal and satisfies the counting rule; {stab}.",
         describe_model(kind, formulas),
-        if params.is_empty() {
-            String::new()
-        } else {
-            format!(" with {} (each decimal exactly)", params.join(", "))
-        },
         after_time(min_time),
         if tapes.has_reset {
             " (then the reset)"
@@ -250,9 +269,14 @@ fn claims_of(p: &FixedPointProof, lower: Option<&(Vec<I>, bool)>) -> Claims {
     }
 }
 
+/// The map, with the widest parameter given as a range (`texts[k]` starting with `[`), if any,
+/// carried in the Lohner set: then `F(m)` is enclosed by the mean-value form in it, as in a
+/// continuation's box segment, instead of being wrapped at every step. A range's width is
+/// never narrowed: the proof holds for every value in every range.
 fn map_for<'a>(
     tapes: &'a ModelTapes,
     params: Vec<I>,
+    texts: &[String],
     order: usize,
     period: usize,
     min_time: f64,
@@ -261,7 +285,19 @@ fn map_for<'a>(
         min_time,
         ..settings(order)
     };
-    PoincareMap::new(tapes, params, s).iterated(period)
+    let widest = (0..texts.len())
+        .filter(|&k| texts[k].trim_start().starts_with('['))
+        .max_by(|&a, &b| params[a].wid().total_cmp(&params[b].wid()));
+    let map = PoincareMap::new(tapes, params, s).iterated(period);
+    match widest {
+        Some(k) => map.continuing(k),
+        None => map,
+    }
+}
+
+/// A file's parameters' texts, in the model's order.
+fn texts_of(file: &ModelFile) -> Vec<String> {
+    file.parameters.iter().map(|(_, v)| v.text()).collect()
 }
 
 /// The recorded model a document names (by `kind`, and for kind `ode` by its formulas as
@@ -318,7 +354,10 @@ pub fn recorded_model(
     let mut params = Vec::new();
     for name in tapes.parameters.iter().filter(|p| !p.starts_with('#')) {
         let text = &parameters[name];
-        params.push(I::from_decimal(text).map_err(|e| format!("parameter `{name}`: {e}"))?);
+        params.push(
+            crate::models::gomes_ruina::params::enclose_recorded(text)
+                .map_err(|e| format!("parameter `{name}`: {e}"))?,
+        );
     }
     for d in formula_model.iter().flat_map(|m| m.decimals.iter()) {
         params.push(I::from_decimal(d).map_err(|e| format!("constant `{d}`: {e}"))?);
@@ -333,7 +372,7 @@ pub fn min_time_for(file: &ModelFile, tapes: &ModelTapes) -> Result<f64, MapFail
     if file.formulas.is_none() {
         return Ok(0.0);
     }
-    let map = map_for(tapes, file.params_interval(), file.order, 1, 0.0);
+    let map = map_for(tapes, file.params_interval(), &[], file.order, 1, 0.0);
     let (_, t) = map.float_map(&file.guess_f64())?;
     let half: f64 = format!("{:.5e}", 0.5 * t).parse().unwrap_or(0.0);
     Ok(half)
@@ -345,6 +384,7 @@ pub fn map_of<'a>(file: &ModelFile, tapes: &'a ModelTapes) -> Result<PoincareMap
     Ok(map_for(
         tapes,
         file.params_interval(),
+        &texts_of(file),
         file.order,
         file.period,
         min_time,
@@ -376,7 +416,7 @@ pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
     let parameters: BTreeMap<String, String> = file
         .parameters
         .iter()
-        .map(|(k, n)| (k.clone(), n.text.clone()))
+        .map(|(k, n)| (k.clone(), n.text()))
         .collect();
     let claims = claims_of(&proof, lower.as_ref());
     let certificate = ModelCertificate {
@@ -488,7 +528,20 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             "`first_image` and `excludes_period_one` go with period 2, and only with it".into(),
         );
     }
-    let map = map_for(&tapes, params, cert.order, cert.period, cert.min_time);
+    let texts: Vec<String> = tapes
+        .parameters
+        .iter()
+        .filter(|p| !p.starts_with('#'))
+        .map(|p| cert.parameters[p].clone())
+        .collect();
+    let map = map_for(
+        &tapes,
+        params,
+        &texts,
+        cert.order,
+        cert.period,
+        cert.min_time,
+    );
     let mut checks = Vec::new();
     let proof = match fixed_point::krawczyk(&map, &cert.m, &x) {
         Ok(p) => p,

@@ -38,7 +38,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("format", Kind::Input, "must name this format"),
         field("format_version", Kind::Input, "must be this version"),
         field("kind", Kind::Input, "the model, recorded anew from this tool's code"),
-        field("parameters", Kind::Input, "each decimal text re-enclosed exactly (the continued one is replaced by each segment's interval)"),
+        field("parameters", Kind::Input, "each decimal text or range `[lo, hi]` re-enclosed exactly (the continued one is replaced by each segment's interval)"),
         field("param", Kind::Input, "the continued parameter"),
         field("from", Kind::Input, "the range's start (decimal): the first segment must start at or below it"),
         field("to", Kind::Input, "the range's end (decimal): the last segment must end at or above it"),
@@ -251,22 +251,17 @@ pub fn statement(doc: &ModelContinuation) -> String {
     if !doc.junctions_proved {
         return "nothing is proved about a branch: a junction is not proved".into();
     }
-    let others: Vec<String> = doc
-        .parameters
-        .iter()
-        .filter(|(k, _)| **k != doc.param)
-        .map(|(k, v)| format!("{k} = {v}"))
-        .collect();
+    let others = crate::prove::model_certificate::parameter_phrase(
+        doc.parameters
+            .iter()
+            .filter(|(k, _)| **k != doc.param)
+            .map(|(k, v)| (k.as_str(), v.as_str())),
+    );
     let mut s = format!(
-        "For {}{}, for every {} in [{:e}, {:e}] (which contains [{}, {}]), the map to the first \
+        "For {}{others}, for every {} in [{:e}, {:e}] (which contains [{}, {}]), the map to the first \
          counting crossing of the section{} has exactly one fixed point in the tube of {} \
          boxes, one branch;",
         crate::prove::model_certificate::describe_model(&doc.kind, doc.formulas.as_ref()),
-        if others.is_empty() {
-            String::new()
-        } else {
-            format!(" with {} (each decimal exactly)", others.join(", "))
-        },
         doc.param,
         first.lo,
         last.hi,
@@ -392,7 +387,7 @@ pub fn run(
     let parameters = file
         .parameters
         .iter()
-        .map(|(k, n)| (k.clone(), n.text.clone()))
+        .map(|(k, n)| (k.clone(), n.text()))
         .collect();
     let mut doc = ModelContinuation {
         format: FORMAT.into(),

@@ -169,7 +169,7 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
         let texts: std::collections::BTreeMap<String, String> = file
             .parameters
             .iter()
-            .map(|(k, n)| (k.clone(), n.text.clone()))
+            .map(|(k, n)| (k.clone(), n.text()))
             .collect();
         if doc.kind != file.kind
             || doc.parameters != texts

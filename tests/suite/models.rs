@@ -532,6 +532,62 @@ fn a_formula_with_square_roots_certifies_its_closed_form_cycle() {
     assert_eq!(code(&o), 1, "{}", stderr(&o));
 }
 
+/// Van der Pol's file with `mu` replaced by `value` (a decimal or a range).
+fn van_der_pol_with(dir: &std::path::Path, name: &str, value: &str) -> String {
+    let text = std::fs::read_to_string(project("proofs/van-der-pol/params.toml")).unwrap();
+    let changed = text.replace("{ mu = 1 }", &format!("{{ mu = {value} }}"));
+    assert!(text.contains("{ mu = 1 }"), "the shipped file names mu = 1");
+    write(dir, name, &changed)
+}
+
+#[test]
+fn a_parameter_range_is_proved_for_every_value_in_it() {
+    let dir = scratch("parameter-range");
+    let range = van_der_pol_with(&dir, "range.toml", "[0.9999, 1.0001]");
+    let cert = dir.join("range.json").display().to_string();
+    let o = run(&["certify", &range, "--json", "-o", &cert]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
+    let statement = doc["statement"].as_str().unwrap().to_string();
+    assert!(
+        statement.contains("every mu ∈ [0.9999, 1.0001]"),
+        "{statement}"
+    );
+    let b: Vec<I> = (0..2).map(|k| interval(&j["box"][k])).collect();
+    let period = interval(&j["return_time"]);
+    // The fixed points at both ends and inside, each certified on its own, lie in the range's box.
+    for mu in ["0.9999", "1", "1.0001"] {
+        let f = van_der_pol_with(&dir, &format!("mu-{mu}.toml"), mu);
+        let p = json(&run(&["certify", &f, "--json"]));
+        for k in 0..2 {
+            let e = interval(&p["box"][k]);
+            assert!(e.subset(b[k]), "mu = {mu}: {e} not in {}", b[k]);
+        }
+        assert!(interval(&p["return_time"]).subset(period), "mu = {mu}");
+    }
+    assert_eq!(code(&run(&["verify", &cert])), 0);
+    // The range widened in the document (statement regenerated): the stored claims fail.
+    doc["parameters"]["mu"] = Value::from("[0.999, 1.001]");
+    let st = statement.replace("[0.9999, 1.0001]", "[0.999, 1.001]");
+    doc["statement"] = Value::from(st);
+    let (c, out) = verify_code(&doc, "widened-range");
+    assert_eq!(c, 1, "{out}");
+    doc["parameters"]["mu"] = Value::from("[0.9999]");
+    assert_eq!(verify_code(&doc, "one-ended-range").0, 2);
+    // Malformed ranges in the file are unusable input.
+    for bad in ["[1.0001, 0.9999]", "[1]", "[0.99, 1, 1.01]", "[\"a\", 1]"] {
+        let f = van_der_pol_with(&dir, "bad.toml", bad);
+        let o = run(&["certify", &f]);
+        assert_eq!(code(&o), 2, "{bad}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("model.parameters.mu"),
+            "{bad}: {}",
+            stderr(&o)
+        );
+    }
+}
+
 #[test]
 fn formula_files_refuse_bad_formulas_and_forged_formulas() {
     let d = scratch("formulas");

@@ -74,6 +74,11 @@ impl ParamValue {
     pub fn mid(&self) -> f64 {
         0.5 * (self.lo.value + self.hi.value)
     }
+    /// The exact enclosure: the hull of the two decimals' enclosures.
+    pub fn enclosure(&self) -> Interval {
+        let e = |n: &Number| Interval::from_decimal(&n.text).expect("validated at parse time");
+        e(&self.lo).hull(e(&self.hi))
+    }
     /// The value as written, for messages and certificates.
     pub fn text(&self) -> String {
         if self.is_point() {
@@ -430,14 +435,27 @@ pub(crate) fn number(
     }
 }
 
-fn param_value(
+pub(crate) fn param_value(
     item: &Item,
     key: &str,
     source: &str,
     err: &dyn Fn(String) -> InputError,
 ) -> Result<ParamValue, InputError> {
-    if let Item::Value(Value::Array(a)) = item {
-        let line = item_line(item, source);
+    match item {
+        Item::Value(v) => param_value_from_value(v, key, source, err),
+        _ => Ok(ParamValue::point(number(item, key, source, err)?)),
+    }
+}
+
+/// A parameter's value: a decimal, or a range `[lo, hi]` of two decimals with `lo ≤ hi`.
+pub(crate) fn param_value_from_value(
+    v: &Value,
+    key: &str,
+    source: &str,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<ParamValue, InputError> {
+    if let Value::Array(a) = v {
+        let line = value_span(v).map(|s| line_of(source, s.start)).unwrap_or(0);
         if a.len() != 2 {
             return Err(err(format!(
                 "`{key}` (line {line}): a range is written [lo, hi] with two numbers"
@@ -453,7 +471,33 @@ fn param_value(
         }
         return Ok(ParamValue { lo, hi });
     }
-    Ok(ParamValue::point(number(item, key, source, err)?))
+    Ok(ParamValue::point(number_from_value(v, key, source, err)?))
+}
+
+/// The exact enclosure of a parameter's recorded text (as [`ParamValue::text`] writes it): a
+/// decimal, or `[lo, hi]`, enclosed as the hull of the two decimals' enclosures.
+///
+/// # Errors
+/// The text is neither, or a range has `lo > hi`.
+pub fn enclose_recorded(text: &str) -> Result<Interval, String> {
+    let t = text.trim();
+    let Some(inner) = t.strip_prefix('[').and_then(|r| r.strip_suffix(']')) else {
+        return Interval::from_decimal(t).map_err(|e| e.to_string());
+    };
+    let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
+    let [lo, hi] = parts[..] else {
+        return Err(format!(
+            "`{t}`: a range is written [lo, hi] with two numbers"
+        ));
+    };
+    let (lo, hi) = (
+        Interval::from_decimal(lo).map_err(|e| e.to_string())?,
+        Interval::from_decimal(hi).map_err(|e| e.to_string())?,
+    );
+    if lo.inf() > hi.sup() {
+        return Err(format!("`{t}`: the range has lo > hi"));
+    }
+    Ok(lo.hull(hi))
 }
 
 fn positive_number(
