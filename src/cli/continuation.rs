@@ -480,6 +480,21 @@ fn finish(doc: &ContinuationDoc, outputs: Outputs) -> ExitCode {
     }
 }
 
+/// The located verdict changes, one line each (derived from the segments' claims).
+fn print_boundaries(segments: &[cont::Segment], parameter: &str) {
+    for b in cont::verdict_boundaries(segments) {
+        println!(
+            "  {} changes from {} to {} inside {parameter} ∈ [{:?}, {:?}] (width {:.2e}; certified throughout)",
+            b.verdict,
+            b.before,
+            b.after,
+            b.lo,
+            b.hi,
+            b.width()
+        );
+    }
+}
+
 fn print_summary(doc: &ContinuationDoc) {
     let count = |o: SegmentOutcome| doc.segments.iter().filter(|s| s.outcome == o).count();
     let unilateral = |u: Verdict| {
@@ -529,6 +544,7 @@ fn print_summary(doc: &ContinuationDoc) {
             "  certified segment widths {min:.3e} to {max:.3e}; {secs:.2} s of CPU per certified segment"
         );
     }
+    print_boundaries(&doc.segments, &doc.parameter);
     if doc.survey.is_some() {
         println!(
             "  {:>14}  {:<14} {:<10} {:<10} {:>24}  {:>22}",
@@ -705,6 +721,7 @@ pub fn verify_if_continuation(
             ] {
                 println!("  {name}: {}", cont::describe_parts(parts));
             }
+            print_boundaries(&doc.segments, &doc.parameter);
         }
         for c in checks.iter().filter(|c| !c.holds).take(10) {
             println!("  [FAILS] {} — {}", c.claim, c.detail);

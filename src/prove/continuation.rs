@@ -716,6 +716,11 @@ impl Coverage {
     pub fn admissible_everywhere(&self, from: f64, to: f64) -> bool {
         self.admissible == [[from, to]]
     }
+
+    /// Whether the certified part (admissible or not) is all of `[from, to]`.
+    pub fn certified_everywhere(&self, from: f64, to: f64) -> bool {
+        self.certified == [[from, to]]
+    }
 }
 
 /// The fraction of `[from, to]` covered by segments that are certified and admissible.
@@ -888,6 +893,53 @@ mod tests {
         let mut s = Segment::unproved(lo, hi, &bp, outcome, String::new());
         s.admissible = admissible;
         s
+    }
+
+    #[test]
+    fn verdict_boundaries_span_the_undecided_segments_between_decided_ones() {
+        use SegmentOutcome::{Certified, NotCertified};
+        use Verdict::{Holds, Undecided, Violated};
+        let run = |v: &[Option<Verdict>], gap_at: Option<usize>, broken: Option<usize>| {
+            let segs: Vec<Segment> = v
+                .iter()
+                .enumerate()
+                .map(|(i, &a)| {
+                    let lo = i as f64 + if gap_at == Some(i) { 0.5 } else { 0.0 };
+                    let outcome = if broken == Some(i) {
+                        NotCertified
+                    } else {
+                        Certified
+                    };
+                    segment(lo, i as f64 + 1.0, outcome, a)
+                })
+                .rev()
+                .collect();
+            verdict_boundaries(&segs)
+        };
+        let v = [
+            Some(Violated),
+            Some(Violated),
+            Some(Undecided),
+            Some(Undecided),
+            Some(Holds),
+            Some(Holds),
+            Some(Violated),
+        ];
+        let b = run(&v, None, None);
+        assert_eq!(b.len(), 2, "{b:?}");
+        assert_eq!(
+            (b[0].before, b[0].after, b[0].lo, b[0].hi),
+            (Violated, Holds, 2.0, 4.0)
+        );
+        assert_eq!(
+            (b[1].before, b[1].after, b[1].lo, b[1].hi),
+            (Holds, Violated, 6.0, 6.0)
+        );
+        assert_eq!(b[0].width(), 2.0);
+        // A gap, or a segment not certified, between the decided ones: nothing is located there.
+        assert_eq!(run(&v, Some(3), None).len(), 1);
+        assert_eq!(run(&v, None, Some(2)).len(), 1);
+        assert!(run(&v[..4], None, None).is_empty());
     }
 
     #[test]
@@ -1095,6 +1147,13 @@ impl ContinuationDoc {
     pub fn complete(&self) -> bool {
         let [lo, hi] = self.range;
         Coverage::of(&self.segments, lo, hi).admissible_everywhere(lo, hi)
+    }
+
+    /// Whether a unique gait is certified for every parameter value of the range (admissible
+    /// or not).
+    pub fn certified_throughout(&self) -> bool {
+        let [lo, hi] = self.range;
+        Coverage::of(&self.segments, lo, hi).certified_everywhere(lo, hi)
     }
 }
 
@@ -1429,6 +1488,75 @@ pub fn verify_doc(
         ),
     ));
     Ok(checks)
+}
+
+/// Where a verdict changes along a certified branch: `verdict` is `before` on every segment of
+/// the certified, gap-free run that ends at `lo`, `after` on the one that starts at `hi`, and
+/// every segment between (undecided) is certified too, so the gait exists, unique in its tube,
+/// for every parameter value of `[lo, hi]`, and the change lies in it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VerdictBoundary {
+    /// `admissible`, `unilateral` or `clearance`.
+    pub verdict: &'static str,
+    pub before: Verdict,
+    pub after: Verdict,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl VerdictBoundary {
+    /// The boundary interval's width, rounded up.
+    pub fn width(&self) -> f64 {
+        (I::point(self.hi) - I::point(self.lo)).sup()
+    }
+}
+
+/// Every change of a decided verdict (holds ↔ violated) between segments joined by certified
+/// segments sharing endpoints exactly (a gap, or a segment not certified, starts afresh), from
+/// the segments' claims: as trustworthy as the segments are (after `verify`, proved).
+pub fn verdict_boundaries(segments: &[Segment]) -> Vec<VerdictBoundary> {
+    let mut sorted: Vec<&Segment> = segments.iter().collect();
+    sorted.sort_by(|a, b| a.lo.total_cmp(&b.lo));
+    let verdicts: [(&'static str, fn(&Segment) -> Option<Verdict>); 3] = [
+        ("admissible", |s| s.admissible),
+        ("unilateral", |s| s.unilateral),
+        ("clearance", |s| s.clearance),
+    ];
+    let mut out = Vec::new();
+    for (name, get) in verdicts {
+        // The last decided verdict of the current gap-free run, and where it was last seen.
+        let mut last: Option<(Verdict, f64)> = None;
+        let mut end: Option<f64> = None;
+        for s in &sorted {
+            let joined = end == Some(s.lo);
+            if s.outcome != SegmentOutcome::Certified || !joined {
+                last = None;
+            }
+            if s.outcome != SegmentOutcome::Certified {
+                end = None;
+                continue;
+            }
+            end = Some(s.hi);
+            match get(s) {
+                Some(v @ (Verdict::Holds | Verdict::Violated)) => {
+                    if let Some((before, at)) = last {
+                        if before != v {
+                            out.push(VerdictBoundary {
+                                verdict: name,
+                                before,
+                                after: v,
+                                lo: at,
+                                hi: s.lo,
+                            });
+                        }
+                    }
+                    last = Some((v, s.hi));
+                }
+                _ => {}
+            }
+        }
+    }
+    out
 }
 
 /// `[a, b] ∪ [c, d] …`, for messages (at most a few parts).

@@ -131,7 +131,7 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
             .iter()
             .filter(|s| s.outcome == continuation::SegmentOutcome::Certified)
             .count();
-        if doc.survey.is_none() && !doc.complete() {
+        if doc.survey.is_none() && !doc.certified_throughout() {
             return Err("a shipped continuation must certify its whole range".into());
         }
         if certified == 0 {

@@ -435,3 +435,68 @@ fn a_survey_certifies_spots_and_accounts_for_the_gaps() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 11: lift-off acceleration changes sign twice on the branch. The shipped documents
+/// locate each change, proved: certainly negative (inadmissible) on one side, certainly positive
+/// on the other, the gait certified (unique in its tube) on every segment between, in an
+/// interval at most 1e-6 wide. The segments' claims are re-proved by `certificates.rs` (the
+/// boundary segments) and by `.ci/run` (all of them); `verify` prints the same boundaries.
+#[test]
+fn the_shipped_documents_locate_both_lift_off_sign_changes_to_a_millionth() {
+    for (name, before, after, near) in [
+        ("1.2479", "violated", "holds", 1.2479456),
+        ("3.3363", "holds", "violated", 3.3362975),
+    ] {
+        let path = format!(
+            "{}/proofs/gomes-ruina-2005/certificate-continuation-liftoff-{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let doc: continuation::ContinuationDoc =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert!(
+            doc.certified_throughout(),
+            "{name}: the whole stretch is certified"
+        );
+        let b: Vec<_> = continuation::verdict_boundaries(&doc.segments)
+            .into_iter()
+            .filter(|b| b.verdict == "admissible")
+            .collect();
+        assert_eq!(b.len(), 1, "{name}: one change of admissibility, {b:?}");
+        let b = &b[0];
+        assert_eq!(
+            (b.before.to_string().as_str(), b.after.to_string().as_str()),
+            (before, after),
+            "{name}"
+        );
+        assert!(b.width() <= 1e-6, "{name}: width {}", b.width());
+        assert!(b.lo < near && near < b.hi, "{name}: [{}, {}]", b.lo, b.hi);
+        // The sides: lift-off certainly of one sign up to `lo`, of the other from `hi`.
+        for s in &doc.segments {
+            let [a, c] = s
+                .lift_off_acceleration
+                .expect("certified segments carry lift-off");
+            if s.hi <= b.lo {
+                assert!(
+                    if before == "holds" { a > 0.0 } else { c < 0.0 },
+                    "{name}: {s:?}"
+                );
+            } else if s.lo >= b.hi {
+                assert!(
+                    if after == "holds" { a > 0.0 } else { c < 0.0 },
+                    "{name}: {s:?}"
+                );
+            }
+        }
+        if name == "3.3363" {
+            // Through the binary: the boundary segments re-proved, and the change printed.
+            let o = run(&["verify", &path, "--sample", "0", "--seed", "boundaries"]);
+            let out = String::from_utf8_lossy(&o.stdout);
+            assert_eq!(o.status.code(), Some(0), "{out}");
+            let line = format!(
+                "admissible changes from holds to violated inside spring ∈ [{:?}, {:?}]",
+                b.lo, b.hi
+            );
+            assert!(out.contains(&line), "{out}");
+        }
+    }
+}
