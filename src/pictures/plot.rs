@@ -788,8 +788,9 @@ fn round_for_axis(x: f64, span: f64) -> (f64, String) {
 
 /// The certified branch of a continuation: half_phi and torso_rate against the parameter over
 /// the stretch that was worked on, with the certified tubes coloured by the unilateral-contact
-/// verdict; the segment widths and the proved offset boxes `|Y|` (log10); and a strip over the
-/// whole range showing what is certified, not certified, or not attempted.
+/// verdict, and every located verdict change marked; the segment widths and the proved offset
+/// boxes `|Y|` (log10); and a strip over the whole range showing what is certified, not
+/// certified, or not attempted.
 pub fn branch_figure(
     doc: &crate::prove::continuation::ContinuationDoc,
     path: &Path,
@@ -849,6 +850,7 @@ fn draw_branch(doc: &crate::prove::continuation::ContinuationDoc, path: &Path) -
         .iter()
         .filter(|s| s.outcome == SegmentOutcome::Certified)
         .collect();
+    let boundaries = crate::prove::continuation::verdict_boundaries(&doc.segments);
     for (k, (area, (label, pick))) in panels
         .iter()
         .take(2)
@@ -928,6 +930,32 @@ fn draw_branch(doc: &crate::prove::continuation::ContinuationDoc, path: &Path) -
                 .iter()
                 .map(|s| Circle::new((s.centre, s.root[k]), 4, colour(s).filled())),
         )?;
+        // Each located verdict change, however narrow, as a line (and, once, its numbers).
+        for (i, b) in boundaries.iter().enumerate() {
+            let x = 0.5 * (b.lo + b.hi);
+            chart.draw_series(LineSeries::new(
+                [(x, lo - pad), (x, hi + pad)],
+                RED.stroke_width(2),
+            ))?;
+            if k == 0 {
+                chart.draw_series(std::iter::once(Text::new(
+                    format!(
+                        "{}: {} → {} inside [{:?}, {:?}] (width {:.1e})",
+                        b.verdict,
+                        b.before,
+                        b.after,
+                        b.lo,
+                        b.hi,
+                        b.width()
+                    ),
+                    (
+                        k_lo,
+                        lo - pad + (0.08 + 0.07 * i as f64) * (hi - lo + 2.0 * pad),
+                    ),
+                    (FONT, 13).into_font().color(&RED),
+                )))?;
+            }
+        }
         series_labels(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
     }
     // Widths: segment widths and the offset boxes.

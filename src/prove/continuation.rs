@@ -1517,7 +1517,8 @@ impl VerdictBoundary {
 pub fn verdict_boundaries(segments: &[Segment]) -> Vec<VerdictBoundary> {
     let mut sorted: Vec<&Segment> = segments.iter().collect();
     sorted.sort_by(|a, b| a.lo.total_cmp(&b.lo));
-    let verdicts: [(&'static str, fn(&Segment) -> Option<Verdict>); 3] = [
+    type VerdictOf = fn(&Segment) -> Option<Verdict>;
+    let verdicts: [(&'static str, VerdictOf); 3] = [
         ("admissible", |s| s.admissible),
         ("unilateral", |s| s.unilateral),
         ("clearance", |s| s.clearance),
@@ -1537,22 +1538,19 @@ pub fn verdict_boundaries(segments: &[Segment]) -> Vec<VerdictBoundary> {
                 continue;
             }
             end = Some(s.hi);
-            match get(s) {
-                Some(v @ (Verdict::Holds | Verdict::Violated)) => {
-                    if let Some((before, at)) = last {
-                        if before != v {
-                            out.push(VerdictBoundary {
-                                verdict: name,
-                                before,
-                                after: v,
-                                lo: at,
-                                hi: s.lo,
-                            });
-                        }
+            if let Some(v @ (Verdict::Holds | Verdict::Violated)) = get(s) {
+                if let Some((before, at)) = last {
+                    if before != v {
+                        out.push(VerdictBoundary {
+                            verdict: name,
+                            before,
+                            after: v,
+                            lo: at,
+                            hi: s.lo,
+                        });
                     }
-                    last = Some((v, s.hi));
                 }
-                _ => {}
+                last = Some((v, s.hi));
             }
         }
     }

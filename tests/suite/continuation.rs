@@ -497,6 +497,16 @@ fn the_shipped_documents_locate_both_lift_off_sign_changes_to_a_millionth() {
                 b.lo, b.hi
             );
             assert!(out.contains(&line), "{out}");
+            // The branch figure marks it.
+            let dir = scratch("liftoff-figure");
+            let o = run(&["plot", "branch", &path, "-o", dir.to_str().unwrap()]);
+            assert_eq!(o.status.code(), Some(0));
+            let svg = std::fs::read_to_string(dir.join("branch.svg")).unwrap();
+            let mark = format!(
+                "admissible: holds → violated inside [{:?}, {:?}]",
+                b.lo, b.hi
+            );
+            assert!(svg.contains(&mark), "the figure names the boundary");
         }
     }
 }
