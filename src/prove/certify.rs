@@ -551,7 +551,8 @@ pub fn digits_check(pf: &ParamFile, x: [I; 2]) -> DigitsCheck {
 /// The gait conditions over the box `x`, from the C¹ enclosure over it.
 pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions {
     let lift = model::lift_off_acceleration(params, x[0], x[1]);
-    let [lo, hi] = e.normal_force_min(params);
+    let bounds = e.normal_force_bounds(params);
+    let [lo, hi] = [bounds.lo, bounds.hi];
     let mut pull: Option<PullWitness> = None;
     let mut all_positive = true;
     let mut ratio: f64 = 0.0;
@@ -579,6 +580,26 @@ pub fn conditions(params: &Params<I>, x: [I; 2], e: &MapEnclosure) -> Conditions
     }
     let [fx, fy] = model::ground_reaction(params, &e.state_at_section);
     consider(e.crossing_time, fy, fx);
+    // Where the steps' own enclosures do not decide, the refined bounds may: a time at which
+    // the force is certainly negative, or a positive lower bound over the whole half step (then
+    // |F_x / F_y| ≤ max |F_x| / lo over the steps and the section).
+    if pull.is_none() {
+        if let Some((time, force)) = bounds.negative_at {
+            pull = Some(PullWitness { time, force });
+        }
+    }
+    if pull.is_none() && !all_positive && lo > 0.0 {
+        all_positive = true;
+        let floor = I::point(lo);
+        ratio = e
+            .steps
+            .iter()
+            .map(|s| s.tangential_force)
+            .chain([fx])
+            .fold(0.0f64, |r, f| {
+                r.max((I::point(f.abs().sup()) / floor).sup())
+            });
+    }
     let unilateral = if pull.is_some() {
         Verdict::Violated
     } else if all_positive {

@@ -510,3 +510,193 @@ fn the_shipped_documents_locate_both_lift_off_sign_changes_to_a_millionth() {
         }
     }
 }
+
+/// Issue 11: the normal-force boundary. The shipped document proves unilateral contact holds
+/// (the minimum normal force over the half step is certainly positive) up to one spring and
+/// fails (certainly negative at some time) from the next segment on, the change inside 1e-7.
+/// Each segment's enclosure of the minimum is checked against an independent double-precision
+/// minimum: the f64 gait at three springs of the segment, its normal force sampled densely over
+/// the half step and the smallest sample refined by golden-section search.
+#[test]
+fn the_normal_force_boundary_is_located_and_its_bounds_hold_against_f64_minima() {
+    use walker_prove::models::gomes_ruina as model;
+    use walker_prove::studies::search::{self, TaylorControl};
+    let path = format!(
+        "{}/proofs/gomes-ruina-2005/certificate-continuation-contact-0.97751.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let doc: continuation::ContinuationDoc =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(doc.certified_throughout());
+    let b: Vec<_> = continuation::verdict_boundaries(&doc.segments)
+        .into_iter()
+        .filter(|b| b.verdict == "unilateral")
+        .collect();
+    assert_eq!(b.len(), 1, "{b:?}");
+    assert_eq!(
+        (b[0].before.to_string(), b[0].after.to_string()),
+        ("holds".into(), "violated".into())
+    );
+    assert!(b[0].width() <= 1e-6, "width {}", b[0].width());
+
+    let pf = ParamFile::read(PAPER).unwrap();
+    let ws = WalkerSeries::new();
+    let p64 = pf.params_f64();
+    let index = continuation::parameter_index("spring").unwrap();
+    let ctl = TaylorControl::default();
+    // The shipped claims, and the same segments' minima recomputed now at the boundary and on
+    // either side of it (so that a change to the code is checked, not only the document).
+    type Checked = (f64, f64, f64, [f64; 2], [f64; 2], [f64; 2]);
+    let mut checked: Vec<Checked> = doc
+        .segments
+        .iter()
+        .map(|s| {
+            let m = s
+                .normal_force_min
+                .expect("certified segments carry the minimum");
+            (s.lo, s.hi, s.centre, s.root, s.tangent, m)
+        })
+        .collect();
+    for s in doc
+        .segments
+        .iter()
+        .filter(|s| s.hi >= b[0].lo - 1.5e-7 && s.lo <= b[0].hi + 1.5e-7)
+    {
+        let bp = continuation::branch_point(&ws, &p64, index, s.centre, s.root, 1e-14).unwrap();
+        let again = continuation::certify_segment(
+            &pf.params_interval(),
+            index,
+            s.lo,
+            s.hi,
+            &bp,
+            &walker_prove::flow::enclose::EncloseSettings::default(),
+        );
+        assert_eq!(
+            again.outcome,
+            SegmentOutcome::Certified,
+            "{:?}",
+            again.reason
+        );
+        assert_eq!(
+            again.unilateral, s.unilateral,
+            "segment [{}, {}]",
+            s.lo, s.hi
+        );
+        let m = again.normal_force_min.expect("recomputed minimum");
+        checked.push((s.lo, s.hi, bp.kappa, bp.root, bp.tangent, m));
+    }
+    assert!(checked.len() >= doc.segments.len() + 3);
+    for (s_lo, s_hi, centre, root, tangent, [lo, hi]) in checked {
+        for kappa in [s_lo, 0.5 * (s_lo + s_hi), s_hi] {
+            let guess = [
+                root[0] + tangent[0] * (kappa - centre),
+                root[1] + tangent[1] * (kappa - centre),
+            ];
+            let bp = continuation::branch_point(&ws, &p64, index, kappa, guess, 1e-14).unwrap();
+            let mut pk = p64.clone();
+            pk.spring = kappa;
+            let map = search::shooting_map_taylor(&ws, &pk, bp.root, &ctl).unwrap();
+            let x0 = model::symmetric_initial_state(bp.root[0], bp.root[1]);
+            let traj = search::integrate_for(&ws, &pk, &x0, map.half_period, &ctl).unwrap();
+            let force = |t: f64| model::ground_reaction(&pk, &traj.state_at(t))[1];
+            let n = 20_000;
+            let dt = map.half_period / n as f64;
+            let k = (0..=n)
+                .min_by(|&a, &b| force(a as f64 * dt).total_cmp(&force(b as f64 * dt)))
+                .unwrap();
+            // Golden-section search around the smallest sample.
+            let (mut a, mut c) = (
+                (k as f64 - 1.0).max(0.0) * dt,
+                (k as f64 + 1.0).min(n as f64) * dt,
+            );
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..80 {
+                let (x1, x2) = (c - g * (c - a), a + g * (c - a));
+                if force(x1) < force(x2) {
+                    c = x2;
+                } else {
+                    a = x1;
+                }
+            }
+            let fmin = force(0.5 * (a + c)).min(force(k as f64 * dt));
+            // The f64 minimum is accurate to about 1e-12; the enclosure must hold it.
+            assert!(
+                lo <= fmin + 1e-11 && fmin <= hi + 1e-11,
+                "spring {kappa}: f64 minimum {fmin:e} ∉ [{lo:e}, {hi:e}]"
+            );
+        }
+    }
+}
+
+/// The refinement behind the normal-force verdict, piece by piece: certify the gait at spring
+/// 0.97751345 (where the minimum is about 1e-7 above 0, and the steps' own enclosures reach
+/// −0.19), then check every final piece's lower bound against the force along the double-
+/// precision trajectory from the certified box's centre, sampled within the piece.
+#[test]
+fn every_refined_normal_force_piece_bounds_the_force_along_an_independent_trajectory() {
+    use walker_prove::models::gomes_ruina as model;
+    use walker_prove::prove::certify::{self, BoxPolicy, Verdict};
+    use walker_prove::studies::search::{self, TaylorControl};
+    let text = std::fs::read_to_string(PAPER).unwrap();
+    // The guess from the shipped boundary document's tube at this spring.
+    let doc: continuation::ContinuationDoc = serde_json::from_str(
+        &std::fs::read_to_string(format!(
+            "{}/proofs/gomes-ruina-2005/certificate-continuation-contact-0.97751.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let kappa = 0.97751345;
+    let s = &doc.segments[4];
+    assert!(s.lo <= kappa && kappa <= s.hi);
+    let g = |i: usize| s.root[i] + s.tangent[i] * (kappa - s.centre);
+    let changed = text
+        .replace("spring = 1.5 ", "spring = 0.97751345 ")
+        .replace(
+            "half_phi = 0.716749728386",
+            &format!("half_phi = {:?}", g(0)),
+        )
+        .replace(
+            "torso_rate = -7.43120601953",
+            &format!("torso_rate = {:?}", g(1)),
+        );
+    assert!(changed.contains("spring = 0.97751345") && !changed.contains("0.716749728386"));
+    let pf = ParamFile::parse("near the contact boundary", &changed).unwrap();
+    let run = certify::certify(
+        &pf,
+        &certify::settings_from(&pf),
+        &BoxPolicy::default(),
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert_eq!(
+        run.conditions.unilateral,
+        Verdict::Holds,
+        "the refinement decides"
+    );
+    let pieces = run.box_enclosure.normal_force_pieces(&pf.params_interval());
+    assert!(pieces.len() >= 10, "{} pieces", pieces.len());
+    let ws = WalkerSeries::new();
+    let p64 = pf.params_f64();
+    let ctl = TaylorControl::default();
+    let map = search::shooting_map_taylor(&ws, &p64, run.m, &ctl).unwrap();
+    let x0 = model::symmetric_initial_state(run.m[0], run.m[1]);
+    let traj = search::integrate_for(&ws, &p64, &x0, map.half_period, &ctl).unwrap();
+    let mut sampled = 0;
+    for (t, bound) in &pieces {
+        for k in 0..=40 {
+            let time = t.inf() + (t.sup() - t.inf()) * k as f64 / 40.0;
+            if time > map.half_period {
+                continue;
+            }
+            let force = model::ground_reaction(&p64, &traj.state_at(time))[1];
+            assert!(
+                force >= bound - 1e-9,
+                "N({time}) = {force:e} below the piece's bound {bound:e} on {t}"
+            );
+            sampled += 1;
+        }
+    }
+    assert!(sampled > 400, "{sampled} samples");
+}
