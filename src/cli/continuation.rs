@@ -483,15 +483,7 @@ fn finish(doc: &ContinuationDoc, outputs: Outputs) -> ExitCode {
 /// The located verdict changes, one line each (derived from the segments' claims).
 fn print_boundaries(segments: &[cont::Segment], parameter: &str) {
     for b in cont::verdict_boundaries(segments) {
-        println!(
-            "  {} changes from {} to {} inside {parameter} ∈ [{:?}, {:?}] (width {:.2e}; certified throughout)",
-            b.verdict,
-            b.before,
-            b.after,
-            b.lo,
-            b.hi,
-            b.width()
-        );
+        println!("  {}; certified throughout", b.describe(parameter));
     }
 }
 

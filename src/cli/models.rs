@@ -58,16 +58,34 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
             return Some(ExitCode::from(NEGATIVE));
         }
     };
+    // A search runs in doubles: a parameter range is taken at its midpoint, and says so.
+    let midpoints: serde_json::Map<String, serde_json::Value> = file
+        .parameters
+        .iter()
+        .filter(|(_, v)| !v.is_point())
+        .map(|(k, v)| (k.clone(), json!(v.mid())))
+        .collect();
     Some(match fixed_point::search(&map, &file.guess_f64()) {
         Ok(s) => {
             if json_out {
-                println!(
-                    "{}",
-                    json!({"converged": true, "kind": file.kind, "point": s.point,
+                let mut j = json!({"converged": true, "kind": file.kind, "point": s.point,
                            "unknowns": tapes.unknowns, "residual": s.residual,
-                           "iterations": s.iterations, "return_time": s.time})
-                );
+                           "iterations": s.iterations, "return_time": s.time});
+                if !midpoints.is_empty() {
+                    j["ranges_at_midpoints"] = serde_json::Value::Object(midpoints.clone());
+                }
+                println!("{j}");
             } else {
+                if !midpoints.is_empty() {
+                    let at: Vec<String> = midpoints
+                        .iter()
+                        .map(|(k, v)| format!("{k} = {v}"))
+                        .collect();
+                    println!(
+                        "(a search in doubles: the parameter ranges are taken at their midpoints, {})",
+                        at.join(", ")
+                    );
+                }
                 println!(
                     "{} ({}): converged in {} Newton iterations",
                     file.kind, path, s.iterations

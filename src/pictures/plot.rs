@@ -939,15 +939,7 @@ fn draw_branch(doc: &crate::prove::continuation::ContinuationDoc, path: &Path) -
             ))?;
             if k == 0 {
                 chart.draw_series(std::iter::once(Text::new(
-                    format!(
-                        "{}: {} → {} inside [{:?}, {:?}] (width {:.1e})",
-                        b.verdict,
-                        b.before,
-                        b.after,
-                        b.lo,
-                        b.hi,
-                        b.width()
-                    ),
+                    b.describe(&doc.parameter),
                     (
                         k_lo,
                         lo - pad + (0.08 + 0.07 * i as f64) * (hi - lo + 2.0 * pad),

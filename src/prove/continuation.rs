@@ -1509,6 +1509,19 @@ impl VerdictBoundary {
     pub fn width(&self) -> f64 {
         (I::point(self.hi) - I::point(self.lo)).sup()
     }
+
+    /// "admissible changes from violated to holds inside spring ∈ [a, b] (width w)".
+    pub fn describe(&self, parameter: &str) -> String {
+        format!(
+            "{} changes from {} to {} inside {parameter} ∈ [{:?}, {:?}] (width {:.2e})",
+            self.verdict,
+            self.before,
+            self.after,
+            self.lo,
+            self.hi,
+            self.width()
+        )
+    }
 }
 
 /// Every change of a decided verdict (holds ↔ violated) between segments joined by certified

@@ -503,7 +503,7 @@ fn the_shipped_documents_locate_both_lift_off_sign_changes_to_a_millionth() {
             assert_eq!(o.status.code(), Some(0));
             let svg = std::fs::read_to_string(dir.join("branch.svg")).unwrap();
             let mark = format!(
-                "admissible: holds → violated inside [{:?}, {:?}]",
+                "admissible changes from holds to violated inside spring ∈ [{:?}, {:?}]",
                 b.lo, b.hi
             );
             assert!(svg.contains(&mark), "the figure names the boundary");

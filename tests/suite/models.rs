@@ -567,6 +567,9 @@ fn a_parameter_range_is_proved_for_every_value_in_it() {
         assert!(interval(&p["return_time"]).subset(period), "mu = {mu}");
     }
     assert_eq!(code(&run(&["verify", &cert])), 0);
+    // A search runs in doubles and says where in the range.
+    let s = json(&run(&["search", &range, "--json"]));
+    assert_eq!(s["ranges_at_midpoints"]["mu"], 1.0, "{s}");
     // The range widened in the document (statement regenerated): the stored claims fail.
     doc["parameters"]["mu"] = Value::from("[0.999, 1.001]");
     let st = statement.replace("[0.9999, 1.0001]", "[0.999, 1.001]");
