@@ -481,9 +481,18 @@ fn finish(doc: &ContinuationDoc, outputs: Outputs) -> ExitCode {
 }
 
 /// The located verdict changes, one line each (derived from the segments' claims).
-fn print_boundaries(segments: &[cont::Segment], parameter: &str) {
+/// `sampled`: the segments between were taken as claimed, and the line says so.
+fn print_boundaries(segments: &[cont::Segment], parameter: &str, sampled: bool) {
     for b in cont::verdict_boundaries(segments) {
-        println!("  {}; certified throughout", b.describe(parameter));
+        println!(
+            "  {}; certified throughout{}",
+            b.describe(parameter),
+            if sampled {
+                " (as claimed: the sample re-proved the segments at the change, not every one between)"
+            } else {
+                ""
+            }
+        );
     }
 }
 
@@ -536,7 +545,7 @@ fn print_summary(doc: &ContinuationDoc) {
             "  certified segment widths {min:.3e} to {max:.3e}; {secs:.2} s of CPU per certified segment"
         );
     }
-    print_boundaries(&doc.segments, &doc.parameter);
+    print_boundaries(&doc.segments, &doc.parameter, false);
     if doc.survey.is_some() {
         println!(
             "  {:>14}  {:<14} {:<10} {:<10} {:>24}  {:>22}",
@@ -713,7 +722,7 @@ pub fn verify_if_continuation(
             ] {
                 println!("  {name}: {}", cont::describe_parts(parts));
             }
-            print_boundaries(&doc.segments, &doc.parameter);
+            print_boundaries(&doc.segments, &doc.parameter, sampled);
         }
         for c in checks.iter().filter(|c| !c.holds).take(10) {
             println!("  [FAILS] {} — {}", c.claim, c.detail);

@@ -370,7 +370,9 @@ impl MapEnclosure {
                 let tp = pow_interval(t, order + 1);
                 std::array::from_fn(|i| poly[i] + z[i] * tp)
             };
-            let before_crossing = self.crossing_time.inf() - step.t.sup();
+            // Offsets `m` from the step's start up to this are certainly before the crossing
+            // (the difference's lower bound, rounded down).
+            let before_crossing = (I::point(self.crossing_time.inf()) - step.t).inf();
             let mut step_lo = f64::INFINITY;
             let mut stack = vec![(0.0, step.h, 0usize)];
             while let Some((a, b, depth)) = stack.pop() {
