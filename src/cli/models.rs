@@ -122,17 +122,17 @@ pub fn certify_if_model(
         Ok(f) => f,
         Err(c) => return Some(c),
     };
-    if precision.is_some_and(|p| p != 53) {
-        eprintln!(
-            "error: --precision above 53 bits is not available for `{}` models yet",
-            file.kind
-        );
+    let bits = precision.unwrap_or(file.precision);
+    let decimals = file.formula_model().map(|m| m.decimals).unwrap_or_default();
+    let texts: Vec<String> = file.parameters.iter().map(|(_, v)| v.text()).collect();
+    if let Err(e) = mc::precise_for(bits, &texts, &decimals) {
+        eprintln!("error: --precision: {e}");
         return Some(ExitCode::from(BAD_INPUT));
     }
     if let Err(code) = set_order(&mut file, order) {
         return Some(code);
     }
-    let run = match mc::certify(&file) {
+    let run = match mc::certify_with(&file, bits) {
         Ok(r) => r,
         Err(e) => {
             if json_out {

@@ -5,5 +5,6 @@ pub mod dynamics;
 pub mod enclose;
 pub mod enclose_mp;
 pub mod poincare;
+pub mod poincare_mp;
 pub mod step;
 pub mod taylor;

@@ -182,7 +182,7 @@ fn dual_vars(x: &[I], na: usize) -> Vec<DualVec<I>> {
 }
 
 /// `Σ_k c_k t^k` by Horner's rule, componentwise.
-fn horner<C: Scalar>(coef: &[Vec<C>], upto: usize, t: &C) -> Vec<C> {
+pub(crate) fn horner<C: Scalar>(coef: &[Vec<C>], upto: usize, t: &C) -> Vec<C> {
     let n = coef[0].len();
     let mut acc = coef[upto - 1].clone();
     for k in (0..upto - 1).rev() {
@@ -216,7 +216,7 @@ pub fn mat_vec(a: &IMat, v: &[I]) -> Vec<I> {
         .collect()
 }
 
-fn point_mat(a: &DMatrix<f64>) -> IMat {
+pub(crate) fn point_mat(a: &DMatrix<f64>) -> IMat {
     (0..a.nrows())
         .map(|i| (0..a.ncols()).map(|j| I::point(a[(i, j)])).collect())
         .collect()
@@ -262,7 +262,7 @@ pub fn verified_inverse(a: &DMatrix<f64>) -> Option<IMat> {
     )
 }
 
-fn hull_of(c: &[I], b: &DMatrix<f64>, r: &[I]) -> Vec<I> {
+pub(crate) fn hull_of(c: &[I], b: &DMatrix<f64>, r: &[I]) -> Vec<I> {
     let br = mat_vec(&point_mat(b), r);
     c.iter().zip(br).map(|(&a, d)| a + d).collect()
 }
@@ -382,14 +382,14 @@ impl JacobianSet {
 }
 
 /// The state of one validated step: the a-priori box, the series it needs, and the set.
-struct Step {
-    h: f64,
+pub(crate) struct Step {
+    pub(crate) h: f64,
     /// Point-centre series (orders `0..p`), over the thin centre.
-    centre: Vec<Vec<I>>,
+    pub(crate) centre: Vec<Vec<I>>,
     /// Series over the hull, with derivatives (orders `0..p`).
-    hull: Vec<Vec<DualVec<I>>>,
+    pub(crate) hull: Vec<Vec<DualVec<I>>>,
     /// Remainder coefficient over the a-priori box (values only are used).
-    remainder: Vec<DualVec<I>>,
+    pub(crate) remainder: Vec<DualVec<I>>,
     /// `Dx_p(U) W_U`: the remainder of the variational equations, with `W_U` an a-priori
     /// enclosure of the flow Jacobian over `[0, h]`.
     remainder_jacobian: IMat,
@@ -475,12 +475,12 @@ impl<'a> PoincareMap<'a> {
         p
     }
 
-    fn params_f64(&self) -> Vec<f64> {
+    pub(crate) fn params_f64(&self) -> Vec<f64> {
         self.params.iter().map(|p| p.mid()).collect()
     }
 
     /// Step size from the double series at the centre (Jorba & Zou 2005): steering only.
-    fn step_size(&self, centre: &[f64]) -> f64 {
+    pub(crate) fn step_size(&self, centre: &[f64]) -> f64 {
         let p = self.settings.order;
         let c = series(&self.tapes.field, &self.params_f64(), centre, p);
         let norm = |k: usize| c[k].iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -532,7 +532,7 @@ impl<'a> PoincareMap<'a> {
     }
 
     /// A validated step of length `h` from the set `c + B r` (hull `hull`).
-    fn step(&self, c: &[I], hull: &[I], h: f64) -> Result<Step, MapFailure> {
+    pub(crate) fn step(&self, c: &[I], hull: &[I], h: f64) -> Result<Step, MapFailure> {
         let p = self.settings.order;
         let n = self.tapes.dim();
         let na = c.len();
@@ -622,7 +622,7 @@ impl<'a> PoincareMap<'a> {
 
     /// `x(τ) ⊆ T(c, τ) + x_p(U) τ^p + J(H, τ) B r` for `τ ⊆ [0, h]`, and the flow Jacobian
     /// `J(H, τ) + Dx_p(U) τ^p` over it.
-    fn at(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> (Vec<I>, IMat) {
+    pub(crate) fn at(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> (Vec<I>, IMat) {
         let (x, flow_jac, _, _) = self.at_parts(st, tau, b, r);
         (x, flow_jac)
     }
@@ -1019,7 +1019,12 @@ impl<'a> PoincareMap<'a> {
     }
 
     /// A new Lohner set for `e + M r`: `B = Q` of `mid(M)`, `r' = (B⁻¹M) r + B⁻¹ e`.
-    fn rebase(&self, m: &IMat, r: &[I], e: &[I]) -> Result<(DMatrix<f64>, Vec<I>), MapFailure> {
+    pub(crate) fn rebase(
+        &self,
+        m: &IMat,
+        r: &[I],
+        e: &[I],
+    ) -> Result<(DMatrix<f64>, Vec<I>), MapFailure> {
         let (q, qinv) = qr_basis(m);
         let qinv_m = mat_mul(&qinv, m);
         let a = mat_vec(&qinv_m, r);

@@ -50,6 +50,8 @@ pub struct ModelFile {
     pub order: usize,
     /// The period sought: fixed points of the `period`-fold map (1 or 2).
     pub period: usize,
+    /// Bits of the extended-precision enclosures of `F(m)` and the return time (53: double).
+    pub precision: u32,
     /// For `kind = "ode"`: the formulas (the parameters are then sorted by name).
     pub formulas: Option<Formulas>,
 }
@@ -195,24 +197,7 @@ impl ModelFile {
             })?;
             guess.push(number(item, &format!("guess.{name}"), source, &err)?);
         }
-        let mut order = DEFAULT_ORDER;
-        let mut period = 1;
-        if let Some(t) = table("certify")? {
-            check_keys(t, "certify", &["order", "period"], source, &err)?;
-            if let Some(i) = t.get("period") {
-                period = positive_integer(i, "certify.period", 2, source, &err)?;
-            }
-            if let Some(i) = t.get("order") {
-                order = positive_integer(i, "certify.order", *ORDERS.end(), source, &err)?;
-                if !ORDERS.contains(&order) {
-                    return Err(err(format!(
-                        "`certify.order` must be in {}..={}",
-                        ORDERS.start(),
-                        ORDERS.end()
-                    )));
-                }
-            }
-        }
+        let (order, period, precision) = certify_settings(table("certify")?, source, &err)?;
         Ok(ModelFile {
             path: path.to_string(),
             kind,
@@ -220,6 +205,7 @@ impl ModelFile {
             guess,
             order,
             period,
+            precision,
             formulas: None,
         })
     }
@@ -387,24 +373,11 @@ fn parse_ode(
         .iter()
         .map(|v| number_from_value(v, "guess.point", source, err))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut order = DEFAULT_ORDER;
-    let mut period = 1;
-    if let Some(Item::Table(t)) = root.get("certify") {
-        check_keys(t, "certify", &["order", "period"], source, err)?;
-        if let Some(i) = t.get("order") {
-            order = positive_integer(i, "certify.order", *ORDERS.end(), source, err)?;
-            if !ORDERS.contains(&order) {
-                return Err(err(format!(
-                    "`certify.order` must be in {}..={}",
-                    ORDERS.start(),
-                    ORDERS.end()
-                )));
-            }
-        }
-        if let Some(i) = t.get("period") {
-            period = positive_integer(i, "certify.period", 2, source, err)?;
-        }
-    }
+    let certify = match root.get("certify") {
+        Some(Item::Table(t)) => Some(t),
+        _ => None,
+    };
+    let (order, period, precision) = certify_settings(certify, source, err)?;
     Ok(ModelFile {
         path: path.to_string(),
         kind: "ode".into(),
@@ -412,6 +385,44 @@ fn parse_ode(
         guess,
         order,
         period,
+        precision,
         formulas: Some(formulas),
     })
+}
+
+/// The `[certify]` table: the Taylor order, the period and the working precision in bits.
+fn certify_settings(
+    t: Option<&toml_edit::Table>,
+    source: &str,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<(usize, usize, u32), InputError> {
+    let (mut order, mut period, mut precision) = (DEFAULT_ORDER, 1, 53);
+    let Some(t) = t else {
+        return Ok((order, period, precision));
+    };
+    check_keys(t, "certify", &["order", "period", "precision"], source, err)?;
+    if let Some(i) = t.get("order") {
+        order = positive_integer(i, "certify.order", *ORDERS.end(), source, err)?;
+        if !ORDERS.contains(&order) {
+            return Err(err(format!(
+                "`certify.order` must be in {}..={}",
+                ORDERS.start(),
+                ORDERS.end()
+            )));
+        }
+    }
+    if let Some(i) = t.get("period") {
+        period = positive_integer(i, "certify.period", 2, source, err)?;
+    }
+    if let Some(i) = t.get("precision") {
+        let max = crate::arith::mp_interval::MAX_PRECISION as usize;
+        let bits = positive_integer(i, "certify.precision", max, source, err)?;
+        if bits < 53 {
+            return Err(err(format!(
+                "`certify.precision` must be in 53..={max} (53 = double)"
+            )));
+        }
+        precision = bits as u32;
+    }
+    Ok((order, period, precision))
 }

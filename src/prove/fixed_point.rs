@@ -13,7 +13,10 @@
 //! multiplier is `DP` itself.
 
 use crate::arith::interval::Interval as I;
+use crate::arith::mp_interval::{with_precision, MpInterval};
+use crate::arith::scalar::Scalar;
 use crate::flow::poincare::{MapEnclosure, MapFailure, PoincareMap};
+use crate::flow::poincare_mp::{enclose_mp, from_interval, to_interval};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -241,8 +244,75 @@ pub struct FixedPointProof {
     pub stability: StabilityProof,
 }
 
+/// Extended precision for `F(m)` and the return time over the box
+/// ([`crate::flow::poincare_mp`]): the working precision and the parameters' multiprecision
+/// enclosures (of the same decimals as the map's).
+#[derive(Clone, Debug)]
+pub struct Precise {
+    /// Working precision in bits.
+    pub bits: u32,
+    /// The parameters, in the map's order.
+    pub params: Vec<MpInterval>,
+    /// `F(m)` for the centres met so far (the search's boxes grow around one centre).
+    pub cache: std::cell::RefCell<Vec<(Vec<f64>, Vec<I>)>>,
+}
+
+impl Precise {
+    /// `F(m)` in extended precision, rounded outward to doubles.
+    fn f_at(&self, map: &PoincareMap, m: &[f64]) -> Result<Vec<I>, MapFailure> {
+        if let Some((_, f)) = self.cache.borrow().iter().find(|(c, _)| c == m) {
+            return Ok(f.clone());
+        }
+        let u: Vec<MpInterval> = m.iter().map(|&v| MpInterval::from_exact(v)).collect();
+        let image = with_precision(self.bits, || enclose_mp(map, &self.params, &u))?;
+        let f: Vec<I> = image
+            .unknowns
+            .iter()
+            .zip(&u)
+            .map(|(a, b)| to_interval(&(a.clone() - b.clone())))
+            .collect();
+        self.cache.borrow_mut().push((m.to_vec(), f.clone()));
+        Ok(f)
+    }
+
+    /// The return time over the box `x` in extended precision.
+    fn time_over(&self, map: &PoincareMap, x: &[I]) -> Result<I, MapFailure> {
+        let u: Vec<MpInterval> = x.iter().map(|&v| from_interval(v)).collect();
+        let image = with_precision(self.bits, || enclose_mp(map, &self.params, &u))?;
+        Ok(to_interval(&image.time))
+    }
+}
+
 /// `K(X)` for the box `x` around `m`, with `C` the inverse of `mid DF(X)`.
 pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof, MapFailure> {
+    krawczyk_with(map, m, x, None)
+}
+
+/// [`krawczyk`], with `F(m)` and the return time over `X` enclosed in extended precision when
+/// `precise` is given (point parameters only). The double enclosures are kept where they are
+/// tighter: the intersection of two enclosures of the same value is one.
+pub fn krawczyk_with(
+    map: &PoincareMap,
+    m: &[f64],
+    x: &[I],
+    precise: Option<&Precise>,
+) -> Result<FixedPointProof, MapFailure> {
+    let mut p = krawczyk_at(map, m, x, precise)?;
+    if let Some(pr) = precise {
+        let t = pr.time_over(map, x)?;
+        p.over_box.time = t.intersect(p.over_box.time).unwrap_or(t);
+    }
+    Ok(p)
+}
+
+/// `K(X)` with `F(m)` in extended precision when `precise` is given (the return time over `X`
+/// in double).
+fn krawczyk_at(
+    map: &PoincareMap,
+    m: &[f64],
+    x: &[I],
+    precise: Option<&Precise>,
+) -> Result<FixedPointProof, MapFailure> {
     let n = m.len();
     let mi: Vec<I> = m.iter().map(|&v| I::point(v)).collect();
     if !x.iter().zip(m).all(|(b, &v)| b.contains(v)) {
@@ -263,12 +333,18 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
         }
         _ => {
             let at_m = map.enclose(&mi, false)?;
-            let f: Vec<I> = at_m
+            let mut f: Vec<I> = at_m
                 .unknowns
                 .iter()
                 .zip(&mi)
                 .map(|(&a, &b)| a - b)
                 .collect();
+            if let Some(pr) = precise {
+                let fine = pr.f_at(map, m)?;
+                for (a, b) in f.iter_mut().zip(fine) {
+                    *a = b.intersect(*a).unwrap_or(b);
+                }
+            }
             (at_m, f, None)
         }
     };
@@ -310,7 +386,8 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
     let mut k = Vec::with_capacity(n);
     let mut contraction = 0.0f64;
     for i in 0..n {
-        let mut acc = mi[i] - c_f_m[i];
+        // The small terms summed first and added to m once, so that m's rounding enters once.
+        let mut acc = -c_f_m[i];
         let mut row_norm = I::point(0.0);
         for j in 0..n {
             // (I − C DF)_{ij}
@@ -322,7 +399,7 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
             acc += e * (x[j] - mi[j]);
         }
         contraction = contraction.max(row_norm.sup());
-        k.push(acc);
+        k.push(mi[i] + acc);
     }
     let unique = k.iter().zip(x).all(|(a, b)| a.interior(*b));
     let stability = stability(&dp);
@@ -343,6 +420,60 @@ pub fn krawczyk(map: &PoincareMap, m: &[f64], x: &[I]) -> Result<FixedPointProof
 /// Prove a fixed point near `m`: boxes of growing radius until `K(X) ⊆ int X`, then the
 /// tightest box `K` suggests (steering), keeping the best proof.
 pub fn prove(map: &PoincareMap, m: &[f64]) -> Result<FixedPointProof, MapFailure> {
+    prove_with(map, m, None)
+}
+
+/// [`prove`] with `F(m)` in extended precision when `precise` is given. Then, once a box is
+/// proved, the centre moves to the midpoint of `K(X)` (a Newton step in extended precision,
+/// steering) and the box shrinks around it, to a few units in the last place.
+pub fn prove_with(
+    map: &PoincareMap,
+    m: &[f64],
+    precise: Option<&Precise>,
+) -> Result<FixedPointProof, MapFailure> {
+    let p = prove_around(map, m, precise)?;
+    let Some(pr) = precise else {
+        return Ok(p);
+    };
+    let finish = |mut p: FixedPointProof| -> Result<FixedPointProof, MapFailure> {
+        let t = pr.time_over(map, &p.x)?;
+        p.over_box.time = t.intersect(p.over_box.time).unwrap_or(t);
+        Ok(p)
+    };
+    let mut best = p;
+    for _ in 0..4 {
+        let centre: Vec<f64> = best.k.iter().map(|v| v.mid()).collect();
+        // Per coordinate: twice K's spread around its midpoint, plus two units in the last place.
+        let boxed: Vec<I> = best
+            .k
+            .iter()
+            .zip(&centre)
+            .map(|(k, &v)| {
+                let spread = (k.inf() - v).abs().max((k.sup() - v).abs());
+                let r = 1.5 * spread + f64::EPSILON * v.abs();
+                I::new(v - r, v + r).expect("finite")
+            })
+            .collect();
+        if boxed
+            .iter()
+            .zip(&best.x)
+            .all(|(a, b)| a.wid() >= 0.9 * b.wid())
+        {
+            break;
+        }
+        match krawczyk_at(map, &centre, &boxed, Some(pr)) {
+            Ok(q) if q.unique => best = q,
+            _ => break,
+        }
+    }
+    finish(best)
+}
+
+fn prove_around(
+    map: &PoincareMap,
+    m: &[f64],
+    precise: Option<&Precise>,
+) -> Result<FixedPointProof, MapFailure> {
     let scale = 1.0 + m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let box_of = |r: f64| -> Vec<I> {
         m.iter()
@@ -357,7 +488,7 @@ pub fn prove(map: &PoincareMap, m: &[f64]) -> Result<FixedPointProof, MapFailure
     let mut r = 1e-12 * scale;
     let mut last = None;
     for _ in 0..16 {
-        let p = krawczyk(map, m, &box_of(r))?;
+        let p = krawczyk_at(map, m, &box_of(r), precise)?;
         if p.unique {
             // Tighten: a box just around K(X).
             let mut best = p;
@@ -366,7 +497,7 @@ pub fn prove(map: &PoincareMap, m: &[f64]) -> Result<FixedPointProof, MapFailure
                 if r2 >= 0.9 * best.x[0].rad() {
                     break;
                 }
-                match krawczyk(map, m, &box_of(r2)) {
+                match krawczyk_at(map, m, &box_of(r2), precise) {
                     Ok(q) if q.unique => best = q,
                     _ => break,
                 }

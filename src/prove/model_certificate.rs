@@ -27,6 +27,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("kind", Kind::Input, "the model, recorded anew from this tool's code"),
         field("parameters", Kind::Input, "each decimal text, or range `[lo, hi]` (every value in it), re-enclosed exactly"),
         field("order", Kind::Input, "the Taylor order, re-run"),
+        field("precision", Kind::Input, "bits of the extended-precision enclosures of F(m) and of the return time (absent: 53, double), re-run"),
         field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
         field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
         field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
@@ -103,6 +104,8 @@ pub struct ModelCertificate {
     pub kind: String,
     pub parameters: BTreeMap<String, String>,
     pub order: usize,
+    #[serde(default = "double", skip_serializing_if = "is_double")]
+    pub precision: u32,
     #[serde(default = "one")]
     pub period: usize,
     #[serde(default)]
@@ -119,6 +122,52 @@ pub struct ModelCertificate {
 
 fn one() -> usize {
     1
+}
+
+fn double() -> u32 {
+    53
+}
+
+fn is_double(bits: &u32) -> bool {
+    *bits == 53
+}
+
+/// The extended-precision settings for `bits` (`None` at 53), from the parameters' texts
+/// (each decimal, not a range) and the formulas' decimal constants, enclosed at that precision.
+///
+/// # Errors
+/// A precision outside 53..=MAX_PRECISION, a range parameter, a text that is not a decimal.
+pub fn precise_for(
+    bits: u32,
+    texts: &[String],
+    decimals: &[String],
+) -> Result<Option<fixed_point::Precise>, String> {
+    use crate::arith::mp_interval::{with_precision, MpInterval, MAX_PRECISION};
+    if !(53..=MAX_PRECISION).contains(&bits) {
+        return Err(format!("precision must be in 53..={MAX_PRECISION} bits"));
+    }
+    if bits == 53 {
+        return Ok(None);
+    }
+    if texts.iter().any(|t| t.trim_start().starts_with('[')) {
+        return Err(
+            "precision above 53 bits needs point parameters: with a range, its width, not \
+             rounding, limits the box"
+                .into(),
+        );
+    }
+    let params = with_precision(bits, || {
+        texts
+            .iter()
+            .chain(decimals)
+            .map(|t| MpInterval::from_decimal(t.trim()).map_err(|e| format!("`{t}`: {e}")))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    Ok(Some(fixed_point::Precise {
+        bits,
+        params,
+        cache: Default::default(),
+    }))
 }
 
 /// Period 2: the one-step image of the box, and whether it misses the box (then the box holds
@@ -403,11 +452,21 @@ fn settings(order: usize) -> MapSettings {
 /// # Errors
 /// The search diverged, or the proof failed (with the reason).
 pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
+    certify_with(file, 53)
+}
+
+/// [`certify`] with `F(m)` and the return time enclosed at `bits` of working precision.
+///
+/// # Errors
+/// As [`certify`], and a precision that cannot be used (a range parameter, out of range).
+pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure> {
     let start = std::time::Instant::now();
     let tapes = file.tapes();
+    let decimals = file.formula_model().map(|m| m.decimals).unwrap_or_default();
+    let precise = precise_for(bits, &texts_of(file), &decimals).map_err(MapFailure)?;
     let map = map_of(file, &tapes)?;
     let search = fixed_point::search(&map, &file.guess_f64())?;
-    let proof = fixed_point::prove(&map, &search.point)?;
+    let proof = fixed_point::prove_with(&map, &search.point, precise.as_ref())?;
     let lower = if file.period == 2 {
         Some(lower_period(&map, &proof.x)?)
     } else {
@@ -433,6 +492,7 @@ pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
         ),
         parameters,
         order: file.order,
+        precision: bits,
         period: file.period,
         min_time: map.settings().min_time,
         formulas: file.formulas.clone(),
@@ -486,7 +546,7 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             "unsupported format (this tool reads {FORMAT} version {FORMAT_VERSION})"
         ));
     }
-    let (tapes, _formula_model, params) =
+    let (tapes, formula_model, params) =
         recorded_model(&cert.kind, cert.formulas.as_ref(), &cert.parameters)?;
     if !(cert.min_time.is_finite() && cert.min_time >= 0.0) {
         return Err("`min_time` must be a non-negative number".into());
@@ -542,8 +602,10 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         cert.period,
         cert.min_time,
     );
+    let decimals = formula_model.map(|m| m.decimals).unwrap_or_default();
+    let precise = precise_for(cert.precision, &texts, &decimals)?;
     let mut checks = Vec::new();
-    let proof = match fixed_point::krawczyk(&map, &cert.m, &x) {
+    let proof = match fixed_point::krawczyk_with(&map, &cert.m, &x, precise.as_ref()) {
         Ok(p) => p,
         Err(e) => {
             checks.push(Check::new("unique", false, format!("re-proof failed: {e}")));

@@ -176,6 +176,7 @@ fn reverify(path: &Path) -> Result<Vec<String>, String> {
             || doc.period != file.period
             || doc.formulas != file.formulas
             || doc.order != file.order
+            || doc.precision != file.precision
         {
             return Err(format!(
                 "made from another file than {}",

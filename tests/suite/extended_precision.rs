@@ -327,3 +327,63 @@ fn report_widths_and_time() {
     );
     println!("H = {} × {}; widths {:?}", e.h[0], e.h[1], e.h_width());
 }
+
+/// Any model's map in extended precision (`flow::poincare_mp`) against exact values: the harmonic
+/// oscillator `x' = y, y' = −x` returns to `x = 0` (upwards) at the same point after exactly
+/// `2π`, so at 128 bits the image of `(0, 3/2)` must hold `(0, 3/2)`, and its time `2π`, within
+/// about 1e-30; at 192 bits within about 1e-45, inside the 128-bit enclosure.
+#[test]
+fn a_models_map_in_extended_precision_holds_the_exact_return() {
+    use walker_prove::flow::poincare_mp::enclose_mp;
+    use walker_prove::models::model_file::ModelFile;
+    use walker_prove::prove::model_certificate::map_of;
+    let text = r#"
+[model]
+kind = "ode"
+variables = ["x", "y"]
+field = ["y", "-x"]
+[section]
+function = "x"
+direction = "increasing"
+[guess]
+point = [0, 1.5]
+"#;
+    let file = ModelFile::parse("harmonic.toml", text).expect("parses");
+    let tapes = file.tapes();
+    let map = map_of(&file, &tapes).expect("a map");
+    let run = |bits: u32| {
+        with_precision(bits, || {
+            let start = [MpInterval::zero(), MpInterval::from_decimal("1.5").unwrap()];
+            let image = enclose_mp(&map, &[], &start).expect("encloses");
+            let two_pi = MpInterval::pi() + MpInterval::pi();
+            (image, start, two_pi)
+        })
+    };
+    let mut previous: Option<Vec<MpInterval>> = None;
+    for (bits, tol) in [(128, 1e-29), (192, 1e-44)] {
+        let (image, start, two_pi) = run(bits);
+        for (k, (got, want)) in image.unknowns.iter().zip(&start).enumerate() {
+            assert!(
+                want.subset(got) && got.width_f64() < tol,
+                "{bits} bits, unknown {k}: {got} does not hold {want} within {tol:e}"
+            );
+        }
+        assert!(
+            two_pi.subset(&image.time) && image.time.width_f64() < tol,
+            "{bits} bits: time {} against 2π {}",
+            image.time,
+            two_pi
+        );
+        if let Some(p) = &previous {
+            assert!(
+                image
+                    .unknowns
+                    .iter()
+                    .zip(p)
+                    .all(|(a, b)| a.intersect(b).is_some() && a.width_f64() < b.width_f64()),
+                "more bits: nested and narrower"
+            );
+        }
+        previous = Some(image.unknowns);
+    }
+}

@@ -325,13 +325,33 @@ fn bad_model_files_exit_2_naming_the_key() {
         &format!("{good}\n[certify]\norder = 50\n"),
     );
     assert_eq!(code(&run(&["certify", &f])), 2);
-    let o = run(&["certify", &project(STABLE), "--precision", "128"]);
-    assert_eq!(
-        code(&o),
-        2,
-        "not available yet, and says so: {}",
-        stderr(&o)
+    // Extended precision needs a precision in range, and point parameters.
+    for (bad, says) in [
+        (vec!["certify", STABLE, "--precision", "40"], "53..="),
+        (vec!["certify", STABLE, "--precision", "100000"], "53..="),
+    ] {
+        let o = run(&bad);
+        assert_eq!(code(&o), 2, "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{bad:?}: {}", stderr(&o));
+    }
+    let ranged = write(
+        &d,
+        "ranged.toml",
+        &good.replace("slope = 0.009", "slope = [0.009, 0.0090001]"),
     );
+    assert!(
+        good.contains("slope = 0.009"),
+        "the shipped file names slope = 0.009"
+    );
+    let o = run(&["certify", &ranged, "--precision", "128"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("point parameters"), "{}", stderr(&o));
+    let low = write(
+        &d,
+        "low.toml",
+        &format!("{good}\n[certify]\nprecision = 40\n"),
+    );
+    assert_eq!(code(&run(&["certify", &low])), 2);
 }
 
 #[test]
@@ -530,6 +550,59 @@ fn a_formula_with_square_roots_certifies_its_closed_form_cycle() {
     let file = write(&dir, "origin.toml", &near_origin);
     let o = run(&["certify", &file]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
+}
+
+/// At 128 bits, `F(m)` and the return time are enclosed in extended precision: the closed-form
+/// cycle's box shrinks to a few units in the last place and still holds `(0, −1)`, its period
+/// to below 1e-14 and still holds `2π`, each far inside the double-precision run's; the
+/// certificate records the precision and verifies, and without it (at 53 bits) it does not.
+#[test]
+fn extended_precision_tightens_a_model_proof_around_its_closed_form() {
+    let dir = scratch("sqrt-cycle-128");
+    let file = write(&dir, "round.toml", ROUND_CYCLE);
+    let cert = dir.join("certificate.json");
+    let o = run(&["certify", &file, "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let double = json(&o);
+    let o = run(&[
+        "certify",
+        &file,
+        "--precision",
+        "128",
+        "--json",
+        "-o",
+        cert.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let fine = json(&o);
+    let b: Vec<I> = (0..2).map(|k| interval(&fine["box"][k])).collect();
+    let b53: Vec<I> = (0..2).map(|k| interval(&double["box"][k])).collect();
+    assert!(b[0].contains(0.0) && b[1].contains(-1.0), "box {b:?}");
+    assert!(b[1].wid() < 8.0 * f64::EPSILON, "box {b:?}");
+    assert!(b[1].wid() * 5.0 < b53[1].wid(), "{b:?} against {b53:?}");
+    let period = interval(&fine["return_time"]);
+    let period53 = interval(&double["return_time"]);
+    assert!(
+        period.contains(std::f64::consts::TAU) && period.wid() < 1e-14,
+        "{period}"
+    );
+    assert!(
+        period.wid() * 10.0 < period53.wid(),
+        "{period} against {period53}"
+    );
+    let o = run(&["verify", cert.to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
+    assert_eq!(doc["precision"], 128, "the precision is recorded");
+    // The same claims at 53 bits: the box is too tight for a double-precision F(m).
+    doc.as_object_mut().unwrap().remove("precision");
+    let forged = write(&dir, "forged.json", &doc.to_string());
+    let o = run(&["verify", &forged]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    // A precision this verifier cannot use: unusable input.
+    doc["precision"] = 20.into();
+    let forged = write(&dir, "forged-20.json", &doc.to_string());
+    assert_eq!(code(&run(&["verify", &forged])), 2);
 }
 
 /// Van der Pol's file with `mu` replaced by `value` (a decimal or a range).
