@@ -531,8 +531,10 @@ impl<'a> PoincareMap<'a> {
         None
     }
 
-    /// A validated step of length `h` from the set `c + B r` (hull `hull`).
-    pub(crate) fn step(&self, c: &[I], hull: &[I], h: f64) -> Result<Step, MapFailure> {
+    /// A validated step of length `h` from the set `c + B r` (hull `hull`); with `c1`, also the
+    /// a-priori enclosure of the flow Jacobian (without it, `remainder_jacobian` is the entire
+    /// line, so that nothing can be concluded from it).
+    pub(crate) fn step(&self, c: &[I], hull: &[I], h: f64, c1: bool) -> Result<Step, MapFailure> {
         let p = self.settings.order;
         let n = self.tapes.dim();
         let na = c.len();
@@ -563,6 +565,25 @@ impl<'a> PoincareMap<'a> {
         }) else {
             return fail(format!("no a-priori enclosure for a step of {h:e}"));
         };
+        let p_centre = if na > n {
+            self.params_at(c[n])
+        } else {
+            self.params.clone()
+        };
+        if !c1 {
+            let remainder = series(field, &p_hull, &u, p)
+                .swap_remove(p)
+                .into_iter()
+                .map(DualVec::constant)
+                .collect();
+            return Ok(Step {
+                h,
+                centre: series(field, &p_centre, &c[..n], p - 1),
+                hull: hull_series[..p].to_vec(),
+                remainder,
+                remainder_jacobian: vec![vec![I::entire(); na]; n],
+            });
+        }
         let remainder = series(field, &pd, &dual(&u), p).swap_remove(p);
         // The variational part: W_U ⊇ Σ_{k<p} Dx_k(H)[0,h]^k + Dx_p(U) W_U [0,h]^p, the same
         // criterion for the augmented system (x, Dφ).
@@ -605,11 +626,6 @@ impl<'a> PoincareMap<'a> {
             ));
         };
         let remainder_jacobian = mat_mul(&dxp, &as_mat(&w));
-        let p_centre = if na > n {
-            self.params_at(c[n])
-        } else {
-            self.params.clone()
-        };
         let centre = series(field, &p_centre, &c[..n], p - 1);
         Ok(Step {
             h,
@@ -915,7 +931,7 @@ impl<'a> PoincareMap<'a> {
             // Steering: halve on failure, and shrink until the remainder is at the rounding level.
             let scale = 1.0 + centre_f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             let tol = 1e-16 * scale;
-            let mut st = self.step(&c, &hull, h);
+            let mut st = self.step(&c, &hull, h, c1);
             let mut tries = 0;
             while tries < 12 {
                 let shrink = match &st {
@@ -931,7 +947,7 @@ impl<'a> PoincareMap<'a> {
                 };
                 h *= shrink;
                 tries += 1;
-                st = self.step(&c, &hull, h);
+                st = self.step(&c, &hull, h, c1);
             }
             let st = st?;
             let h = st.h;

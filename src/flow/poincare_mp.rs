@@ -178,7 +178,7 @@ fn flow_once(
                 0.5 * left.inf()
             };
         }
-        let mut st = map.step(&c_f, &hull, h);
+        let mut st = map.step(&c_f, &hull, h, false);
         for _ in 0..40 {
             let shrink = match &st {
                 Err(_) => 0.5,
@@ -192,7 +192,7 @@ fn flow_once(
                 }
             };
             h *= shrink;
-            st = map.step(&c_f, &hull, h);
+            st = map.step(&c_f, &hull, h, false);
         }
         let st = st?;
         let centre_series = series(&t.field, params, &c, p - 1);
