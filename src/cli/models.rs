@@ -597,16 +597,19 @@ pub fn enclose_if_model(
         );
         return Some(ExitCode::from(BAD_INPUT));
     }
-    if precision.is_some_and(|p| p != 53) {
-        eprintln!("error: --precision above 53 is not available for models yet");
-        return Some(ExitCode::from(BAD_INPUT));
-    }
     if !(radius.is_finite() && radius >= 0.0) {
         eprintln!("error: --radius must be a non-negative number");
         return Some(ExitCode::from(BAD_INPUT));
     }
     if let Err(code) = set_order(&mut file, order) {
         return Some(code);
+    }
+    if let Some(bits) = precision.filter(|&p| p != 53) {
+        if radius != 0.0 {
+            eprintln!("error: --precision above 53 is for the point enclosure (--radius 0)");
+            return Some(ExitCode::from(BAD_INPUT));
+        }
+        return Some(enclose_model_mp(&file, bits, json_out));
     }
     let tapes = file.tapes();
     let guess = file.guess_f64();
@@ -660,4 +663,80 @@ pub fn enclose_if_model(
         println!("  {} steps", e.steps);
     }
     Some(ExitCode::SUCCESS)
+}
+
+/// `enclose --precision BITS` on a model file: the map at the guess's decimals (each enclosed
+/// exactly) in extended precision.
+fn enclose_model_mp(file: &ModelFile, bits: u32, json_out: bool) -> ExitCode {
+    use walker_prove::arith::mp_interval::{with_precision, MpInterval};
+    use walker_prove::flow::poincare_mp::{enclose_mp, to_interval};
+    let decimals = file.formula_model().map(|m| m.decimals).unwrap_or_default();
+    let texts: Vec<String> = file.parameters.iter().map(|(_, v)| v.text()).collect();
+    let precise = match mc::precise_for(bits, &texts, &decimals) {
+        Ok(Some(p)) => p,
+        Ok(None) => unreachable!("bits above 53"),
+        Err(e) => {
+            eprintln!("error: --precision: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    let tapes = file.tapes();
+    let result = with_precision(bits, || {
+        let u: Vec<MpInterval> = file
+            .guess
+            .iter()
+            .map(|n| MpInterval::from_decimal(&n.text.replace('_', "")))
+            .collect::<Result<_, _>>()
+            .map_err(|e| walker_prove::flow::poincare::MapFailure(format!("the guess: {e}")))?;
+        let map = mc::map_of(file, &tapes)?;
+        let image = enclose_mp(&map, &precise.params, &u)?;
+        let residual: Vec<MpInterval> = image
+            .unknowns
+            .iter()
+            .zip(&u)
+            .map(|(a, b)| a.clone() - b.clone())
+            .collect();
+        Ok::<_, walker_prove::flow::poincare::MapFailure>((image, residual))
+    });
+    let (image, residual) = match result {
+        Ok(r) => r,
+        Err(err) => {
+            if json_out {
+                println!("{}", json!({"enclosed": false, "reason": err.to_string()}));
+            }
+            eprintln!("enclose: {err}");
+            return ExitCode::from(NEGATIVE);
+        }
+    };
+    let digits = |x: &MpInterval| x.to_string();
+    if json_out {
+        println!(
+            "{}",
+            json!({
+                "enclosed": true, "kind": file.kind, "unknowns": tapes.unknowns, "precision": bits,
+                "image": image.unknowns.iter().map(|v| ij(to_interval(v))).collect::<Vec<_>>(),
+                "image_decimal": image.unknowns.iter().map(digits).collect::<Vec<_>>(),
+                "residual": residual.iter().map(|v| ij(to_interval(v))).collect::<Vec<_>>(),
+                "return_time": ij(to_interval(&image.time)),
+                "return_time_decimal": digits(&image.time),
+                "steps": image.steps,
+            })
+        );
+    } else {
+        println!(
+            "{} ({}), at the guess in {bits} bits:",
+            file.kind, file.path
+        );
+        for (k, name) in tapes.unknowns.iter().enumerate() {
+            println!(
+                "  {name}: P ∈ {}, P − u ∈ {} (width {:.1e})",
+                image.unknowns[k],
+                to_interval(&residual[k]),
+                residual[k].width_f64()
+            );
+        }
+        println!("  return time ∈ {}", image.time);
+        println!("  {} steps", image.steps);
+    }
+    ExitCode::SUCCESS
 }

@@ -303,6 +303,10 @@ fn resolve(
         }
         s = next;
     }
+    // The mean value form below needs s̃ in the window (where S holds).
+    if !s.subset(&local) {
+        return fail("the Newton point left the crossing window");
+    }
     let s_f = to_interval(&s);
     let s_p = (0..p).fold(I::point(1.0), |a, _| a * s_f);
     // x(s̃) ∈ T(c, s̃) + x_p(U) s̃^p + J(H, s̃) B r.

@@ -943,8 +943,30 @@ fn simulate_and_enclose_run_on_model_files() {
     let o = run(&["enclose", &vdp, "--radius", "1e-6", "--json"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert_eq!(json(&o)["derivative"].as_array().unwrap().len(), 2);
+    // At 128 bits, the point enclosure lies inside the double one and is far narrower.
+    let o = run(&["enclose", &vdp, "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let double = json(&o);
+    let o = run(&["enclose", &vdp, "--precision", "128", "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let fine = json(&o);
+    for (key, k) in [
+        ("image", Some(0)),
+        ("image", Some(1)),
+        ("return_time", None),
+    ] {
+        let (a, b) = match k {
+            Some(k) => (interval(&fine[key][k]), interval(&double[key][k])),
+            None => (interval(&fine[key]), interval(&double[key])),
+        };
+        assert!(
+            a.subset(b) && a.wid() * 10.0 < b.wid(),
+            "{key}: {a} against {b}"
+        );
+    }
     for bad in [
-        vec!["enclose", &vdp, "--precision", "128"],
+        vec!["enclose", &vdp, "--precision", "128", "--radius", "1e-6"],
+        vec!["enclose", &vdp, "--precision", "20"],
         vec!["enclose", &vdp, "--radius", "-1"],
         vec!["simulate", &vdp, "--start", "0"],
         // The walker's options are refused on a model file, and a model's on the walker's.
