@@ -96,6 +96,16 @@ pub fn enclose_mp(
             "extended precision needs point parameters (a continued parameter is a range)",
         );
     }
+    // The two enclosures of each parameter must be of the same value: a guard against passing
+    // them in another order (they then hardly ever meet).
+    if params.len() != map.params().len()
+        || params
+            .iter()
+            .zip(map.params())
+            .any(|(a, &b)| to_interval(a).intersect(b).is_none())
+    {
+        return fail("the multiprecision parameters are not the map's");
+    }
     let bits = crate::arith::mp_interval::precision();
     let settings = map.settings();
     let once = PoincareMap::new(map.tapes(), map.params().to_vec(), settings);
