@@ -2,7 +2,7 @@
 //! in the same run: the Gomes–Ruina walker's whole `certify` as a library call.
 //!
 //! * the simplest walker's stable gait at slope 0.009: search, Krawczyk, stability;
-//! * the van der Pol cycle (a formula file): the same;
+//! * the van der Pol cycle (a formula file): the same, in double and at 128 bits;
 //! * the yardstick: the walker's certification of the paper's case.
 //!
 //! Run with `cargo bench --bench models -- --warm-up-time 1 --measurement-time 5
@@ -42,12 +42,16 @@ fn models(c: &mut Criterion) {
             "van der Pol certify (formula file)",
             "proofs/van-der-pol/params.toml",
         ),
+        (
+            "van der Pol certify at 128 bits",
+            "proofs/van-der-pol/params-128bit.toml",
+        ),
     ] {
         let f = ModelFile::read(&file(rel)).expect("parses");
         c.bench_function(name, |b| {
             b.iter(|| {
                 black_box(
-                    model_certificate::certify(&f)
+                    model_certificate::certify_with(&f, f.precision)
                         .expect("certified")
                         .proof
                         .unique,

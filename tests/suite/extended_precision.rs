@@ -395,14 +395,22 @@ fn a_models_map_in_extended_precision_refuses_other_parameters() {
     use walker_prove::flow::poincare_mp::enclose_mp;
     use walker_prove::models::model_file::ModelFile;
     use walker_prove::prove::model_certificate::map_of;
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/proofs/brusselator/params.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/proofs/brusselator/params.toml"
+    );
     let file = ModelFile::read(path).expect("parses");
     let tapes = file.tapes();
     let map = map_of(&file, &tapes).expect("a map");
-    let start = [MpInterval::from_exact(1.0), MpInterval::from_exact(4.4688930562)];
+    let start = [
+        MpInterval::from_exact(1.0),
+        MpInterval::from_exact(4.4688930562),
+    ];
     let one = MpInterval::from_exact(1.0);
     let three = MpInterval::from_exact(3.0);
-    let right = with_precision(128, || enclose_mp(&map, &[one.clone(), three.clone()], &start));
+    let right = with_precision(128, || {
+        enclose_mp(&map, &[one.clone(), three.clone()], &start)
+    });
     assert!(right.is_ok(), "{:?}", right.err());
     let swapped = with_precision(128, || enclose_mp(&map, &[three, one], &start));
     let err = swapped.expect_err("swapped parameters are refused");
