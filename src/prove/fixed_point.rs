@@ -253,11 +253,22 @@ pub struct Precise {
     pub bits: u32,
     /// The parameters, in the map's order.
     pub params: Vec<MpInterval>,
-    /// `F(m)` for the centres met so far (the search's boxes grow around one centre).
-    pub cache: std::cell::RefCell<Vec<(Vec<f64>, Vec<I>)>>,
+    /// `F(m)` for the centres met so far (the search's boxes grow around one centre); one
+    /// `Precise` serves one map.
+    cache: std::cell::RefCell<Vec<(Vec<f64>, Vec<I>)>>,
 }
 
 impl Precise {
+    /// Extended precision at `bits` with the parameters' enclosures `params` (in the map's
+    /// order), for one map.
+    pub fn new(bits: u32, params: Vec<MpInterval>) -> Self {
+        Precise {
+            bits,
+            params,
+            cache: Default::default(),
+        }
+    }
+
     /// `F(m)` in extended precision, rounded outward to doubles.
     fn f_at(&self, map: &PoincareMap, m: &[f64]) -> Result<Vec<I>, MapFailure> {
         if let Some((_, f)) = self.cache.borrow().iter().find(|(c, _)| c == m) {

@@ -163,11 +163,7 @@ pub fn precise_for(
             .map(|t| MpInterval::from_decimal(t.trim()).map_err(|e| format!("`{t}`: {e}")))
             .collect::<Result<Vec<_>, _>>()
     })?;
-    Ok(Some(fixed_point::Precise {
-        bits,
-        params,
-        cache: Default::default(),
-    }))
+    Ok(Some(fixed_point::Precise::new(bits, params)))
 }
 
 /// Period 2: the one-step image of the box, and whether it misses the box (then the box holds
