@@ -123,9 +123,7 @@ pub fn certify_if_model(
         Err(c) => return Some(c),
     };
     let bits = precision.unwrap_or(file.precision);
-    let decimals = file.formula_model().map(|m| m.decimals).unwrap_or_default();
-    let texts: Vec<String> = file.parameters.iter().map(|(_, v)| v.text()).collect();
-    if let Err(e) = mc::precise_for(bits, &texts, &decimals) {
+    if let Err(e) = mc::precise_of(&file, bits) {
         eprintln!("error: --precision: {e}");
         return Some(ExitCode::from(BAD_INPUT));
     }
@@ -670,9 +668,7 @@ pub fn enclose_if_model(
 fn enclose_model_mp(file: &ModelFile, bits: u32, json_out: bool) -> ExitCode {
     use walker_prove::arith::mp_interval::{with_precision, MpInterval};
     use walker_prove::flow::poincare_mp::{enclose_mp, to_interval};
-    let decimals = file.formula_model().map(|m| m.decimals).unwrap_or_default();
-    let texts: Vec<String> = file.parameters.iter().map(|(_, v)| v.text()).collect();
-    let precise = match mc::precise_for(bits, &texts, &decimals) {
+    let precise = match mc::precise_of(file, bits) {
         Ok(Some(p)) => p,
         Ok(None) => unreachable!("bits above 53"),
         Err(e) => {
@@ -685,7 +681,7 @@ fn enclose_model_mp(file: &ModelFile, bits: u32, json_out: bool) -> ExitCode {
         let u: Vec<MpInterval> = file
             .guess
             .iter()
-            .map(|n| MpInterval::from_decimal(&n.text.replace('_', "")))
+            .map(|n| MpInterval::from_decimal(&n.text))
             .collect::<Result<_, _>>()
             .map_err(|e| walker_prove::flow::poincare::MapFailure(format!("the guess: {e}")))?;
         let map = mc::map_of(file, &tapes)?;

@@ -96,7 +96,7 @@ impl std::fmt::Display for MapFailure {
     }
 }
 
-fn fail<T>(msg: impl Into<String>) -> Result<T, MapFailure> {
+pub(crate) fn fail<T>(msg: impl Into<String>) -> Result<T, MapFailure> {
     Err(MapFailure(msg.into()))
 }
 

@@ -33,11 +33,12 @@
 //! or double, from the parameters' exact enclosures; conversions between the two are outward.
 //! The centres, the bases, the step sizes and `s̃` only steer.
 
+use crate::arith::dual::DualVec;
 use crate::arith::interval::Interval as I;
 use crate::arith::mp_interval::MpInterval;
 use crate::arith::scalar::Scalar;
 use crate::flow::poincare::{
-    eval, eval_jacobian, horner, hull_of, mat_mul, mat_vec, point_mat, series, MapFailure,
+    eval, eval_jacobian, fail, horner, hull_of, mat_mul, mat_vec, point_mat, series, MapFailure,
     MapSettings, PoincareMap,
 };
 use nalgebra::DMatrix;
@@ -73,10 +74,6 @@ pub fn from_interval(x: I) -> MpInterval {
         return MpInterval::entire();
     }
     MpInterval::from_f64_interval(x.inf(), x.sup())
-}
-
-fn fail<T>(msg: impl Into<String>) -> Result<T, MapFailure> {
-    Err(MapFailure(msg.into()))
 }
 
 /// The map of `map`'s model in the working precision of the current thread
@@ -237,7 +234,7 @@ fn flow_once(
             .zip(&new_c)
             .map(|(a, b)| to_interval(&(a.clone() - b.clone())))
             .collect();
-        let j_t = horner(&st.hull, p, &crate::arith::dual::DualVec::constant(tau_i));
+        let j_t = horner(&st.hull, p, &DualVec::constant(tau_i));
         let jt: Vec<Vec<I>> = (0..n)
             .map(|i| (0..n).map(|k| j_t[i].partial(k)).collect())
             .collect();
@@ -320,7 +317,7 @@ fn resolve(
     let s_f = to_interval(&s);
     let s_p = (0..p).fold(I::point(1.0), |a, _| a * s_f);
     // x(s̃) ∈ T(c, s̃) + x_p(U) s̃^p + J(H, s̃) B r.
-    let j_s = horner(&st.hull, p, &crate::arith::dual::DualVec::constant(s_f));
+    let j_s = horner(&st.hull, p, &DualVec::constant(s_f));
     let js: Vec<Vec<I>> = (0..n)
         .map(|i| (0..n).map(|k| j_s[i].partial(k)).collect())
         .collect();

@@ -451,6 +451,15 @@ pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
     certify_with(file, 53)
 }
 
+/// [`precise_for`] for a file's parameters and its formulas' constants.
+///
+/// # Errors
+/// As [`precise_for`].
+pub fn precise_of(file: &ModelFile, bits: u32) -> Result<Option<fixed_point::Precise>, String> {
+    let decimals = file.formula_model().map(|m| m.decimals).unwrap_or_default();
+    precise_for(bits, &texts_of(file), &decimals)
+}
+
 /// [`certify`] with `F(m)` and the return time enclosed at `bits` of working precision.
 ///
 /// # Errors
@@ -458,8 +467,7 @@ pub fn certify(file: &ModelFile) -> Result<ModelRun, MapFailure> {
 pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure> {
     let start = std::time::Instant::now();
     let tapes = file.tapes();
-    let decimals = file.formula_model().map(|m| m.decimals).unwrap_or_default();
-    let precise = precise_for(bits, &texts_of(file), &decimals).map_err(MapFailure)?;
+    let precise = precise_of(file, bits).map_err(MapFailure)?;
     let map = map_of(file, &tapes)?;
     let search = fixed_point::search(&map, &file.guess_f64())?;
     let proof = fixed_point::prove_with(&map, &search.point, precise.as_ref())?;
