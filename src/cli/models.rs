@@ -14,14 +14,11 @@ fn ij(x: I) -> Value {
     json!([x.inf(), x.sup()])
 }
 
-/// The model file at `path`, if it declares a `kind` (other than the walker's); exit 2 on a
-/// malformed one.
+/// The model file at `path`, if it declares a `kind` (a file without one is the walker's, for
+/// its own engine); exit 2 on a malformed one.
 fn model_file(path: &str) -> Option<Result<ModelFile, ExitCode>> {
     let source = std::fs::read_to_string(path).ok()?;
-    let kind = peek_kind(&source)?;
-    if kind == "gomes-ruina" {
-        return None;
-    }
+    peek_kind(&source)?;
     Some(ModelFile::parse(path, &source).map_err(|e| {
         eprintln!("error: {e}");
         ExitCode::from(BAD_INPUT)
@@ -70,7 +67,7 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
             if json_out {
                 let mut j = json!({"converged": true, "kind": file.kind, "point": s.point,
                            "unknowns": tapes.unknowns, "residual": s.residual,
-                           "iterations": s.iterations, "return_time": s.time});
+                           "iterations": s.iterations, (time_key(&file)): s.time});
                 if !midpoints.is_empty() {
                     j["ranges_at_midpoints"] = serde_json::Value::Object(midpoints.clone());
                 }
@@ -94,8 +91,10 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
                     println!("  {n} = {v:.15}");
                 }
                 println!(
-                    "  return time = {:.12}, residual {:.1e}",
-                    s.time, s.residual
+                    "  {} = {:.12}, residual {:.1e}",
+                    time_name(&file),
+                    s.time,
+                    s.residual
                 );
             }
             ExitCode::SUCCESS
@@ -108,6 +107,24 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
             ExitCode::from(NEGATIVE)
         }
     })
+}
+
+/// The key of the time enclosure: `half_period` for symmetric shooting, else `return_time`.
+fn time_key(file: &ModelFile) -> &'static str {
+    if file.tapes().symmetric {
+        "half_period"
+    } else {
+        "return_time"
+    }
+}
+
+/// The time's name in text output.
+fn time_name(file: &ModelFile) -> &'static str {
+    if file.tapes().symmetric {
+        "half period"
+    } else {
+        "return time"
+    }
 }
 
 /// `certify` on a model file; `None` if the file is the walker's.
@@ -165,7 +182,7 @@ pub fn certify_if_model(
                 "box_radius": p.x.iter().map(|v| v.rad()).collect::<Vec<_>>(),
                 "contraction": p.contraction,
                 "m": p.m,
-                "return_time": ij(p.over_box.time),
+                (time_key(&file)): ij(p.over_box.time),
                 "transversality": ij(p.over_box.transversality),
                 "counting_rule": p.over_box.rule.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "derivative": c.derivative,
@@ -254,6 +271,15 @@ pub fn continue_if_model(
         Ok(f) => f,
         Err(c) => return Some(c),
     };
+    if file.tapes().symmetric {
+        eprintln!(
+            "error: {path}: the {} model is shot over half a symmetric orbit; its continuation \
+             needs the return map's stability, which symmetric shooting does not give. The \
+             walker's own file (without `kind`) has a certified continuation",
+            file.kind
+        );
+        return Some(ExitCode::from(BAD_INPUT));
+    }
     let (w, min_w, max_w) = widths;
     if !(min_w > 0.0 && min_w <= w && w <= max_w && max_w.is_finite()) {
         eprintln!("error: widths must satisfy 0 < --min-width ≤ --width ≤ --max-width");
@@ -635,7 +661,7 @@ pub fn enclose_if_model(
                 "box": x.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "image": e.unknowns.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "residual": residual.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
-                "return_time": ij(e.time), "transversality": ij(e.transversality),
+                (time_key(&file)): ij(e.time), "transversality": ij(e.transversality),
                 "derivative": dp.iter().map(|r| r.iter().map(|&v| ij(v)).collect::<Vec<_>>()).collect::<Vec<_>>(),
                 "steps": e.steps,
             })
@@ -653,7 +679,12 @@ pub fn enclose_if_model(
                 residual[k].wid()
             );
         }
-        println!("  return time ∈ {}, ∇g·f ∈ {}", e.time, e.transversality);
+        println!(
+            "  {} ∈ {}, ∇g·f ∈ {}",
+            time_name(&file),
+            e.time,
+            e.transversality
+        );
         for row in &dp {
             let cells: Vec<String> = row.iter().map(|v| v.to_string()).collect();
             println!("  DP row: {}", cells.join("  "));
@@ -713,8 +744,8 @@ fn enclose_model_mp(file: &ModelFile, bits: u32, json_out: bool) -> ExitCode {
                 "image": image.unknowns.iter().map(|v| ij(to_interval(v))).collect::<Vec<_>>(),
                 "image_decimal": image.unknowns.iter().map(digits).collect::<Vec<_>>(),
                 "residual": residual.iter().map(|v| ij(to_interval(v))).collect::<Vec<_>>(),
-                "return_time": ij(to_interval(&image.time)),
-                "return_time_decimal": digits(&image.time),
+                (time_key(file)): ij(to_interval(&image.time)),
+                (format!("{}_decimal", time_key(file))): digits(&image.time),
                 "steps": image.steps,
             })
         );
@@ -731,7 +762,7 @@ fn enclose_model_mp(file: &ModelFile, bits: u32, json_out: bool) -> ExitCode {
                 residual[k].width_f64()
             );
         }
-        println!("  return time ∈ {}", image.time);
+        println!("  {} ∈ {}", time_name(file), image.time);
         println!("  {} steps", image.steps);
     }
     ExitCode::SUCCESS

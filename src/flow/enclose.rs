@@ -98,16 +98,7 @@ pub struct EncloseSettings {
     pub max_condition: f64,
 }
 
-/// The shape of the Lohner set's basis `B`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Wrapping {
-    /// `B' = mid(J B)`: the parallelepiped method (Lohner 1988, §3; Nedialkov & Jackson 2001).
-    /// Propagates the set's shape without re-wrapping; on this half step it is about 35 times
-    /// tighter than QR. Falls back to QR when `B'` becomes ill-conditioned.
-    Parallelepiped,
-    /// `B' = Q` of a pivoted QR factorisation of `mid(J B)` (Lohner's QR method).
-    Qr,
-}
+pub use crate::flow::step::Wrapping;
 
 impl Default for EncloseSettings {
     fn default() -> Self {

@@ -26,6 +26,7 @@ use crate::arith::dual::DualVec;
 use crate::arith::interval::Interval as I;
 use crate::arith::scalar::Scalar;
 use crate::arith::tape::{Tape, TapeEval};
+use crate::flow::step::Wrapping;
 use crate::models::model::ModelTapes;
 use nalgebra::DMatrix;
 
@@ -46,6 +47,8 @@ pub struct MapSettings {
     /// Crossings before this time do not count (part of the map's definition: for a return map
     /// whose start lies on the section, half the expected period).
     pub min_time: f64,
+    /// The Lohner set's basis (steering).
+    pub wrapping: Wrapping,
 }
 
 impl Default for MapSettings {
@@ -56,6 +59,7 @@ impl Default for MapSettings {
             max_time: 100.0,
             max_steps: 5000,
             min_time: 0.0,
+            wrapping: Wrapping::Qr,
         }
     }
 }
@@ -317,6 +321,18 @@ fn qr_basis(m: &IMat) -> (DMatrix<f64>, IMat) {
     let id = DMatrix::identity(n, n);
     let inv = point_mat(&id);
     (id, inv)
+}
+
+/// The parallelepiped basis `B' = mid(M)` (Lohner 1988, §3), with an enclosure of its inverse,
+/// while its condition number stays below 1e8; `None` otherwise.
+fn parallelepiped_basis(m: &IMat) -> Option<(DMatrix<f64>, IMat)> {
+    let b = mid_mat(m);
+    let x = b.clone().try_inverse()?;
+    if b.norm() * x.norm() >= 1e8 {
+        return None;
+    }
+    let inv = verified_inverse(&b)?;
+    Some((b, inv))
 }
 
 /// `A − C` for an interval matrix `A` and a double matrix `C`.
@@ -794,7 +810,11 @@ impl<'a> PoincareMap<'a> {
                     samples.push((time + tc, xc.clone()));
                 }
                 let y = eval(&t.reset, &pf, &xc);
-                return Ok((eval(&t.unchart, &pf, &y), time + tc, samples));
+                let mut image = eval(&t.unchart, &pf, &y);
+                if t.symmetric {
+                    image.iter_mut().zip(u).for_each(|(h, v)| *h += v);
+                }
+                return Ok((image, time + tc, samples));
             }
             x = horner(&c, p + 1, &h);
             time += h;
@@ -807,6 +827,9 @@ impl<'a> PoincareMap<'a> {
     /// chained: each starts from the previous image box, and the derivatives multiply (the
     /// parameter column by the chain rule `D_γ(P∘Q) = DP_u D_γQ + D_γP`).
     pub fn enclose(&self, u: &[I], c1: bool) -> Result<MapEnclosure, MapFailure> {
+        if self.tapes.symmetric && self.period > 1 {
+            return fail("a symmetric shooting map has no k-fold iterate");
+        }
         let mut e = self.enclose_once(u, c1)?;
         for _ in 1..self.period {
             let next = self.enclose_once(&e.unknowns, c1)?;
@@ -955,7 +978,13 @@ impl<'a> PoincareMap<'a> {
             steps += 1;
             if final_step {
                 let tc = predicted.expect("final step");
-                return self.resolve(&st, tc, &basis, &r, &v, time, c1, (steps, split_steps), m);
+                let mut e =
+                    self.resolve(&st, tc, &basis, &r, &v, time, c1, (steps, split_steps), m)?;
+                if t.symmetric {
+                    // A symmetric model's unchart is the residual H; the map is G(u) = u + H(…).
+                    e.unknowns = e.unknowns.iter().zip(u).map(|(&h, &v)| v + h).collect();
+                }
+                return Ok(e);
             }
             // No counting zero anywhere in this step.
             // Crossings before min_time do not count: check from there (from earlier, to be safe).
@@ -1034,14 +1063,18 @@ impl<'a> PoincareMap<'a> {
         }
     }
 
-    /// A new Lohner set for `e + M r`: `B = Q` of `mid(M)`, `r' = (B⁻¹M) r + B⁻¹ e`.
+    /// A new Lohner set for `e + M r`: `B` from `mid(M)` by the map's [`Wrapping`] (its `Q`, or
+    /// itself), `r' = (B⁻¹M) r + B⁻¹ e` with `B⁻¹` enclosed.
     pub(crate) fn rebase(
         &self,
         m: &IMat,
         r: &[I],
         e: &[I],
     ) -> Result<(DMatrix<f64>, Vec<I>), MapFailure> {
-        let (q, qinv) = qr_basis(m);
+        let (q, qinv) = match self.settings.wrapping {
+            Wrapping::Parallelepiped => parallelepiped_basis(m).unwrap_or_else(|| qr_basis(m)),
+            Wrapping::Qr => qr_basis(m),
+        };
         let qinv_m = mat_mul(&qinv, m);
         let a = mat_vec(&qinv_m, r);
         let b = mat_vec(&qinv, e);
@@ -1231,7 +1264,13 @@ impl<'a> PoincareMap<'a> {
             let dp = mat_mul(&proj, &vt);
             let d = mat_mul(&dunchart, &mat_mul(&dreset, &dp));
             debug_assert_eq!(d.len(), m);
-            let jac: IMat = d.iter().map(|row| row[..m].to_vec()).collect();
+            let mut jac: IMat = d.iter().map(|row| row[..m].to_vec()).collect();
+            if t.symmetric {
+                // G(u) = u + H(…): DG = I + DH.
+                for (i, row) in jac.iter_mut().enumerate() {
+                    row[i] += I::point(1.0);
+                }
+            }
             let col = k.map(|_| d.iter().map(|row| row[m]).collect());
             (Some(jac), col)
         } else {

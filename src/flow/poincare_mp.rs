@@ -125,7 +125,15 @@ pub fn enclose_mp(
         let one = flow_once(&high, params, &u, facts.time, bits)?;
         time = time + one.time;
         steps += one.steps;
-        u = one.unknowns;
+        // A symmetric model's unchart is the residual H; the map is G(u) = u + H(…).
+        u = if map.tapes().symmetric {
+            u.iter()
+                .zip(one.unknowns)
+                .map(|(v, h)| v.clone() + h)
+                .collect()
+        } else {
+            one.unknowns
+        };
         crossing = one.crossing;
     }
     Ok(MpMapEnclosure {

@@ -9,7 +9,16 @@
 //! F(u) = unchart(reset(P(chart(u)))) − u,
 //! ```
 //!
-//! with `P` the flow to the first counting crossing. Every method is written once over
+//! with `P` the flow to the first counting crossing. A model with a reversor (a symmetric orbit,
+//! as the Gomes–Ruina walker's) instead says [`Model::symmetric`]: its `unchart` is then the
+//! residual `H(x)`, zero exactly where the state at the section is fixed by the reversor, and
+//! the orbit is a zero of `F(u) = H(reset(P(chart(u))))`: half of the period, shot from one
+//! symmetric state to the next. The pipeline poses it as the fixed point of
+//! `G(u) = u + F(u)` (the same zeros, `DG = I + DF`), so that every consumer of a fixed point
+//! serves both; the eigenvalues of `DG` are then not the orbit's multipliers, and its stability
+//! is left undecided.
+//!
+//! Every method is written once over
 //! [`Scalar`] and recorded into a [`Tape`] ([`ModelTapes::record`]); the validated pipeline
 //! ([`crate::flow::poincare`], [`crate::prove::fixed_point`]) replays the tapes over intervals,
 //! duals of intervals and Taylor coefficients.
@@ -57,8 +66,16 @@ pub trait Model: Sync {
     /// The state the unknowns `u` stand for.
     fn chart<S: Scalar>(&self, p: &[S], u: &[S]) -> Vec<S>;
 
-    /// The unknowns read from a state (after the reset).
+    /// The unknowns read from a state (after the reset); for a [`Model::symmetric`] model, the
+    /// residual `H(x)` (as many outputs as unknowns).
     fn unchart<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S>;
+
+    /// Whether `unchart` is a symmetry residual: the orbit is then a zero of
+    /// `H(reset(P(chart(u))))`, half of a symmetric orbit (the reversor's fixed states at both
+    /// ends), not a fixed point of the return map.
+    fn symmetric(&self) -> bool {
+        false
+    }
 }
 
 /// A model method as the recorder calls it: parameters and inputs to outputs.
@@ -87,6 +104,8 @@ pub struct ModelTapes {
     pub parameters: Vec<String>,
     /// Whether the reset is more than the identity.
     pub has_reset: bool,
+    /// Whether `unchart` is a symmetry residual ([`Model::symmetric`]).
+    pub symmetric: bool,
 }
 
 impl ModelTapes {
@@ -116,6 +135,7 @@ impl ModelTapes {
             .any(|(i, &node)| node != np + i);
         ModelTapes {
             has_reset,
+            symmetric: model.symmetric(),
             field: tape(n, n, &|p, x| model.field(p, x)),
             section: tape(n, 1, &|p, x| vec![model.section(p, x)]),
             rule: tape(n, usize::MAX, &|p, x| model.counting_rule(p, x)),

@@ -16,20 +16,29 @@
 
 use crate::arith::interval::Interval;
 use crate::models::formula::{FormulaModel, Formulas};
+use crate::models::gomes_ruina::model::GomesRuina;
+use crate::models::gomes_ruina::params::validate_model;
 use crate::models::gomes_ruina::params::{
     check_keys, line_of, number, number_from_value, param_value, param_value_from_value,
     positive_integer, table_line, toml_document, InputError, Number, ParamValue,
 };
+use crate::models::gomes_ruina::Params;
 use crate::models::model::ModelTapes;
 use crate::models::second_order::SecondOrder;
 use crate::models::simplest_walker::SimplestWalker;
 use toml_edit::{ImDocument, Item};
 
-/// The model kinds this tool ships, besides the Gomes–Ruina walker (`gomes-ruina`, the default).
-pub const KINDS: &[&str] = &["simplest-walker", "ode"];
+/// The model kinds this tool ships. A file without `kind` is the Gomes–Ruina walker run by its
+/// own engine (with the paper's conditions, stability, theorems and continuation);
+/// `gomes-ruina` is the same walker run by the library's generic pipeline.
+pub const KINDS: &[&str] = &["gomes-ruina", "simplest-walker", "ode"];
 
 /// Taylor orders `[certify] order` accepts.
 pub const ORDERS: std::ops::RangeInclusive<usize> = 8..=32;
+
+/// The Lohner-set wrappings `[certify] wrapping` accepts (the validated flow's names); the first
+/// is the default.
+pub const WRAPPINGS: &[&str] = &["qr", "parallelepiped"];
 
 /// The default Taylor order.
 pub const DEFAULT_ORDER: usize = 20;
@@ -52,6 +61,8 @@ pub struct ModelFile {
     pub period: usize,
     /// Bits of the extended-precision enclosures of `F(m)` and the return time (53: double).
     pub precision: u32,
+    /// The Lohner sets' basis (`[certify] wrapping`, one of [`WRAPPINGS`]; steering).
+    pub wrapping: String,
     /// For `kind = "ode"`: the formulas (the parameters are then sorted by name).
     pub formulas: Option<Formulas>,
 }
@@ -68,6 +79,7 @@ pub fn peek_kind(source: &str) -> Option<String> {
 pub fn tapes_of(kind: &str) -> Option<ModelTapes> {
     match kind {
         "simplest-walker" => Some(ModelTapes::record(&SimplestWalker)),
+        "gomes-ruina" => Some(ModelTapes::record(&GomesRuina)),
         _ => None,
     }
 }
@@ -78,6 +90,10 @@ pub fn second_order_tapes_of(kind: &str, param: usize) -> Option<ModelTapes> {
     match kind {
         "simplest-walker" => Some(ModelTapes::record(&SecondOrder {
             base: &SimplestWalker,
+            param,
+        })),
+        "gomes-ruina" => Some(ModelTapes::record(&SecondOrder {
+            base: &GomesRuina,
             param,
         })),
         _ => None,
@@ -151,7 +167,7 @@ impl ModelFile {
         }
         let Some(tapes) = tapes_of(&kind) else {
             return Err(err(format!(
-                "unknown model kind `{kind}` (line {}); this tool ships: gomes-ruina (no kind), {}",
+                "unknown model kind `{kind}` (line {}); this tool ships: {} (a file without `kind` is the Gomes–Ruina walker for its own engine)",
                 table_line(model_t, source),
                 KINDS.join(", ")
             )));
@@ -184,6 +200,11 @@ impl ModelFile {
                 )));
             }
         }
+        if kind == "gomes-ruina" {
+            let values: Vec<ParamValue> = parameters.iter().map(|(_, v)| v.clone()).collect();
+            let walker = Params::from_array(std::array::from_fn(|i| values[i].clone()));
+            validate_model(&walker, &err)?;
+        }
         let guess_t = table("guess")?.ok_or_else(|| err("missing section [guess]".into()))?;
         let names: Vec<&str> = tapes.unknowns.iter().map(String::as_str).collect();
         check_keys(guess_t, "guess", &names, source, &err)?;
@@ -197,7 +218,18 @@ impl ModelFile {
             })?;
             guess.push(number(item, &format!("guess.{name}"), source, &err)?);
         }
-        let (order, period, precision) = certify_settings(table("certify")?, source, &err)?;
+        let CertifyKeys {
+            order,
+            period,
+            precision,
+            wrapping,
+        } = certify_settings(table("certify")?, source, &err)?;
+        if tapes.symmetric && period != 1 {
+            return Err(err(format!(
+                "`certify.period` = {period}: the {kind} model is shot over half a symmetric \
+                 orbit, which has no k-fold iterate; use period 1"
+            )));
+        }
         Ok(ModelFile {
             path: path.to_string(),
             kind,
@@ -206,6 +238,7 @@ impl ModelFile {
             order,
             period,
             precision,
+            wrapping,
             formulas: None,
         })
     }
@@ -377,7 +410,12 @@ fn parse_ode(
         Some(Item::Table(t)) => Some(t),
         _ => None,
     };
-    let (order, period, precision) = certify_settings(certify, source, err)?;
+    let CertifyKeys {
+        order,
+        period,
+        precision,
+        wrapping,
+    } = certify_settings(certify, source, err)?;
     Ok(ModelFile {
         path: path.to_string(),
         kind: "ode".into(),
@@ -386,21 +424,43 @@ fn parse_ode(
         order,
         period,
         precision,
+        wrapping,
         formulas: Some(formulas),
     })
 }
 
-/// The `[certify]` table: the Taylor order, the period and the working precision in bits.
+/// The keys of a model file's `[certify]` table.
+struct CertifyKeys {
+    order: usize,
+    period: usize,
+    precision: u32,
+    wrapping: String,
+}
+
+/// The `[certify]` table: the Taylor order, the period, the working precision in bits and the
+/// Lohner sets' wrapping.
 fn certify_settings(
     t: Option<&toml_edit::Table>,
     source: &str,
     err: &dyn Fn(String) -> InputError,
-) -> Result<(usize, usize, u32), InputError> {
+) -> Result<CertifyKeys, InputError> {
     let (mut order, mut period, mut precision) = (DEFAULT_ORDER, 1, 53);
+    let mut wrapping = WRAPPINGS[0].to_string();
     let Some(t) = t else {
-        return Ok((order, period, precision));
+        return Ok(CertifyKeys {
+            order,
+            period,
+            precision,
+            wrapping,
+        });
     };
-    check_keys(t, "certify", &["order", "period", "precision"], source, err)?;
+    check_keys(
+        t,
+        "certify",
+        &["order", "period", "precision", "wrapping"],
+        source,
+        err,
+    )?;
     if let Some(i) = t.get("order") {
         order = positive_integer(i, "certify.order", *ORDERS.end(), source, err)?;
         if !ORDERS.contains(&order) {
@@ -424,5 +484,23 @@ fn certify_settings(
         }
         precision = bits as u32;
     }
-    Ok((order, period, precision))
+    if let Some(i) = t.get("wrapping") {
+        wrapping = i
+            .as_str()
+            .filter(|w| WRAPPINGS.contains(w))
+            .ok_or_else(|| {
+                err(format!(
+                    "`certify.wrapping` (line {}) must be one of: {}",
+                    i.span().map(|s| line_of(source, s.start)).unwrap_or(0),
+                    WRAPPINGS.join(", ")
+                ))
+            })?
+            .to_string();
+    }
+    Ok(CertifyKeys {
+        order,
+        period,
+        precision,
+        wrapping,
+    })
 }

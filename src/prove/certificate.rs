@@ -132,10 +132,7 @@ pub enum CertificateError {
 }
 
 fn wrapping_name(w: Wrapping) -> &'static str {
-    match w {
-        Wrapping::Parallelepiped => "parallelepiped",
-        Wrapping::Qr => "qr",
-    }
+    w.name()
 }
 
 /// The theorem in words, generated from the claims: each sentence states only what a claim
@@ -404,11 +401,8 @@ pub fn verify(
             .point_jacobian_order
             .unwrap_or(EncloseSettings::default().point_jacobian_order),
         step_tolerance: parse_f(&s.step_tolerance, "step_tolerance")?,
-        wrapping: match s.wrapping.as_str() {
-            "parallelepiped" => Wrapping::Parallelepiped,
-            "qr" => Wrapping::Qr,
-            other => return Err(format!("unknown wrapping `{other}`")),
-        },
+        wrapping: Wrapping::parse(&s.wrapping)
+            .ok_or_else(|| format!("unknown wrapping `{}`", s.wrapping))?,
         max_condition: parse_f(&s.max_condition, "max_condition")?,
         max_steps: s.max_steps,
         t_max: parse_f(&s.t_max, "t_max")?,

@@ -101,6 +101,17 @@ pub fn stability(dp: &[Vec<I>]) -> StabilityProof {
     }
 }
 
+/// For symmetric shooting (`DG = I + DH`, half of the orbit): `DG`'s trace and determinant as
+/// enclosed, but its eigenvalues are not the orbit's multipliers, so none are claimed and the
+/// verdict is undecided.
+pub fn symmetric_stability(dg: &[Vec<I>]) -> StabilityProof {
+    StabilityProof {
+        multipliers: Multipliers::Unresolved,
+        verdict: Stability::Undecided,
+        ..stability(dg)
+    }
+}
+
 /// The verdict from enclosures of the trace `τ`, the determinant `δ`, `1 + τ + δ` and
 /// `1 − τ + δ` of a `dim × dim` map (`dim` 1: the multiplier is `τ = δ`; 2: the Jury
 /// conditions). Each enclosure may come from its own form (direct or mean-value).
@@ -308,7 +319,7 @@ pub fn krawczyk_with(
     x: &[I],
     precise: Option<&Precise>,
 ) -> Result<FixedPointProof, MapFailure> {
-    let mut p = krawczyk_at(map, m, x, precise)?;
+    let mut p = krawczyk_at(map, m, x, precise, &ThinRuns::default())?;
     if let Some(pr) = precise {
         let t = pr.time_over(map, x)?;
         p.over_box.time = t.intersect(p.over_box.time).unwrap_or(t);
@@ -316,13 +327,43 @@ pub fn krawczyk_with(
     Ok(p)
 }
 
+/// The map's double enclosures at thin centres met so far, for one map (a proof's boxes grow and
+/// shrink around one centre; its `P(m)` is the same each time).
+#[derive(Default)]
+struct ThinRuns(std::cell::RefCell<Vec<(Vec<f64>, bool, MapEnclosure)>>);
+
+impl ThinRuns {
+    /// `map.enclose(m, false)`, or with the continued parameter at its centre (`centred`), once
+    /// per centre.
+    fn at(&self, map: &PoincareMap, m: &[f64], centred: bool) -> Result<MapEnclosure, MapFailure> {
+        let known = self
+            .0
+            .borrow()
+            .iter()
+            .find(|(c, k, _)| c == m && *k == centred)
+            .map(|(_, _, e)| e.clone());
+        if let Some(e) = known {
+            return Ok(e);
+        }
+        let mi: Vec<I> = m.iter().map(|&v| I::point(v)).collect();
+        let e = if centred {
+            map.at_parameter_centre().enclose(&mi, false)?
+        } else {
+            map.enclose(&mi, false)?
+        };
+        self.0.borrow_mut().push((m.to_vec(), centred, e.clone()));
+        Ok(e)
+    }
+}
+
 /// `K(X)` with `F(m)` in extended precision when `precise` is given (the return time over `X`
-/// in double).
+/// in double); `P(m)` in double from `thin`, which serves one map.
 fn krawczyk_at(
     map: &PoincareMap,
     m: &[f64],
     x: &[I],
     precise: Option<&Precise>,
+    thin: &ThinRuns,
 ) -> Result<FixedPointProof, MapFailure> {
     let n = m.len();
     let mi: Vec<I> = m.iter().map(|&v| I::point(v)).collect();
@@ -335,15 +376,14 @@ fn krawczyk_at(
     // enclosure loses at the crossing.
     let (at_m, f_m, centre_terms) = match (map.continued_parameter(), &over_box.param_jacobian) {
         (Some((_, range)), Some(dp_gamma)) => {
-            let centre_map = map.at_parameter_centre();
-            let at_m = centre_map.enclose(&mi, false)?;
+            let at_m = thin.at(map, m, true)?;
             let offset = range - I::point(range.mid());
             let f0: Vec<I> = (0..n).map(|i| at_m.unknowns[i] - mi[i]).collect();
             let f: Vec<I> = (0..n).map(|i| f0[i] + dp_gamma[i] * offset).collect();
             (at_m, f, Some((f0, offset)))
         }
         _ => {
-            let at_m = map.enclose(&mi, false)?;
+            let at_m = thin.at(map, m, false)?;
             let mut f: Vec<I> = at_m
                 .unknowns
                 .iter()
@@ -413,7 +453,11 @@ fn krawczyk_at(
         k.push(mi[i] + acc);
     }
     let unique = k.iter().zip(x).all(|(a, b)| a.interior(*b));
-    let stability = stability(&dp);
+    let stability = if map.tapes().symmetric {
+        symmetric_stability(&dp)
+    } else {
+        stability(&dp)
+    };
     Ok(FixedPointProof {
         m: m.to_vec(),
         x: x.to_vec(),
@@ -472,7 +516,7 @@ pub fn prove_with(
         {
             break;
         }
-        match krawczyk_at(map, &centre, &boxed, Some(pr)) {
+        match krawczyk_at(map, &centre, &boxed, Some(pr), &ThinRuns::default()) {
             Ok(q) if q.unique => best = q,
             _ => break,
         }
@@ -498,8 +542,9 @@ fn prove_around(
     };
     let mut r = 1e-12 * scale;
     let mut last = None;
+    let thin = ThinRuns::default();
     for _ in 0..16 {
-        let p = krawczyk_at(map, m, &box_of(r), precise)?;
+        let p = krawczyk_at(map, m, &box_of(r), precise, &thin)?;
         if p.unique {
             // Tighten: a box just around K(X).
             let mut best = p;
@@ -508,7 +553,7 @@ fn prove_around(
                 if r2 >= 0.9 * best.x[0].rad() {
                     break;
                 }
-                match krawczyk_at(map, m, &box_of(r2), precise) {
+                match krawczyk_at(map, m, &box_of(r2), precise, &thin) {
                     Ok(q) if q.unique => best = q,
                     _ => break,
                 }

@@ -4,6 +4,7 @@
 
 use crate::arith::interval::Interval as I;
 use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
+use crate::flow::step::Wrapping;
 use crate::models::model::ModelTapes;
 use crate::models::model_file::{tapes_of, ModelFile, ORDERS};
 use crate::prove::document::{check_fields, Check};
@@ -28,6 +29,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("parameters", Kind::Input, "each decimal text, or range `[lo, hi]` (every value in it), re-enclosed exactly"),
         field("order", Kind::Input, "the Taylor order, re-run"),
         field("precision", Kind::Input, "bits of the extended-precision enclosures of F(m) and of the return time (absent: 53, double), re-run"),
+        field("wrapping", Kind::Input, "the Lohner sets' basis, qr or parallelepiped (absent: qr), re-run"),
         field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
         field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
         field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
@@ -38,7 +40,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("claims.krawczyk_image", Kind::Claim, "must contain the recomputed K(X)"),
         field("claims.return_time", Kind::Claim, "must contain the recomputed time enclosure over X"),
         field("claims.transversality", Kind::Claim, "must contain the recomputed ∇g·f at the crossing (and be positive)"),
-        field("claims.derivative", Kind::Claim, "must contain the recomputed DP over X, entry by entry"),
+        field("claims.derivative", Kind::Claim, "must contain the recomputed DP over X, entry by entry (symmetric shooting: DG = I + DH)"),
         field("claims.trace", Kind::Claim, "must contain the recomputed trace of DP"),
         field("claims.determinant", Kind::Claim, "must contain the recomputed determinant of DP"),
         field("claims.multipliers", Kind::Claim, "must contain the recomputed eigenvalue enclosures, of the same shape"),
@@ -106,6 +108,8 @@ pub struct ModelCertificate {
     pub order: usize,
     #[serde(default = "double", skip_serializing_if = "is_double")]
     pub precision: u32,
+    #[serde(default = "qr", skip_serializing_if = "is_qr")]
+    pub wrapping: String,
     #[serde(default = "one")]
     pub period: usize,
     #[serde(default)]
@@ -122,6 +126,14 @@ pub struct ModelCertificate {
 
 fn one() -> usize {
     1
+}
+
+fn qr() -> String {
+    Wrapping::Qr.name().into()
+}
+
+fn is_qr(w: &str) -> bool {
+    w == Wrapping::Qr.name()
 }
 
 fn double() -> u32 {
@@ -265,6 +277,24 @@ pub fn statement(
         }
         Stability::Undecided => "its stability is not decided".to_string(),
     };
+    if tapes.symmetric {
+        return format!(
+            "For {}{params}, the symmetric-shooting residual H (read at the first counting \
+             crossing of the section{}{}) has exactly one zero in the box {}: half of a \
+             symmetric periodic orbit, fixed by the reversor at both ends; the half period lies \
+             in {}; the crossing is transversal and satisfies the counting rule; {stab} \
+             (symmetric shooting does not give the orbit's multipliers).",
+            describe_model(kind, formulas),
+            after_time(min_time),
+            if tapes.has_reset {
+                " (then the reset)"
+            } else {
+                ""
+            },
+            bx.join(", "),
+            show(&c.return_time)
+        );
+    }
     let what = match c.excludes_period_one {
         Some(true) => "the two-step map (an orbit of period two: the box and its image under one step are disjoint, so no period-one orbit lies in it)",
         Some(false) => "the two-step map (the box may hold a period-one orbit)",
@@ -322,14 +352,9 @@ fn map_for<'a>(
     tapes: &'a ModelTapes,
     params: Vec<I>,
     texts: &[String],
-    order: usize,
+    s: MapSettings,
     period: usize,
-    min_time: f64,
 ) -> PoincareMap<'a> {
-    let s = MapSettings {
-        min_time,
-        ..settings(order)
-    };
     let widest = (0..texts.len())
         .filter(|&k| texts[k].trim_start().starts_with('['))
         .max_by(|&a, &b| params[a].wid().total_cmp(&params[b].wid()));
@@ -417,7 +442,13 @@ pub fn min_time_for(file: &ModelFile, tapes: &ModelTapes) -> Result<f64, MapFail
     if file.formulas.is_none() {
         return Ok(0.0);
     }
-    let map = map_for(tapes, file.params_interval(), &[], file.order, 1, 0.0);
+    let map = map_for(
+        tapes,
+        file.params_interval(),
+        &[],
+        settings_of(file, 0.0)?,
+        1,
+    );
     let (_, t) = map.float_map(&file.guess_f64())?;
     let half: f64 = format!("{:.5e}", 0.5 * t).parse().unwrap_or(0.0);
     Ok(half)
@@ -430,17 +461,21 @@ pub fn map_of<'a>(file: &ModelFile, tapes: &'a ModelTapes) -> Result<PoincareMap
         tapes,
         file.params_interval(),
         &texts_of(file),
-        file.order,
+        settings_of(file, min_time)?,
         file.period,
-        min_time,
     ))
 }
 
-fn settings(order: usize) -> MapSettings {
-    MapSettings {
-        order,
+/// The map settings a file asks for, with the map's `min_time`.
+fn settings_of(file: &ModelFile, min_time: f64) -> Result<MapSettings, MapFailure> {
+    let wrapping = Wrapping::parse(&file.wrapping)
+        .ok_or_else(|| MapFailure(format!("unknown wrapping `{}`", file.wrapping)))?;
+    Ok(MapSettings {
+        order: file.order,
+        min_time,
+        wrapping,
         ..MapSettings::default()
-    }
+    })
 }
 
 /// Search from the file's guess, then prove the fixed point.
@@ -497,6 +532,7 @@ pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure>
         parameters,
         order: file.order,
         precision: bits,
+        wrapping: file.wrapping.clone(),
         period: file.period,
         min_time: map.settings().min_time,
         formulas: file.formulas.clone(),
@@ -598,14 +634,19 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         .filter(|p| !p.starts_with('#'))
         .map(|p| cert.parameters[p].clone())
         .collect();
-    let map = map_for(
-        &tapes,
-        params,
-        &texts,
-        cert.order,
-        cert.period,
-        cert.min_time,
-    );
+    let wrapping = Wrapping::parse(&cert.wrapping).ok_or_else(|| {
+        format!(
+            "unknown wrapping `{}` (qr or parallelepiped)",
+            cert.wrapping
+        )
+    })?;
+    let settings = MapSettings {
+        order: cert.order,
+        min_time: cert.min_time,
+        wrapping,
+        ..MapSettings::default()
+    };
+    let map = map_for(&tapes, params, &texts, settings, cert.period);
     let decimals = formula_model.map(|m| m.decimals).unwrap_or_default();
     let precise = precise_for(cert.precision, &texts, &decimals)?;
     let mut checks = Vec::new();

@@ -531,42 +531,72 @@ fn theorem_mutations() -> Vec<Mutation> {
     ]
 }
 
-#[test]
-fn every_mutation_toward_a_stronger_claim_is_refused() {
-    let mut tally = Tally::new();
-    // Gait certificates: the double and the 128-bit one.
-    for name in ["certificate.json", "certificate-128bit.json"] {
-        let honest = read(&proofs().join("gomes-ruina-2005").join(name));
-        assert_eq!(verify_gait(&honest), Verdict::Holds, "{name} verifies");
-        let muts = gait_mutations();
-        let verdicts: Vec<(&str, Verdict)> = std::thread::scope(|s| {
-            let handles: Vec<_> = muts
-                .chunks(muts.len().div_ceil(2))
-                .map(|part| {
-                    let honest = &honest;
-                    s.spawn(move || {
-                        part.iter()
-                            .filter_map(|(n, f)| {
-                                let mut c = honest.clone();
-                                f(&mut c);
-                                // A mutation that changes nothing (a claim already at its
-                                // strongest) is not a forgery.
-                                (c != *honest).then(|| (*n, verify_gait(&c)))
-                            })
-                            .collect::<Vec<_>>()
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().unwrap())
-                .collect()
-        });
-        for (n, v) in &verdicts {
-            tally.record(name, n, v);
-        }
+impl Tally {
+    /// Every mutation refused (or listed as a true claim), and at least `min` of them tried.
+    fn assert_all_refused(&self, what: &str, min: usize) {
+        eprintln!(
+            "{what}: mutations tried {}, refused {}, true claims (listed) {}, unexpectedly accepted {:?}",
+            self.tried, self.refused, self.true_claims, self.still_true
+        );
+        assert!(self.tried >= min, "{what}: {} mutations", self.tried);
+        assert!(
+            self.still_true.is_empty(),
+            "{what}: mutations that verify: {:?}",
+            self.still_true
+        );
     }
-    // A small continuation document.
+}
+
+/// Each mutation of a shipped gait certificate, verified on two threads.
+fn gait_forgeries(name: &str) -> Tally {
+    let mut tally = Tally::new();
+    let honest = read(&proofs().join("gomes-ruina-2005").join(name));
+    assert_eq!(verify_gait(&honest), Verdict::Holds, "{name} verifies");
+    let muts = gait_mutations();
+    let verdicts: Vec<(&str, Verdict)> = std::thread::scope(|s| {
+        let handles: Vec<_> = muts
+            .chunks(muts.len().div_ceil(2))
+            .map(|part| {
+                let honest = &honest;
+                s.spawn(move || {
+                    part.iter()
+                        .filter_map(|(n, f)| {
+                            let mut c = honest.clone();
+                            f(&mut c);
+                            // A mutation that changes nothing (a claim already at its
+                            // strongest) is not a forgery.
+                            (c != *honest).then(|| (*n, verify_gait(&c)))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    for (n, v) in &verdicts {
+        tally.record(name, n, v);
+    }
+    tally
+}
+
+// The mutations are split over four tests so that the two test threads share them.
+
+#[test]
+fn every_mutation_of_the_double_gait_certificate_is_refused() {
+    gait_forgeries("certificate.json").assert_all_refused("certificate.json", 30);
+}
+
+#[test]
+fn every_mutation_of_the_128bit_gait_certificate_is_refused() {
+    gait_forgeries("certificate-128bit.json").assert_all_refused("certificate-128bit.json", 30);
+}
+
+#[test]
+fn every_mutation_of_a_continuation_document_is_refused() {
+    let mut tally = Tally::new();
     let honest = small_continuation();
     let n = honest["segments"].as_array().unwrap().len();
     assert!(n >= 3, "a few segments: {n}");
@@ -582,7 +612,13 @@ fn every_mutation_toward_a_stronger_claim_is_refused() {
         let selection = Selection::Segments(touched.into_iter().collect());
         tally.record("continuation", name, &verify_continuation(&d, &selection));
     }
-    // Theorem certificates: the shipped one and the model-evidence one.
+    tally.assert_all_refused("continuation", 15);
+}
+
+#[test]
+fn every_mutation_of_the_theorem_certificates_is_refused() {
+    let mut tally = Tally::new();
+    // The shipped one and the model-evidence one.
     for dir in ["pull-at-liftoff", "pull-at-liftoff/model-evidence"] {
         let honest = read(&proofs().join(dir).join("certificate.json"));
         assert_eq!(verify_theorem(&honest), Verdict::Holds, "{dir} verifies");
@@ -593,16 +629,7 @@ fn every_mutation_toward_a_stronger_claim_is_refused() {
             tally.record(dir, name, &verify_theorem(&c));
         }
     }
-    eprintln!(
-        "mutations tried {}, refused {}, true claims (listed) {}, unexpectedly accepted {:?}",
-        tally.tried, tally.refused, tally.true_claims, tally.still_true
-    );
-    assert!(tally.tried >= 100, "{} mutations", tally.tried);
-    assert!(
-        tally.still_true.is_empty(),
-        "mutations that verify: {:?}",
-        tally.still_true
-    );
+    tally.assert_all_refused("theorem certificates", 20);
 }
 
 /// Issue 10, hole 2: the shipped certificate made to prove nothing is not a certificate.

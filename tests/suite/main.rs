@@ -31,3 +31,4 @@ mod stability;
 mod symbolic;
 mod symmetry;
 mod theorem;
+mod walker_model;

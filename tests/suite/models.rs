@@ -274,6 +274,7 @@ fn forged_model_certificates_are_refused() {
         ),
         ("unknown-kind", |v| v["kind"] = "spring-mass".into()),
         ("order", |v| v["order"] = 99.into()),
+        ("wrapping", |v| v["wrapping"] = "lohner".into()),
         ("bad-decimal", |v| v["parameters"]["slope"] = "0.0.9".into()),
         ("extra-parameter", |v| {
             v["parameters"]["gravity"] = "1".into()

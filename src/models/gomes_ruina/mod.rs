@@ -28,6 +28,7 @@
 //!
 //! The tests check these against finite differences of the Lagrangian, independently derived.
 
+pub mod model;
 pub mod params;
 
 use crate::arith::scalar::Scalar;

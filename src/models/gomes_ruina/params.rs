@@ -532,7 +532,9 @@ pub(crate) fn positive_integer(
     }
 }
 
-fn validate_model(
+/// The walker's physical checks: positive masses, lengths, gravity and inertias, a spring that
+/// does not push, centres of mass on their links (on the decimals' exact enclosures).
+pub(crate) fn validate_model(
     m: &Params<ParamValue>,
     err: &dyn Fn(String) -> InputError,
 ) -> Result<(), InputError> {

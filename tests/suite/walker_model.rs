@@ -1,0 +1,122 @@
+//! The Gomes–Ruina walker as a model of the library (`kind = "gomes-ruina"`): symmetric shooting
+//! through the generic pipeline, checked against the walker engine's own certificate (two
+//! independent integrators of the same equations must prove the same gait), and its file and
+//! command-line refusals.
+
+use crate::common::{code, json, project, run, scratch, stderr, write};
+use walker_prove::arith::interval::Interval as I;
+use walker_prove::models::model_file::ModelFile;
+use walker_prove::prove::fixed_point;
+use walker_prove::prove::model_certificate as mc;
+
+const MODEL_FILE: &str = "proofs/gomes-ruina-2005/params-model.toml";
+const ENGINE_CERT: &str = "proofs/gomes-ruina-2005/certificate.json";
+
+/// A stored `["lo", "hi"]` of the walker engine's certificate.
+fn stored(v: &serde_json::Value) -> I {
+    let e = |k: usize| v[k].as_str().unwrap().parse::<f64>().unwrap();
+    I::new(e(0), e(1)).unwrap()
+}
+
+#[test]
+fn the_library_proves_the_walker_engines_gait_by_symmetric_shooting() {
+    let engine: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(project(ENGINE_CERT)).unwrap()).unwrap();
+    let engine_box = [
+        stored(&engine["claims"]["box"][0]),
+        stored(&engine["claims"]["box"][1]),
+    ];
+    let engine_half_period = stored(&engine["claims"]["half_period"]);
+    let file = ModelFile::read(&project(MODEL_FILE)).unwrap();
+    let tapes = file.tapes();
+    assert!(tapes.symmetric);
+    let map = mc::map_of(&file, &tapes).unwrap();
+    // A box around the engine's, wide enough for the generic pipeline's own rounding.
+    let m: Vec<f64> = engine_box.iter().map(|v| v.mid()).collect();
+    let x: Vec<I> = m
+        .iter()
+        .map(|&v| I::new(v - 2e-10, v + 2e-10).unwrap())
+        .collect();
+    let p = fixed_point::krawczyk_with(&map, &m, &x, None).unwrap();
+    assert!(p.unique, "K(X) ⊄ int X: {:?}", p.k);
+    // Each pipeline proves exactly one zero in its box, and the engine's box lies inside X: the
+    // zeros are the same, so K(X), which holds it, meets the engine's box.
+    for i in 0..2 {
+        assert!(
+            x[i].contains(engine_box[i].inf()) && x[i].contains(engine_box[i].sup()),
+            "{i}"
+        );
+        assert!(
+            p.k[i].intersect(engine_box[i]).is_some(),
+            "unknown {i}: K = {} misses the engine's box {}",
+            p.k[i],
+            engine_box[i]
+        );
+    }
+    let t = p.over_box.time;
+    assert!(
+        t.intersect(engine_half_period).is_some(),
+        "half period {t} misses the engine's {engine_half_period}"
+    );
+    // DG = I + DH: its eigenvalues are not multipliers, and no stability is claimed.
+    assert_eq!(p.stability.verdict, fixed_point::Stability::Undecided);
+}
+
+#[test]
+fn the_walker_model_file_refuses_what_the_walker_engine_refuses() {
+    let d = scratch("walker-model-files");
+    let good = std::fs::read_to_string(project(MODEL_FILE)).unwrap();
+    for (name, from, to, says) in [
+        ("mass", "leg_mass = 1", "leg_mass = -1", "model.leg_mass"),
+        (
+            "com",
+            "torso_com = 0.3",
+            "torso_com = 0.7",
+            "model.torso_com",
+        ),
+        (
+            "key",
+            "spring = 1.5",
+            "spring = 1.5\nsprung = 1",
+            "model.sprung",
+        ),
+        (
+            "period",
+            "wrapping = \"parallelepiped\"",
+            "wrapping = \"parallelepiped\"\nperiod = 2",
+            "certify.period",
+        ),
+        (
+            "wrapping",
+            "wrapping = \"parallelepiped\"",
+            "wrapping = \"lohner\"",
+            "certify.wrapping",
+        ),
+        (
+            "guess",
+            "torso_rate = -7.43120601953",
+            "",
+            "guess.torso_rate",
+        ),
+    ] {
+        assert!(good.contains(from), "{name}: the shipped file has `{from}`");
+        let f = write(&d, &format!("{name}.toml"), &good.replace(from, to));
+        let o = run(&["certify", &f]);
+        assert_eq!(code(&o), 2, "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{name}: {}", stderr(&o));
+    }
+    // Its continuation needs a stability that symmetric shooting does not give: refused.
+    let o = run(&[
+        "continue", MODEL_FILE, "--param", "spring", "--from", "1.5", "--to", "1.5001",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("symmetric"), "{}", stderr(&o));
+    // The double-precision search through the binary: the half period, the published root.
+    let o = run(&["search", MODEL_FILE, "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    assert!(j.get("return_time").is_none(), "{j}");
+    let half = j["half_period"].as_f64().unwrap();
+    assert!((half - 1.31053735507).abs() < 1e-9, "{half}");
+    assert!(j["residual"].as_f64().unwrap() < 1e-10, "{j}");
+}
