@@ -277,22 +277,21 @@ pub fn statement(
         }
         Stability::Undecided => "its stability is not decided".to_string(),
     };
+    let model = describe_model(kind, formulas);
+    let after = after_time(min_time);
+    let reset = if tapes.has_reset {
+        " (then the reset)"
+    } else {
+        ""
+    };
+    let (bx, time) = (bx.join(", "), show(&c.return_time));
     if tapes.symmetric {
         return format!(
-            "For {}{params}, the symmetric-shooting residual H (read at the first counting \
-             crossing of the section{}{}) has exactly one zero in the box {}: half of a \
-             symmetric periodic orbit, fixed by the reversor at both ends; the half period lies \
-             in {}; the crossing is transversal and satisfies the counting rule; {stab} \
-             (symmetric shooting does not give the orbit's multipliers).",
-            describe_model(kind, formulas),
-            after_time(min_time),
-            if tapes.has_reset {
-                " (then the reset)"
-            } else {
-                ""
-            },
-            bx.join(", "),
-            show(&c.return_time)
+            "For {model}{params}, the symmetric-shooting residual H (read at the first counting \
+             crossing of the section{after}{reset}) has exactly one zero in the box {bx}: half of \
+             a symmetric periodic orbit, fixed by the reversor at both ends; the half period lies \
+             in {time}; the crossing is transversal and satisfies the counting rule; {stab} \
+             (symmetric shooting does not give the orbit's multipliers)."
         );
     }
     let what = match c.excludes_period_one {
@@ -301,18 +300,10 @@ pub fn statement(
         None => "the map",
     };
     format!(
-        "For {}{params}, {what} from the unknowns to the first counting \
-         crossing of the section{}{} has exactly one fixed point in the box {}; its return time \
-         lies in {}; the crossing is transversal and satisfies the counting rule; {stab}.",
-        describe_model(kind, formulas),
-        after_time(min_time),
-        if tapes.has_reset {
-            " (then the reset)"
-        } else {
-            ""
-        },
-        bx.join(", "),
-        show(&c.return_time)
+        "For {model}{params}, {what} from the unknowns to the first counting \
+         crossing of the section{after}{reset} has exactly one fixed point in the box {bx}; its \
+         return time lies in {time}; the crossing is transversal and satisfies the counting rule; \
+         {stab}."
     )
 }
 
