@@ -67,7 +67,7 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
             if json_out {
                 let mut j = json!({"converged": true, "kind": file.kind, "point": s.point,
                            "unknowns": tapes.unknowns, "residual": s.residual,
-                           "iterations": s.iterations, (time_key(&file)): s.time});
+                           "iterations": s.iterations, (time_label(&tapes).0): s.time});
                 if !midpoints.is_empty() {
                     j["ranges_at_midpoints"] = serde_json::Value::Object(midpoints.clone());
                 }
@@ -92,7 +92,7 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
                 }
                 println!(
                     "  {} = {:.12}, residual {:.1e}",
-                    time_name(&file),
+                    time_label(&tapes).1,
                     s.time,
                     s.residual
                 );
@@ -109,21 +109,13 @@ pub fn search_if_model(path: &str, json_out: bool) -> Option<ExitCode> {
     })
 }
 
-/// The key of the time enclosure: `half_period` for symmetric shooting, else `return_time`.
-fn time_key(file: &ModelFile) -> &'static str {
-    if file.tapes().symmetric {
-        "half_period"
+/// The time enclosure's JSON key and its name in text: `half_period` for symmetric shooting,
+/// else `return_time`.
+fn time_label(tapes: &walker_prove::models::model::ModelTapes) -> (&'static str, &'static str) {
+    if tapes.symmetric {
+        ("half_period", "half period")
     } else {
-        "return_time"
-    }
-}
-
-/// The time's name in text output.
-fn time_name(file: &ModelFile) -> &'static str {
-    if file.tapes().symmetric {
-        "half period"
-    } else {
-        "return time"
+        ("return_time", "return time")
     }
 }
 
@@ -170,19 +162,20 @@ pub fn certify_if_model(
     }
     let p = &run.proof;
     if json_out {
+        let tapes = file.tapes();
         let c = &cert.claims;
         println!(
             "{}",
             json!({
                 "certified": p.unique,
                 "kind": cert.kind,
-                "unknowns": file.tapes().unknowns,
+                "unknowns": tapes.unknowns,
                 "box": p.x.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "krawczyk_image": p.k.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "box_radius": p.x.iter().map(|v| v.rad()).collect::<Vec<_>>(),
                 "contraction": p.contraction,
                 "m": p.m,
-                (time_key(&file)): ij(p.over_box.time),
+                (time_label(&tapes).0): ij(p.over_box.time),
                 "transversality": ij(p.over_box.transversality),
                 "counting_rule": p.over_box.rule.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "derivative": c.derivative,
@@ -617,7 +610,7 @@ pub fn enclose_if_model(
     if walker_options {
         eprintln!(
             "error: --trace, --step-tolerance, --jacobian-order and --wrapping are the walker's \
-             integrator's; a model's map takes --order"
+             integrator's; a model's map takes --order (and the file's [certify] wrapping)"
         );
         return Some(ExitCode::from(BAD_INPUT));
     }
@@ -661,7 +654,7 @@ pub fn enclose_if_model(
                 "box": x.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "image": e.unknowns.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "residual": residual.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
-                (time_key(&file)): ij(e.time), "transversality": ij(e.transversality),
+                (time_label(&tapes).0): ij(e.time), "transversality": ij(e.transversality),
                 "derivative": dp.iter().map(|r| r.iter().map(|&v| ij(v)).collect::<Vec<_>>()).collect::<Vec<_>>(),
                 "steps": e.steps,
             })
@@ -681,7 +674,7 @@ pub fn enclose_if_model(
         }
         println!(
             "  {} ∈ {}, ∇g·f ∈ {}",
-            time_name(&file),
+            time_label(&tapes).1,
             e.time,
             e.transversality
         );
@@ -744,8 +737,8 @@ fn enclose_model_mp(file: &ModelFile, bits: u32, json_out: bool) -> ExitCode {
                 "image": image.unknowns.iter().map(|v| ij(to_interval(v))).collect::<Vec<_>>(),
                 "image_decimal": image.unknowns.iter().map(digits).collect::<Vec<_>>(),
                 "residual": residual.iter().map(|v| ij(to_interval(v))).collect::<Vec<_>>(),
-                (time_key(file)): ij(to_interval(&image.time)),
-                (format!("{}_decimal", time_key(file))): digits(&image.time),
+                (time_label(&tapes).0): ij(to_interval(&image.time)),
+                (format!("{}_decimal", time_label(&tapes).0)): digits(&image.time),
                 "steps": image.steps,
             })
         );
@@ -762,7 +755,7 @@ fn enclose_model_mp(file: &ModelFile, bits: u32, json_out: bool) -> ExitCode {
                 residual[k].width_f64()
             );
         }
-        println!("  {} ∈ {}", time_name(file), image.time);
+        println!("  {} ∈ {}", time_label(&tapes).1, image.time);
         println!("  {} steps", image.steps);
     }
     ExitCode::SUCCESS

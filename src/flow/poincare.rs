@@ -981,8 +981,14 @@ impl<'a> PoincareMap<'a> {
                 let mut e =
                     self.resolve(&st, tc, &basis, &r, &v, time, c1, (steps, split_steps), m)?;
                 if t.symmetric {
-                    // A symmetric model's unchart is the residual H; the map is G(u) = u + H(…).
+                    // A symmetric model's unchart is the residual H; the map is G(u) = u + H(…),
+                    // and DG = I + DH.
                     e.unknowns = e.unknowns.iter().zip(u).map(|(&h, &v)| v + h).collect();
+                    if let Some(jac) = e.jacobian.as_mut() {
+                        for (i, row) in jac.iter_mut().enumerate() {
+                            row[i] += I::point(1.0);
+                        }
+                    }
                 }
                 return Ok(e);
             }
@@ -1264,13 +1270,7 @@ impl<'a> PoincareMap<'a> {
             let dp = mat_mul(&proj, &vt);
             let d = mat_mul(&dunchart, &mat_mul(&dreset, &dp));
             debug_assert_eq!(d.len(), m);
-            let mut jac: IMat = d.iter().map(|row| row[..m].to_vec()).collect();
-            if t.symmetric {
-                // G(u) = u + H(…): DG = I + DH.
-                for (i, row) in jac.iter_mut().enumerate() {
-                    row[i] += I::point(1.0);
-                }
-            }
+            let jac: IMat = d.iter().map(|row| row[..m].to_vec()).collect();
             let col = k.map(|_| d.iter().map(|row| row[m]).collect());
             (Some(jac), col)
         } else {
