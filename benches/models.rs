@@ -3,6 +3,8 @@
 //!
 //! * the simplest walker's stable gait at slope 0.009: search, Krawczyk, stability;
 //! * the van der Pol cycle (a formula file): the same, in double and at 128 bits;
+//! * the Gomes–Ruina walker through the generic pipeline (`kind = "gomes-ruina"`), against its
+//!   own engine (the yardstick);
 //! * the yardstick: the walker's certification of the paper's case.
 //!
 //! Run with `cargo bench --bench models -- --warm-up-time 1 --measurement-time 5
@@ -45,6 +47,10 @@ fn models(c: &mut Criterion) {
         (
             "van der Pol certify at 128 bits",
             "proofs/van-der-pol/params-128bit.toml",
+        ),
+        (
+            "Gomes–Ruina walker certify as a library model",
+            "proofs/gomes-ruina-2005/params-model.toml",
         ),
     ] {
         let f = ModelFile::read(&file(rel)).expect("parses");

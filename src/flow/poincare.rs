@@ -49,6 +49,10 @@ pub struct MapSettings {
     pub min_time: f64,
     /// The Lohner set's basis (steering).
     pub wrapping: Wrapping,
+    /// The Jacobian order of steps without `C¹` (steering; `None`: half the Taylor order).
+    /// The model continuation pins it to the Taylor order, the computation its documents were
+    /// proved with.
+    pub point_jacobian_order: Option<usize>,
 }
 
 impl Default for MapSettings {
@@ -60,6 +64,7 @@ impl Default for MapSettings {
             max_steps: 5000,
             min_time: 0.0,
             wrapping: Wrapping::Qr,
+            point_jacobian_order: None,
         }
     }
 }
@@ -104,8 +109,22 @@ pub(crate) fn fail<T>(msg: impl Into<String>) -> Result<T, MapFailure> {
     Err(MapFailure(msg.into()))
 }
 
-/// Taylor coefficients `x_0..=x_order` of the solution through `x0`, over any coefficient type.
-pub fn series<C: Scalar>(field: &Tape, params: &[C], x0: &[C], order: usize) -> Vec<Vec<C>> {
+/// Taylor coefficients `x_0..=x_order` of the solution through `x0`, over any coefficient type:
+/// from the model's mass-matrix form when it gives one, else from its explicit field.
+pub fn series<C: Scalar>(tapes: &ModelTapes, params: &[C], x0: &[C], order: usize) -> Vec<Vec<C>> {
+    match &tapes.mass {
+        Some(mass) => mass_matrix_series(mass, params, x0, order),
+        None => explicit_series(&tapes.field, params, x0, order),
+    }
+}
+
+/// [`series`] of `ẋ = f(x)`: `x_[j+1] = f(x)_[j] / (j + 1)`.
+pub fn explicit_series<C: Scalar>(
+    field: &Tape,
+    params: &[C],
+    x0: &[C],
+    order: usize,
+) -> Vec<Vec<C>> {
     let n = x0.len();
     let mut ev = TapeEval::with_params(field, params, order);
     let mut coef = vec![vec![C::zero(); n]; order + 1];
@@ -123,6 +142,94 @@ pub fn series<C: Scalar>(field: &Tape, params: &[C], x0: &[C], order: usize) -> 
         }
     }
     coef
+}
+
+/// [`series`] of `x = (q, q̇)` with `M(q) q̈ = v(q, q̇)` (`mass`: `M` row by row, then `v`):
+/// `q_[j+1] = q̇_[j] / (j + 1)`, `q̇_[j+1] = a_[j] / (j + 1)`, where
+/// `M_[0] a_[j] = v_[j] − Σ_{i=1..j} M_[i] a_[j−i]` (the `j`-th coefficient of `M q̈ = v`) is
+/// solved with `M_[0]⁻¹`, inverted once by [`inverse`].
+///
+/// # Soundness
+/// Over an interval type every step is an enclosure, so the result encloses the coefficients of
+/// every solution from `x0`, provided each pivot of `M_[0]` excludes 0; if one does not, the
+/// coefficients are unbounded and every later inclusion test fails.
+pub fn mass_matrix_series<C: Scalar>(
+    mass: &Tape,
+    params: &[C],
+    x0: &[C],
+    order: usize,
+) -> Vec<Vec<C>> {
+    let n = x0.len();
+    let k = n / 2;
+    let mut ev = TapeEval::with_params(mass, params, order);
+    let mut coef = vec![vec![C::zero(); n]; order + 1];
+    coef[0] = x0.to_vec();
+    for (i, v) in x0.iter().enumerate() {
+        ev.set_var(i, 0, v.clone());
+    }
+    // Entries of M that vary along the solution (the others have no coefficients above 0).
+    let varying: Vec<usize> = (0..k * k).filter(|&e| !ev.output_is_constant(e)).collect();
+    let mut m_inv: Vec<C> = Vec::new();
+    let mut acc: Vec<Vec<C>> = Vec::with_capacity(order);
+    for j in 0..order {
+        ev.eval_order(j);
+        let mut rhs: Vec<C> = (0..k).map(|i| ev.output(k * k + i)[j].clone()).collect();
+        if j == 0 {
+            m_inv = inverse(k, (0..k * k).map(|e| ev.output(e)[0].clone()).collect());
+        } else {
+            for &e in &varying {
+                let (row, col) = (e / k, e % k);
+                let m = ev.output(e);
+                let mut s = C::zero();
+                for i in 1..=j {
+                    s = s + m[i].clone() * acc[j - i][col].clone();
+                }
+                rhs[row] = rhs[row].clone() - s;
+            }
+        }
+        let a: Vec<C> = (0..k)
+            .map(|row| {
+                (0..k).fold(C::zero(), |s, col| {
+                    s + m_inv[row * k + col].clone() * rhs[col].clone()
+                })
+            })
+            .collect();
+        let inv = C::one() / C::from_exact((j + 1) as f64);
+        for i in 0..k {
+            coef[j + 1][i] = coef[j][k + i].clone() * inv.clone();
+            coef[j + 1][k + i] = a[i].clone() * inv.clone();
+        }
+        for i in 0..n {
+            ev.set_var(i, j + 1, coef[j + 1][i].clone());
+        }
+        acc.push(a);
+    }
+    coef
+}
+
+/// The inverse of the `k × k` matrix `m` (row by row) by Gauss–Jordan elimination without
+/// pivoting, over any scalar: over intervals an enclosure of the inverse of every matrix in
+/// `m`, finite when every pivot excludes 0 (as for a positive definite mass matrix).
+pub fn inverse<C: Scalar>(k: usize, mut m: Vec<C>) -> Vec<C> {
+    let mut inv: Vec<C> = (0..k * k)
+        .map(|e| if e / k == e % k { C::one() } else { C::zero() })
+        .collect();
+    for piv in 0..k {
+        let d = C::one() / m[piv * k + piv].clone();
+        for col in 0..k {
+            m[piv * k + col] = m[piv * k + col].clone() * d.clone();
+            inv[piv * k + col] = inv[piv * k + col].clone() * d.clone();
+        }
+        for row in (0..k).filter(|&r| r != piv) {
+            let f = m[row * k + piv].clone();
+            for col in 0..k {
+                m[row * k + col] = m[row * k + col].clone() - f.clone() * m[piv * k + col].clone();
+                inv[row * k + col] =
+                    inv[row * k + col].clone() - f.clone() * inv[piv * k + col].clone();
+            }
+        }
+    }
+    inv
 }
 
 /// The outputs of `tape` at `x` (plain evaluation).
@@ -402,13 +509,53 @@ pub(crate) struct Step {
     pub(crate) h: f64,
     /// Point-centre series (orders `0..p`), over the thin centre.
     pub(crate) centre: Vec<Vec<I>>,
-    /// Series over the hull, with derivatives (orders `0..p`).
-    pub(crate) hull: Vec<Vec<DualVec<I>>>,
-    /// Remainder coefficient over the a-priori box (values only are used).
-    pub(crate) remainder: Vec<DualVec<I>>,
-    /// `Dx_p(U) W_U`: the remainder of the variational equations, with `W_U` an a-priori
-    /// enclosure of the flow Jacobian over `[0, h]`.
+    /// Series over the hull with derivatives, orders `0..q` (`q` the Jacobian order).
+    hull: Vec<Vec<DualVec<I>>>,
+    /// Whether `q` is the Taylor order `p`.
+    full_order: bool,
+    /// The remainder coefficient `x_p(U)` over the a-priori box.
+    pub(crate) remainder: Vec<I>,
+    /// `Dx_q(U) W_U`: the remainder of the variational equations, with `W_U` an a-priori
+    /// enclosure of the flow Jacobian over `[0, h]` (the entire line when not computed, so that
+    /// nothing can be concluded from it).
     remainder_jacobian: IMat,
+}
+
+impl Step {
+    /// `Σ_{k<q} Dx_k(H) τ^k`: the Jacobian of the Taylor polynomial over the set's hull.
+    fn polynomial_jacobian(&self, tau: I) -> IMat {
+        let q = self.hull.len();
+        let na = self.remainder_jacobian.first().map_or(0, Vec::len);
+        horner(&self.hull, q, &DualVec::constant(tau))
+            .iter()
+            .map(|row| (0..na).map(|k| row.partial(k)).collect())
+            .collect()
+    }
+
+    /// The flow Jacobian `Σ_{k<q} Dx_k(H) τ^k + Dx_q(U) W_U τ^q` over the set, for
+    /// `τ ⊆ [0, h]` (rows: the state; columns: the set's coordinates).
+    pub(crate) fn flow_jacobian(&self, tau: I) -> IMat {
+        let q = self.hull.len();
+        let tauq = (0..q).fold(I::point(1.0), |a, _| a * tau);
+        let mut jac = self.polynomial_jacobian(tau);
+        for (row, rem) in jac.iter_mut().zip(&self.remainder_jacobian) {
+            for (e, &r) in row.iter_mut().zip(rem) {
+                *e += r * tauq;
+            }
+        }
+        jac
+    }
+
+    /// The matrix `J` of the mean value form `x(τ) ∈ T(x̂, τ) + x_p(U) τ^p + J B r`: at the
+    /// full order the Jacobian of the Taylor polynomial (its own mean value theorem), below it
+    /// the flow Jacobian (the flow's).
+    pub(crate) fn set_jacobian(&self, tau: I) -> IMat {
+        if self.full_order {
+            self.polynomial_jacobian(tau)
+        } else {
+            self.flow_jacobian(tau)
+        }
+    }
 }
 
 /// The validated map of `tapes` with parameters `params`.
@@ -498,7 +645,7 @@ impl<'a> PoincareMap<'a> {
     /// Step size from the double series at the centre (Jorba & Zou 2005): steering only.
     pub(crate) fn step_size(&self, centre: &[f64]) -> f64 {
         let p = self.settings.order;
-        let c = series(&self.tapes.field, &self.params_f64(), centre, p);
+        let c = series(self.tapes, &self.params_f64(), centre, p);
         let norm = |k: usize| c[k].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut rho = f64::INFINITY;
         for k in [p - 1, p] {
@@ -515,7 +662,7 @@ impl<'a> PoincareMap<'a> {
     fn predicted_crossing(&self, centre: &[f64], h: f64, t0: f64) -> Option<f64> {
         let p = self.settings.order;
         let pf = self.params_f64();
-        let c = series(&self.tapes.field, &pf, centre, p);
+        let c = series(self.tapes, &pf, centre, p);
         let g = |t: f64| eval(&self.tapes.section, &pf, &horner(&c, p + 1, &t))[0];
         let counts = |t: f64| {
             eval(&self.tapes.rule, &pf, &horner(&c, p + 1, &t))
@@ -547,33 +694,51 @@ impl<'a> PoincareMap<'a> {
         None
     }
 
-    /// A validated step of length `h` from the set `c + B r` (hull `hull`); with `c1`, also the
-    /// a-priori enclosure of the flow Jacobian (without it, `remainder_jacobian` is the entire
-    /// line, so that nothing can be concluded from it).
+    /// The Jacobian order `q` of a step (steering: any `q` is sound). Below the Taylor order
+    /// `p` the set moves by the flow Jacobian, the polynomial of order `q − 1` with its
+    /// remainder `Dx_q(U) W_U τ^q`.
+    /// - With `c1` the map's derivative is wanted to the last digits, and `q = p` (two thirds
+    ///   of it widen van der Pol's `DP` 5000 times).
+    /// - So it is when the set carries a continued parameter, whose whole interval the
+    ///   Jacobian multiplies.
+    /// - Otherwise the Jacobian only multiplies the set's small radius in the mean value form,
+    ///   and [`MapSettings::point_jacobian_order`] serves (by default `p/2`; `p/3` widens the
+    ///   Brusselator's box by 2%).
+    fn jacobian_order(&self, c1: bool, continued: bool) -> usize {
+        let p = self.settings.order;
+        if c1 || continued {
+            return p;
+        }
+        self.settings
+            .point_jacobian_order
+            .unwrap_or(p / 2)
+            .clamp(4.min(p), p)
+    }
+
+    /// A validated step of length `h` from the set `c + B r` (hull `hull`): the a-priori box
+    /// `U` of the solutions over `[0, h]` (Taylor order `p`) and the a-priori box `W_U` of
+    /// their flow Jacobian (order [`Self::jacobian_order`]), with the series the set's
+    /// propagation needs.
     pub(crate) fn step(&self, c: &[I], hull: &[I], h: f64, c1: bool) -> Result<Step, MapFailure> {
         let p = self.settings.order;
+        let q = self.jacobian_order(c1, c.len() > self.tapes.dim());
         let n = self.tapes.dim();
         let na = c.len();
-        let field = &self.tapes.field;
+        let tapes = self.tapes;
         // Over the hull, the continued parameter ranges over the set's last component.
         let p_hull = if na > n {
             self.params_at(hull[n])
         } else {
             self.params.clone()
         };
-        let pd = dual_params(&p_hull, self.continued.filter(|_| na > n), na);
-        let dual = |x: &[I]| dual_vars(&x[..n], na);
-        let hull_series = series(field, &pd, &dual(hull), p);
         let span = I::new(0.0, h).expect("h ≥ 0");
-        let poly_hull: Vec<Vec<I>> = hull_series[..p]
-            .iter()
-            .map(|row| row.iter().map(|d| d.v).collect())
-            .collect();
-        let base = horner(&poly_hull, p, &span);
+        let power = |k: usize| (0..k).fold(I::point(1.0), |a, _| a * span);
+        let hull_values = series(tapes, &p_hull, &hull[..n], p);
+        let base = horner(&hull_values[..p], p, &span);
         // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
-        let spanp = (0..p).fold(I::point(1.0), |a, _| a * span);
+        let spanp = power(p);
         let Some(u) = validate(&base, |u| {
-            let rem = series(field, &p_hull, u, p).swap_remove(p);
+            let rem = series(tapes, &p_hull, u, p).swap_remove(p);
             base.iter()
                 .zip(&rem)
                 .map(|(&b, &r)| b + r * spanp)
@@ -581,33 +746,35 @@ impl<'a> PoincareMap<'a> {
         }) else {
             return fail(format!("no a-priori enclosure for a step of {h:e}"));
         };
+        let remainder = series(tapes, &p_hull, &u, p).swap_remove(p);
         let p_centre = if na > n {
             self.params_at(c[n])
         } else {
             self.params.clone()
         };
-        if !c1 {
-            let remainder = series(field, &p_hull, &u, p)
-                .swap_remove(p)
-                .into_iter()
-                .map(DualVec::constant)
-                .collect();
+        let centre = series(tapes, &p_centre, &c[..n], p - 1);
+        // The variational part: W_U ⊇ Σ_{k<q} Dx_k(H)[0,h]^k + Dx_q(U) W_U [0,h]^q, the same
+        // criterion for the augmented system (x, Dφ).
+        // In the set's coordinates z = (x, γ): the γ row of the flow Jacobian is (0, …, 0, 1).
+        let pd = dual_params(&p_hull, self.continued.filter(|_| na > n), na);
+        let dual = |x: &[I]| dual_vars(&x[..n], na);
+        let hull_series = series(tapes, &pd, &dual(hull), q);
+        if !c1 && q == p {
+            // The polynomial's own Jacobian serves the mean value form; no W_U is needed.
             return Ok(Step {
                 h,
-                centre: series(field, &p_centre, &c[..n], p - 1),
-                hull: hull_series[..p].to_vec(),
+                centre,
+                hull: hull_series[..q].to_vec(),
+                full_order: true,
                 remainder,
                 remainder_jacobian: vec![vec![I::entire(); na]; n],
             });
         }
-        let remainder = series(field, &pd, &dual(&u), p).swap_remove(p);
-        // The variational part: W_U ⊇ Σ_{k<p} Dx_k(H)[0,h]^k + Dx_p(U) W_U [0,h]^p, the same
-        // criterion for the augmented system (x, Dφ).
-        // In the set's coordinates z = (x, γ): the γ row of the flow Jacobian is (0, …, 0, 1).
-        let dxp: IMat = (0..n)
-            .map(|i| (0..na).map(|k| remainder[i].partial(k)).collect())
+        let at_u = series(tapes, &pd, &dual(&u), q).swap_remove(q);
+        let dxq: IMat = (0..n)
+            .map(|i| (0..na).map(|k| at_u[i].partial(k)).collect())
             .collect();
-        let base_dual: Vec<DualVec<I>> = horner(&hull_series[..p], p, &DualVec::constant(span));
+        let base_dual: Vec<DualVec<I>> = horner(&hull_series[..q], q, &DualVec::constant(span));
         let identity_row = |i: usize| -> Vec<I> {
             (0..na)
                 .map(|k| I::point(if i == k { 1.0 } else { 0.0 }))
@@ -623,14 +790,15 @@ impl<'a> PoincareMap<'a> {
             })
             .collect();
         let as_mat = |flat: &[I]| -> IMat { flat.chunks(na).map(<[I]>::to_vec).collect() };
+        let spanq = power(q);
         let Some(w) = validate(&base_w, |w| {
-            let prod = mat_mul(&dxp, &as_mat(w)).concat();
+            let prod = mat_mul(&dxq, &as_mat(w)).concat();
             base_w
                 .iter()
                 .enumerate()
                 .map(|(idx, &b)| {
                     if idx < n * na {
-                        b + prod[idx] * spanp
+                        b + prod[idx] * spanq
                     } else {
                         b
                     }
@@ -641,25 +809,25 @@ impl<'a> PoincareMap<'a> {
                 "no a-priori enclosure of the flow Jacobian for a step of {h:e}"
             ));
         };
-        let remainder_jacobian = mat_mul(&dxp, &as_mat(&w));
-        let centre = series(field, &p_centre, &c[..n], p - 1);
+        let remainder_jacobian = mat_mul(&dxq, &as_mat(&w));
         Ok(Step {
             h,
             centre,
-            hull: hull_series[..p].to_vec(),
+            hull: hull_series[..q].to_vec(),
+            full_order: q == p,
             remainder,
             remainder_jacobian,
         })
     }
 
-    /// `x(τ) ⊆ T(c, τ) + x_p(U) τ^p + J(H, τ) B r` for `τ ⊆ [0, h]`, and the flow Jacobian
-    /// `J(H, τ) + Dx_p(U) τ^p` over it.
+    /// `x(τ) ⊆ T(c, τ) + x_p(U) τ^p + J(τ) B r` for `τ ⊆ [0, h]` ([`Step::set_jacobian`]), and
+    /// the flow Jacobian over the set ([`Step::flow_jacobian`]).
     pub(crate) fn at(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> (Vec<I>, IMat) {
         let (x, flow_jac, _, _) = self.at_parts(st, tau, b, r);
         (x, flow_jac)
     }
 
-    /// As [`Self::at`], also returning the centre part `T(c, τ) + x_p(U) τ^p` and `J(H, τ) B`,
+    /// As [`Self::at`], also returning the centre part `T(c, τ) + x_p(U) τ^p` and `J(τ) B`,
     /// for mean-value forms over the set.
     fn at_parts(
         &self,
@@ -670,26 +838,15 @@ impl<'a> PoincareMap<'a> {
     ) -> (Vec<I>, IMat, Vec<I>, IMat) {
         let p = self.settings.order;
         let n = self.tapes.dim();
-        let na = r.len();
         let taup = (0..p).fold(I::point(1.0), |a, _| a * tau);
         let mut xc = horner(&st.centre, p, &tau);
         for i in 0..n {
-            xc[i] += st.remainder[i].v * taup;
+            xc[i] += st.remainder[i] * taup;
         }
-        let j_t: Vec<DualVec<I>> = horner(&st.hull, p, &DualVec::constant(tau));
-        let jt: IMat = (0..n)
-            .map(|i| (0..na).map(|k| j_t[i].partial(k)).collect())
-            .collect();
-        let jb = mat_mul(&jt, &point_mat(b));
+        let jb = mat_mul(&st.set_jacobian(tau), &point_mat(b));
+        let flow_jac = st.flow_jacobian(tau);
         let jbr = mat_vec(&jb, r);
         let x: Vec<I> = (0..n).map(|i| xc[i] + jbr[i]).collect();
-        let flow_jac: IMat = (0..n)
-            .map(|i| {
-                (0..na)
-                    .map(|k| jt[i][k] + st.remainder_jacobian[i][k] * taup)
-                    .collect()
-            })
-            .collect();
         (x, flow_jac, xc, jb)
     }
 
@@ -797,7 +954,7 @@ impl<'a> PoincareMap<'a> {
                 break;
             }
             let h = self.step_size(&x);
-            let c = series(&t.field, &pf, &x, p);
+            let c = series(t, &pf, &x, p);
             let crossing = self.predicted_crossing(&x, h, time);
             let end = crossing.unwrap_or(h);
             for j in 0..per_step {
@@ -961,7 +1118,7 @@ impl<'a> PoincareMap<'a> {
                     Err(_) => 0.5,
                     Ok(s) => {
                         let hp = s.h.powi(self.settings.order as i32);
-                        let err = s.remainder.iter().fold(0.0f64, |a, r| a.max(r.v.mag())) * hp;
+                        let err = s.remainder.iter().fold(0.0f64, |a, r| a.max(r.mag())) * hp;
                         if err <= tol {
                             break;
                         }
@@ -1022,17 +1179,17 @@ impl<'a> PoincareMap<'a> {
             let centre_end: Vec<I> = horner(&st.centre, p, &hp)
                 .iter()
                 .zip(&st.remainder)
-                .map(|(&x, rem)| x + rem.v * hpp)
+                .map(|(&x, &rem)| x + rem * hpp)
                 .collect();
-            let j_t: Vec<DualVec<I>> = horner(&st.hull, p, &DualVec::constant(hp));
-            // The step's Jacobian in the set's coordinates: [J_x J_γ; 0 1].
-            let mut jt: IMat = (0..n)
-                .map(|i| (0..na).map(|k| j_t[i].partial(k)).collect())
-                .collect();
-            if extra == 1 {
+            // The step's Jacobians in the set's coordinates: [J_x J_γ; 0 1].
+            let last_row = || {
                 let mut last = vec![zero; na];
                 last[n] = I::point(1.0);
-                jt.push(last);
+                last
+            };
+            let mut jt = st.set_jacobian(hp);
+            if extra == 1 {
+                jt.push(last_row());
             }
             m0 = mat_mul(&jt, &point_mat(&basis));
             let mut new_c: Vec<I> = centre_end.iter().map(|x| I::point(x.mid())).collect();
@@ -1050,18 +1207,9 @@ impl<'a> PoincareMap<'a> {
             r = nr;
             c = new_c;
             if c1 {
-                let flow_jac: IMat = (0..n)
-                    .map(|i| {
-                        (0..na)
-                            .map(|k| jt[i][k] + st.remainder_jacobian[i][k] * hpp)
-                            .collect()
-                    })
-                    .collect();
-                let mut f_z = flow_jac;
+                let mut f_z = st.flow_jacobian(hp);
                 if extra == 1 {
-                    let mut last = vec![zero; na];
-                    last[n] = I::point(1.0);
-                    f_z.push(last);
+                    f_z.push(last_row());
                 }
                 v.advance(&f_z)?;
             }

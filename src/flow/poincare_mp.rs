@@ -33,7 +33,6 @@
 //! or double, from the parameters' exact enclosures; conversions between the two are outward.
 //! The centres, the bases, the step sizes and `s̃` only steer.
 
-use crate::arith::dual::DualVec;
 use crate::arith::interval::Interval as I;
 use crate::arith::mp_interval::MpInterval;
 use crate::arith::scalar::Scalar;
@@ -106,11 +105,14 @@ pub fn enclose_mp(
     let bits = crate::arith::mp_interval::precision();
     let settings = map.settings();
     let once = PoincareMap::new(map.tapes(), map.params().to_vec(), settings);
+    let high_order = order_for_precision(bits).max(settings.order);
     let high = PoincareMap::new(
         map.tapes(),
         map.params().to_vec(),
         MapSettings {
-            order: order_for_precision(bits).max(settings.order),
+            order: high_order,
+            // The extended-precision steps keep the full order in the mean value form.
+            point_jacobian_order: Some(high_order),
             ..settings
         },
     );
@@ -198,8 +200,8 @@ fn flow_once(
             let shrink = match &st {
                 Err(_) => 0.5,
                 Ok(s) => {
-                    let err = s.remainder.iter().fold(0.0f64, |a, v| a.max(v.v.mag()))
-                        * s.h.powi(p as i32);
+                    let err =
+                        s.remainder.iter().fold(0.0f64, |a, v| a.max(v.mag())) * s.h.powi(p as i32);
                     if err <= tol * scale {
                         break;
                     }
@@ -210,7 +212,7 @@ fn flow_once(
             st = map.step(&c_f, &hull, h, false);
         }
         let st = st?;
-        let centre_series = series(&t.field, params, &c, p - 1);
+        let centre_series = series(t, params, &c, p - 1);
         let covers = st.h >= left.sup();
         if covers {
             return resolve(
@@ -234,7 +236,7 @@ fn flow_once(
         let centre_end: Vec<MpInterval> = at_tau
             .into_iter()
             .zip(&st.remainder)
-            .map(|(x, rem)| x + from_interval(rem.v * tau_p))
+            .map(|(x, &rem)| x + from_interval(rem * tau_p))
             .collect();
         let new_c: Vec<MpInterval> = centre_end.iter().map(MpInterval::mid).collect();
         let shift: Vec<I> = centre_end
@@ -242,10 +244,7 @@ fn flow_once(
             .zip(&new_c)
             .map(|(a, b)| to_interval(&(a.clone() - b.clone())))
             .collect();
-        let j_t = horner(&st.hull, p, &DualVec::constant(tau_i));
-        let jt: Vec<Vec<I>> = (0..n)
-            .map(|i| (0..n).map(|k| j_t[i].partial(k)).collect())
-            .collect();
+        let jt = st.set_jacobian(tau_i);
         let m0 = mat_mul(&jt, &point_mat(&basis));
         let (nb, nr) = map.rebase(&m0, &r, &shift)?;
         basis = nb;
@@ -273,7 +272,6 @@ fn resolve(
     steps: usize,
 ) -> Result<MpMapEnclosure, MapFailure> {
     let t = map.tapes();
-    let n = t.dim();
     let p = map.settings().order;
     let local = window.clone() - t0.clone();
     let local_f = to_interval(&local);
@@ -324,16 +322,13 @@ fn resolve(
     }
     let s_f = to_interval(&s);
     let s_p = (0..p).fold(I::point(1.0), |a, _| a * s_f);
-    // x(s̃) ∈ T(c, s̃) + x_p(U) s̃^p + J(H, s̃) B r.
-    let j_s = horner(&st.hull, p, &DualVec::constant(s_f));
-    let js: Vec<Vec<I>> = (0..n)
-        .map(|i| (0..n).map(|k| j_s[i].partial(k)).collect())
-        .collect();
+    // x(s̃) ∈ T(c, s̃) + x_p(U) s̃^p + J(s̃) B r.
+    let js = st.set_jacobian(s_f);
     let jbr = mat_vec(&mat_mul(&js, &point_mat(basis)), r);
     let x_s: Vec<MpInterval> = horner(centre_series, p, &s)
         .into_iter()
         .enumerate()
-        .map(|(i, x)| x + from_interval(st.remainder[i].v * s_p + jbr[i]))
+        .map(|(i, x)| x + from_interval(st.remainder[i] * s_p + jbr[i]))
         .collect();
     let g_s = eval(&t.section, params, &x_s)[0].clone();
     // τ ∈ s̃ − g(x(s̃)) / S, within the window (which holds the only zero).

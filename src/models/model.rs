@@ -1,6 +1,7 @@
 //! The model interface: what a system supplies for its periodic orbits to be proved.
 //!
-//! A model is an autonomous ODE `ẋ = f(p, x)` of any dimension, a section `g(x) = 0` crossed with
+//! A model is an autonomous ODE `ẋ = f(p, x)` of any dimension (optionally also in mass-matrix
+//! form `M(q) q̈ = v`, which makes its Taylor series cheaper), a section `g(x) = 0` crossed with
 //! `g` increasing, an optional rule a crossing must satisfy to count, an optional reset applied at
 //! the section, and a chart from the unknowns of the fixed-point problem to a state. The periodic
 //! orbit is a zero of
@@ -49,6 +50,18 @@ pub trait Model: Sync {
     /// The vector field `f(p, x)`.
     fn field<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S>;
 
+    /// The same field in mass-matrix form `M(p, q) q̈ = v(p, q, q̇)`, for a state `x = (q, q̇)` of
+    /// even dimension `2k`: the `k²` entries of `M` (row by row; symmetric positive definite)
+    /// followed by the `k` entries of `v`. `None` (the default) for an explicit field.
+    ///
+    /// When given, every Taylor series is computed from it: `M q̈ = v` is solved order by order
+    /// with the inverse of `M`'s value, which costs far less than replaying a solve recorded
+    /// inside [`Model::field`]. For the proofs to be sound, `field` must be the same function,
+    /// `(q̇, M⁻¹ v)`: the crossing and the transversality use it.
+    fn mass_matrix<S: Scalar>(&self, _p: &[S], _x: &[S]) -> Option<Vec<S>> {
+        None
+    }
+
     /// The section function; a crossing is a zero at which it increases.
     fn section<S: Scalar>(&self, p: &[S], x: &[S]) -> S;
 
@@ -86,6 +99,9 @@ type Method<'a> = dyn Fn(&[Rec], &[Rec]) -> Vec<Rec> + 'a;
 pub struct ModelTapes {
     /// `f`: `n` outputs over the `n` state variables.
     pub field: Tape,
+    /// The mass-matrix form ([`Model::mass_matrix`]), when the model gives one: `k² + k`
+    /// outputs over the `n = 2k` state variables.
+    pub mass: Option<Tape>,
     /// `g`: one output.
     pub section: Tape,
     /// The counting rule: its quantities as outputs (possibly none).
@@ -128,6 +144,19 @@ impl ModelTapes {
             t
         };
         let reset = tape(n, n, &|p, x| model.reset(p, x));
+        let mut given = true;
+        let mass = Tape::record_with(np, n, |p, x| {
+            model.mass_matrix(p, x).unwrap_or_else(|| {
+                given = false;
+                Vec::new()
+            })
+        });
+        let k = n / 2;
+        assert!(
+            !given || (n % 2 == 0 && mass.outputs.len() == k * k + k),
+            "model mass matrix returned {} values for {n} state variables",
+            mass.outputs.len()
+        );
         let has_reset = reset
             .outputs
             .iter()
@@ -137,6 +166,7 @@ impl ModelTapes {
             has_reset,
             symmetric: model.symmetric(),
             field: tape(n, n, &|p, x| model.field(p, x)),
+            mass: given.then_some(mass),
             section: tape(n, 1, &|p, x| vec![model.section(p, x)]),
             rule: tape(n, usize::MAX, &|p, x| model.counting_rule(p, x)),
             reset,

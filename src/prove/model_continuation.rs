@@ -130,6 +130,7 @@ fn settings(order: usize, min_time: f64) -> MapSettings {
     MapSettings {
         order,
         min_time,
+        point_jacobian_order: Some(order),
         ..MapSettings::default()
     }
 }

@@ -120,3 +120,80 @@ fn the_walker_model_file_refuses_what_the_walker_engine_refuses() {
     assert!((half - 1.31053735507).abs() < 1e-9, "{half}");
     assert!(j["residual"].as_f64().unwrap() < 1e-10, "{j}");
 }
+
+/// The walker model's series from its mass-matrix form (the form the pipeline uses) and from its
+/// explicit field `(q̇, M⁻¹ v)` are two enclosures of the same coefficients: over a box they must
+/// meet at every order, and in doubles agree to rounding.
+#[test]
+fn the_mass_matrix_series_encloses_the_explicit_fields_coefficients() {
+    use walker_prove::flow::poincare::{explicit_series, mass_matrix_series};
+    let file = ModelFile::read(&project(MODEL_FILE)).unwrap();
+    let tapes = file.tapes();
+    let mass = tapes
+        .mass
+        .as_ref()
+        .expect("the walker model gives its mass matrix");
+    let params: Vec<I> = file.params_interval();
+    let pf: Vec<f64> = params.iter().map(|p| p.mid()).collect();
+    let order = 18;
+    for state in [
+        [0.3, -0.2, 0.1, -1.1, 0.7, 2.0],
+        [-0.5, 0.4, -0.3, 0.9, -1.6, 0.4],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    ] {
+        let x: Vec<I> = state
+            .iter()
+            .map(|&v| I::new(v - 1e-3, v + 1e-3).unwrap())
+            .collect();
+        let by_mass = mass_matrix_series(mass, &params, &x, order);
+        let by_field = explicit_series(&tapes.field, &params, &x, order);
+        for (k, (a, b)) in by_mass.iter().zip(&by_field).enumerate() {
+            for (i, (u, v)) in a.iter().zip(b).enumerate() {
+                assert!(
+                    u.intersect(*v).is_some(),
+                    "coefficient {k} of x{i}: {u} and {v} are disjoint"
+                );
+            }
+        }
+        let fm = mass_matrix_series(mass, &pf, &state, order);
+        let ff = explicit_series(&tapes.field, &pf, &state, order);
+        for (a, b) in fm.iter().flatten().zip(ff.iter().flatten()) {
+            assert!((a - b).abs() <= 1e-10 * (1.0 + b.abs()), "{a} against {b}");
+        }
+        // The interval series encloses the double one.
+        for (a, b) in by_mass.iter().flatten().zip(fm.iter().flatten()) {
+            assert!(a.contains(*b));
+        }
+    }
+}
+
+/// The generic Gauss–Jordan inverse over intervals encloses the inverse of the midpoint matrix
+/// and of its corners, and over doubles it inverts.
+#[test]
+fn the_scalar_inverse_encloses_the_inverse_of_every_matrix_in_the_box() {
+    use walker_prove::flow::poincare::inverse;
+    let a = [4.0, 1.0, -0.5, 1.0, 3.0, 0.25, -0.5, 0.25, 2.0];
+    let inv = inverse(3, a.to_vec());
+    let m = nalgebra::Matrix3::from_row_slice(&a);
+    let exact = m.try_inverse().unwrap();
+    for e in 0..9 {
+        assert!((inv[e] - exact[(e / 3, e % 3)]).abs() < 1e-14);
+    }
+    let boxed: Vec<I> = a
+        .iter()
+        .map(|&v| I::new(v - 1e-3, v + 1e-3).unwrap())
+        .collect();
+    let enclosure = inverse(3, boxed);
+    for corner in 0..8u32 {
+        let mut pa = a;
+        for (bit, e) in [0usize, 4, 8].iter().enumerate() {
+            pa[*e] += if corner >> bit & 1 == 1 { 1e-3 } else { -1e-3 };
+        }
+        let pi = nalgebra::Matrix3::from_row_slice(&pa)
+            .try_inverse()
+            .unwrap();
+        for e in 0..9 {
+            assert!(enclosure[e].contains(pi[(e / 3, e % 3)]), "entry {e}");
+        }
+    }
+}

@@ -2,7 +2,8 @@
 //! engine ([`crate::flow::enclose`]), shot by the generic pipeline ([`crate::flow::poincare`],
 //! [`crate::prove::fixed_point`]).
 //!
-//! - State `(θ1, θ2, ψ, θ̇1, θ̇2, ψ̇)`, `ψ = θ3 − π`; the field is [`super::vector_field`].
+//! - State `(θ1, θ2, ψ, θ̇1, θ̇2, ψ̇)`, `ψ = θ3 − π`; the field is [`super::vector_field`], and
+//!   its series come from the mass-matrix form [`super::mass_matrix_and_rhs`], as in the engine.
 //! - Chart: the symmetric double-support state [`super::symmetric_initial_state`] of
 //!   `(half_phi, torso_rate)`.
 //! - Section `θ1 = 0` with `θ1` decreasing (`g = −θ1` increasing): the first zero counts, as the
@@ -15,7 +16,7 @@
 //! theorems and the continuation are the walker engine's; through this model the library proves
 //! the gait's existence, its uniqueness in the box and its half period.
 
-use super::{symmetric_initial_state, vector_field, Params, PARAM_NAMES};
+use super::{mass_matrix_and_rhs, symmetric_initial_state, vector_field, Params, PARAM_NAMES};
 use crate::arith::scalar::Scalar;
 use crate::models::model::Model;
 
@@ -48,6 +49,22 @@ impl Model for GomesRuina {
     }
     fn field<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S> {
         vector_field(&params(p), x).to_vec()
+    }
+    fn mass_matrix<S: Scalar>(&self, p: &[S], x: &[S]) -> Option<Vec<S>> {
+        let ([m11, m22, m33, m12, m13, m23], v) =
+            mass_matrix_and_rhs(&params(p), &x[0..3], &x[3..6]);
+        let m = [
+            m11,
+            m12.clone(),
+            m13.clone(),
+            m12,
+            m22,
+            m23.clone(),
+            m13,
+            m23,
+            m33,
+        ];
+        Some(m.into_iter().chain(v).collect())
     }
     fn section<S: Scalar>(&self, _p: &[S], x: &[S]) -> S {
         -x[0].clone()
