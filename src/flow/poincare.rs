@@ -697,13 +697,13 @@ impl<'a> PoincareMap<'a> {
     /// The Jacobian order `q` of a step (steering: any `q` is sound). Below the Taylor order
     /// `p` the set moves by the flow Jacobian, the polynomial of order `q − 1` with its
     /// remainder `Dx_q(U) W_U τ^q`.
-    /// - With `c1` the map's derivative is wanted to the last digits, and `q = p` (two thirds
-    ///   of it widen van der Pol's `DP` 5000 times).
+    /// - With `c1` the map's derivative is wanted to the last digits, and `q = p` (in a trial
+    ///   while choosing, two thirds of it widened van der Pol's `DP` by orders of magnitude).
     /// - So it is when the set carries a continued parameter, whose whole interval the
     ///   Jacobian multiplies.
     /// - Otherwise the Jacobian only multiplies the set's small radius in the mean value form,
-    ///   and [`MapSettings::point_jacobian_order`] serves (by default `p/2`; `p/3` widens the
-    ///   Brusselator's box by 2%).
+    ///   and [`MapSettings::point_jacobian_order`] serves (by default `p/2`, which leaves the
+    ///   shipped models' boxes as they were; in a trial `p/3` widened the Brusselator's).
     fn jacobian_order(&self, c1: bool, continued: bool) -> usize {
         let p = self.settings.order;
         if c1 || continued {
@@ -733,7 +733,18 @@ impl<'a> PoincareMap<'a> {
         };
         let span = I::new(0.0, h).expect("h ≥ 0");
         let power = |k: usize| (0..k).fold(I::point(1.0), |a, _| a * span);
-        let hull_values = series(tapes, &p_hull, &hull[..n], p);
+        let pd = dual_params(&p_hull, self.continued.filter(|_| na > n), na);
+        let dual = |x: &[I]| dual_vars(&x[..n], na);
+        let hull_series = series(tapes, &pd, &dual(hull), q);
+        // The values over the hull to the Taylor order: the duals' own at the full order.
+        let hull_values: Vec<Vec<I>> = if q == p {
+            hull_series
+                .iter()
+                .map(|row| row.iter().map(|d| d.v).collect())
+                .collect()
+        } else {
+            series(tapes, &p_hull, &hull[..n], p)
+        };
         let base = horner(&hull_values[..p], p, &span);
         // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
         let spanp = power(p);
@@ -756,9 +767,6 @@ impl<'a> PoincareMap<'a> {
         // The variational part: W_U ⊇ Σ_{k<q} Dx_k(H)[0,h]^k + Dx_q(U) W_U [0,h]^q, the same
         // criterion for the augmented system (x, Dφ).
         // In the set's coordinates z = (x, γ): the γ row of the flow Jacobian is (0, …, 0, 1).
-        let pd = dual_params(&p_hull, self.continued.filter(|_| na > n), na);
-        let dual = |x: &[I]| dual_vars(&x[..n], na);
-        let hull_series = series(tapes, &pd, &dual(hull), q);
         if !c1 && q == p {
             // The polynomial's own Jacobian serves the mean value form; no W_U is needed.
             return Ok(Step {
