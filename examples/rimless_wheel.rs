@@ -79,7 +79,7 @@ fn main() {
             );
             println!("unique fixed point: {}  (closed form {u})", p.unique);
             println!("rate after impact ∈ {}", p.x[0]);
-            println!("step time ∈ {}", p.over_box.time);
+            println!("step time ∈ {}", p.time);
             println!("multiplier ∈ {}  (closed form cos² 2α ∈ {l})", p.dp[0][0]);
             println!("stability: {}", p.stability.verdict);
         }

@@ -175,7 +175,7 @@ pub fn certify_if_model(
                 "box_radius": p.x.iter().map(|v| v.rad()).collect::<Vec<_>>(),
                 "contraction": p.contraction,
                 "m": p.m,
-                (time_label(&tapes).0): ij(p.over_box.time),
+                (time_label(&tapes).0): ij(p.time),
                 "transversality": ij(p.over_box.transversality),
                 "counting_rule": p.over_box.rule.iter().map(|&v| ij(v)).collect::<Vec<_>>(),
                 "derivative": c.derivative,

@@ -89,6 +89,9 @@ pub struct MapEnclosure {
     /// Their derivative in the continued parameter, over the box and its interval (with C¹ and
     /// a continued parameter only).
     pub param_jacobian: Option<Vec<I>>,
+    /// The derivative of the crossing time with respect to the initial unknowns, over the box
+    /// (with C¹ only): `∇τ = −∇g · V / (∇g · f)` at the crossing.
+    pub time_gradient: Option<Vec<I>>,
     /// Validated steps taken.
     pub steps: usize,
     /// Steps whose counting check needed sub-intervals of time.
@@ -382,6 +385,19 @@ fn subset(a: &[I], b: &[I]) -> bool {
     a.iter().zip(b).all(|(x, y)| x.subset(*y))
 }
 
+/// `(a(), b())`, on two threads when `parallel`.
+fn join<A: Send, B: Send>(
+    parallel: bool,
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    if parallel {
+        rayon::join(a, b)
+    } else {
+        (a(), b())
+    }
+}
+
 /// A box `U` with `image(U) ⊆ U`, by inflation from `start`, or `None` after 30 tries.
 fn validate(start: &[I], image: impl Fn(&[I]) -> Vec<I>) -> Option<Vec<I>> {
     let mut u = start.to_vec();
@@ -408,10 +424,19 @@ fn validate(start: &[I], image: impl Fn(&[I]) -> Vec<I>) -> Option<Vec<I>> {
 /// The flow Jacobian as a Lohner set of matrices, `V = V̂ + B S` (`V̂`, `B` doubles, `S` an
 /// interval matrix), so that the rotation of its columns is not wrapped at every step (the C¹
 /// analogue of the state's QR sets; Zgliczyński 2002, "C¹ Lohner algorithm").
-struct JacobianSet {
+struct OwnBasisJacobian {
     centre: DMatrix<f64>,
     basis: DMatrix<f64>,
     s: IMat,
+}
+
+/// The flow Jacobian carried in the state set's own basis, `V = B R` (`B` the Lohner set's
+/// basis, doubles; `R` an interval matrix): each step `R ← (B'⁻¹ J B) R`, whose interval
+/// factor is near a rotation-free matrix, so that `V`'s growth along the orbit is not wrapped
+/// (Zgliczyński 2002, "C¹ Lohner algorithm"; the engine's representation).
+struct StateBasisJacobian {
+    basis: DMatrix<f64>,
+    r: IMat,
 }
 
 /// A Lohner basis for the set `M r`: `Q` of the QR decomposition of `mid(M)` (steering), with
@@ -455,12 +480,12 @@ fn minus(a: &IMat, c: &DMatrix<f64>) -> IMat {
         .collect()
 }
 
-impl JacobianSet {
+impl OwnBasisJacobian {
     fn new(v: &IMat) -> Self {
         let centre = mid_mat(v);
         let rows = v.len();
         let s = minus(v, &centre);
-        JacobianSet {
+        OwnBasisJacobian {
             centre,
             basis: DMatrix::identity(rows, rows),
             s,
@@ -495,7 +520,7 @@ impl JacobianSet {
         if s.iter().flatten().any(|v| !v.wid().is_finite()) {
             return fail("the flow Jacobian's enclosure blew up");
         }
-        *self = JacobianSet {
+        *self = OwnBasisJacobian {
             centre,
             basis: q,
             s,
@@ -503,6 +528,94 @@ impl JacobianSet {
         Ok(())
     }
 }
+
+/// The flow Jacobian in both representations, whose enclosures are intersected: its own basis
+/// is the tighter for the planar ODEs (by about 15% in `DP`), the state's for the walker's half
+/// step (by a factor of about 7).
+struct JacobianSet {
+    own: OwnBasisJacobian,
+    state: StateBasisJacobian,
+}
+
+impl JacobianSet {
+    fn new(v: &IMat, basis: &DMatrix<f64>, basis_inv: &IMat) -> Self {
+        JacobianSet {
+            own: OwnBasisJacobian::new(v),
+            state: StateBasisJacobian::new(v, basis, basis_inv),
+        }
+    }
+
+    /// `A V`, the intersection of the two enclosures; disjoint enclosures (which no correct
+    /// computation gives) are a failure, not a choice between them.
+    fn left(&self, a: &IMat) -> Result<IMat, MapFailure> {
+        let own = self.own.left(a);
+        let state = self.state.left(a);
+        own.iter()
+            .zip(&state)
+            .map(|(r1, r2)| {
+                r1.iter()
+                    .zip(r2)
+                    .map(|(&x, &y)| {
+                        x.intersect(y).ok_or_else(|| {
+                            MapFailure(format!(
+                                "the flow Jacobian's two enclosures are disjoint ({x} and {y})"
+                            ))
+                        })
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// `V ← F V` in both, the state's set now in the basis `basis`.
+    fn advance(
+        &mut self,
+        f: &IMat,
+        basis: &DMatrix<f64>,
+        basis_inv: &IMat,
+    ) -> Result<(), MapFailure> {
+        self.own.advance(f)?;
+        self.state.advance(f, basis, basis_inv)
+    }
+}
+
+impl StateBasisJacobian {
+    /// `V = v` in the basis `basis` (with `basis_inv` an enclosure of its inverse).
+    fn new(v: &IMat, basis: &DMatrix<f64>, basis_inv: &IMat) -> Self {
+        StateBasisJacobian {
+            basis: basis.clone(),
+            r: mat_mul(basis_inv, v),
+        }
+    }
+
+    /// `A V` enclosed as `(A B) R`.
+    fn left(&self, a: &IMat) -> IMat {
+        mat_mul(&mat_mul(a, &point_mat(&self.basis)), &self.r)
+    }
+
+    /// `V ← F V` with the new basis `B'` (inverse enclosed by `basis_inv`): `R' = (B'⁻¹ F B) R`.
+    fn advance(
+        &mut self,
+        f: &IMat,
+        basis: &DMatrix<f64>,
+        basis_inv: &IMat,
+    ) -> Result<(), MapFailure> {
+        let fb = mat_mul(f, &point_mat(&self.basis));
+        let r = mat_mul(&mat_mul(basis_inv, &fb), &self.r);
+        if r.iter().flatten().any(|v| !v.wid().is_finite()) {
+            return fail("the flow Jacobian's enclosure blew up");
+        }
+        *self = StateBasisJacobian {
+            basis: basis.clone(),
+            r,
+        };
+        Ok(())
+    }
+}
+
+/// The a-priori box `U`, the remainder coefficient `x_p(U)`, and (where `W_U` is needed) the
+/// derivatives' remainder coefficient over `U`.
+type APriori = (Vec<I>, Vec<I>, Option<Vec<DualVec<I>>>);
 
 /// The state of one validated step: the a-priori box, the series it needs, and the set.
 pub(crate) struct Step {
@@ -735,39 +848,48 @@ impl<'a> PoincareMap<'a> {
         let power = |k: usize| (0..k).fold(I::point(1.0), |a, _| a * span);
         let pd = dual_params(&p_hull, self.continued.filter(|_| na > n), na);
         let dual = |x: &[I]| dual_vars(&x[..n], na);
-        let hull_series = series(tapes, &pd, &dual(hull), q);
-        // The values over the hull to the Taylor order: the duals' own at the full order.
-        let hull_values: Vec<Vec<I>> = if q == p {
-            hull_series
-                .iter()
-                .map(|row| row.iter().map(|d| d.v).collect())
-                .collect()
-        } else {
-            series(tapes, &p_hull, &hull[..n], p)
-        };
-        let base = horner(&hull_values[..p], p, &span);
-        // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
-        let spanp = power(p);
-        let Some(u) = validate(&base, |u| {
-            let rem = series(tapes, &p_hull, u, p).swap_remove(p);
-            base.iter()
-                .zip(&rem)
-                .map(|(&b, &r)| b + r * spanp)
-                .collect()
-        }) else {
-            return fail(format!("no a-priori enclosure for a step of {h:e}"));
-        };
-        let remainder = series(tapes, &p_hull, &u, p).swap_remove(p);
         let p_centre = if na > n {
             self.params_at(c[n])
         } else {
             self.params.clone()
         };
-        let centre = series(tapes, &p_centre, &c[..n], p - 1);
+        let needs_w = c1 || q < p;
+        // Two independent halves: the series with derivatives over the hull and the centre's
+        // series; and the a-priori box with, where `W_U` is needed, the derivatives' remainder
+        // coefficient over it. For states of dimension 4 and more they run on two threads
+        // (rayon's pool); below, a step is too short to repay the hand-over.
+        let ((hull_series, centre), apriori) = join(
+            n >= 4,
+            || {
+                (
+                    series(tapes, &pd, &dual(hull), q),
+                    series(tapes, &p_centre, &c[..n], p - 1),
+                )
+            },
+            || -> Option<APriori> {
+                let hull_values = series(tapes, &p_hull, &hull[..n], p);
+                let base = horner(&hull_values[..p], p, &span);
+                // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
+                let spanp = power(p);
+                let u = validate(&base, |u| {
+                    let rem = series(tapes, &p_hull, u, p).swap_remove(p);
+                    base.iter()
+                        .zip(&rem)
+                        .map(|(&b, &r)| b + r * spanp)
+                        .collect()
+                })?;
+                let remainder = series(tapes, &p_hull, &u, p).swap_remove(p);
+                let at_u = needs_w.then(|| series(tapes, &pd, &dual(&u), q).swap_remove(q));
+                Some((u, remainder, at_u))
+            },
+        );
+        let Some((_u, remainder, at_u)) = apriori else {
+            return fail(format!("no a-priori enclosure for a step of {h:e}"));
+        };
         // The variational part: W_U ⊇ Σ_{k<q} Dx_k(H)[0,h]^k + Dx_q(U) W_U [0,h]^q, the same
         // criterion for the augmented system (x, Dφ).
         // In the set's coordinates z = (x, γ): the γ row of the flow Jacobian is (0, …, 0, 1).
-        if !c1 && q == p {
+        let Some(at_u) = at_u else {
             // The polynomial's own Jacobian serves the mean value form; no W_U is needed.
             return Ok(Step {
                 h,
@@ -777,8 +899,7 @@ impl<'a> PoincareMap<'a> {
                 remainder,
                 remainder_jacobian: vec![vec![I::entire(); na]; n],
             });
-        }
-        let at_u = series(tapes, &pd, &dual(&u), q).swap_remove(q);
+        };
         let dxq: IMat = (0..n)
             .map(|i| (0..na).map(|k| at_u[i].partial(k)).collect())
             .collect();
@@ -1012,11 +1133,21 @@ impl<'a> PoincareMap<'a> {
                 ),
                 _ => None,
             };
+            // ∇(τ1 + τ2 ∘ P1) = ∇τ1 + ∇τ2 DP1.
+            let time_gradient = match (&e.time_gradient, &next.time_gradient, &e.jacobian) {
+                (Some(g1), Some(g2), Some(a)) => Some(
+                    (0..g1.len())
+                        .map(|j| (0..g2.len()).fold(g1[j], |s, i| s + g2[i] * a[i][j]))
+                        .collect(),
+                ),
+                _ => None,
+            };
             let (lo, hi) = (e.transversality, next.transversality);
             e = MapEnclosure {
                 time: e.time + next.time,
                 jacobian,
                 param_jacobian,
+                time_gradient,
                 transversality: I::point(lo.inf().min(hi.inf()))
                     .hull(I::point(lo.sup().max(hi.sup()))),
                 steps: e.steps + next.steps,
@@ -1074,7 +1205,7 @@ impl<'a> PoincareMap<'a> {
             c.push(gamma_hat);
             e0.push(zero);
         }
-        let (mut basis, mut r) = self.rebase(&m0, &off, &e0)?;
+        let (mut basis, basis_inv, mut r) = self.rebase(&m0, &off, &e0)?;
         // ∂z/∂(u, γ): na × (m + extra).
         let mut v0: IMat = dchart.clone();
         if extra == 1 {
@@ -1082,7 +1213,7 @@ impl<'a> PoincareMap<'a> {
             last[m] = I::point(1.0);
             v0.push(last);
         }
-        let mut v = JacobianSet::new(&v0);
+        let mut v = JacobianSet::new(&v0, &basis, &basis_inv);
         let mut time = I::point(0.0);
         let mut steps = 0;
         let mut split_steps = 0;
@@ -1210,8 +1341,7 @@ impl<'a> PoincareMap<'a> {
                 new_c.push(c[n]);
                 e.push(zero);
             }
-            let (nb, nr) = self.rebase(&m0, &r, &e)?;
-            basis = nb;
+            let (nb, nb_inv, nr) = self.rebase(&m0, &r, &e)?;
             r = nr;
             c = new_c;
             if c1 {
@@ -1219,8 +1349,9 @@ impl<'a> PoincareMap<'a> {
                 if extra == 1 {
                     f_z.push(last_row());
                 }
-                v.advance(&f_z)?;
+                v.advance(&f_z, &nb, &nb_inv)?;
             }
+            basis = nb;
             time += hp;
         }
     }
@@ -1232,7 +1363,7 @@ impl<'a> PoincareMap<'a> {
         m: &IMat,
         r: &[I],
         e: &[I],
-    ) -> Result<(DMatrix<f64>, Vec<I>), MapFailure> {
+    ) -> Result<(DMatrix<f64>, IMat, Vec<I>), MapFailure> {
         let (q, qinv) = match self.settings.wrapping {
             Wrapping::Parallelepiped => parallelepiped_basis(m).unwrap_or_else(|| qr_basis(m)),
             Wrapping::Qr => qr_basis(m),
@@ -1247,7 +1378,7 @@ impl<'a> PoincareMap<'a> {
         {
             return fail("the enclosure blew up");
         }
-        Ok((q, nr))
+        Ok((q, qinv, nr))
     }
 
     /// The last step: the crossing time interval, the crossing state and its derivative.
@@ -1403,7 +1534,7 @@ impl<'a> PoincareMap<'a> {
         let e_last: Vec<I> = (0..na)
             .map(|i| I::point(if i + 1 == na { 1.0 } else { 0.0 }))
             .collect();
-        let (jacobian, param_jacobian) = if c1 {
+        let (jacobian, param_jacobian, time_gradient) = if c1 {
             // In z = (x, γ): DP = (I − f ∇gᵀ / (∇g·f)) V(T), with f_γ = 0.
             let mut jac_z = jac_t.clone();
             let (_, grad_z) = eval_jacobian_with(&t.section, &self.params, &crossing, k);
@@ -1411,7 +1542,7 @@ impl<'a> PoincareMap<'a> {
                 jac_z.push(e_last.clone());
                 dreset.push(e_last.clone());
             }
-            let vt = v.left(&jac_z);
+            let vt = v.left(&jac_z)?;
             let f_z = |i: usize| if i < n { f_c[i] } else { I::point(0.0) };
             let proj: IMat = (0..na)
                 .map(|i| {
@@ -1428,9 +1559,16 @@ impl<'a> PoincareMap<'a> {
             debug_assert_eq!(d.len(), m);
             let jac: IMat = d.iter().map(|row| row[..m].to_vec()).collect();
             let col = k.map(|_| d.iter().map(|row| row[m]).collect());
-            (Some(jac), col)
+            // τ(u) solves g(φ(τ, chart(u))) = 0: ∇τ = −∇g · V / (∇g · f), all at the crossing.
+            let grad_t: Vec<I> = (0..m)
+                .map(|j| {
+                    let dg = (0..na).fold(I::point(0.0), |s, i| s + grad_z[0][i] * vt[i][j]);
+                    -(dg / slope)
+                })
+                .collect();
+            (Some(jac), col, Some(grad_t))
         } else {
-            (None, None)
+            (None, None, None)
         };
         Ok(MapEnclosure {
             time: time + tt,
@@ -1441,6 +1579,7 @@ impl<'a> PoincareMap<'a> {
             rule: eval(&t.rule, &self.params, &xt),
             jacobian,
             param_jacobian,
+            time_gradient,
             steps,
             split_steps,
         })

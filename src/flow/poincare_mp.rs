@@ -246,7 +246,7 @@ fn flow_once(
             .collect();
         let jt = st.set_jacobian(tau_i);
         let m0 = mat_mul(&jt, &point_mat(&basis));
-        let (nb, nr) = map.rebase(&m0, &r, &shift)?;
+        let (nb, _, nr) = map.rebase(&m0, &r, &shift)?;
         basis = nb;
         r = nr;
         c = new_c;

@@ -201,20 +201,7 @@ pub fn search(map: &PoincareMap, guess: &[f64]) -> Result<Search, MapFailure> {
                 time: t,
             });
         }
-        let mut jac = DMatrix::zeros(m, m);
-        for j in 0..m {
-            let d = 1e-7 * (1.0 + u[j].abs());
-            let mut up = u.clone();
-            let mut um = u.clone();
-            up[j] += d;
-            um[j] -= d;
-            let (fp, _) = residual(&up)?;
-            let (fm, _) = residual(&um)?;
-            for i in 0..m {
-                jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * d);
-            }
-        }
-        let Some(inv) = jac.try_inverse() else {
+        let Some(inv) = float_jacobian(map, &u)?.try_inverse() else {
             return Err(MapFailure("Newton: singular Jacobian".into()));
         };
         let step = inv * nalgebra::DVector::from_column_slice(&f);
@@ -230,6 +217,28 @@ pub fn search(map: &PoincareMap, guess: &[f64]) -> Result<Search, MapFailure> {
     ))
 }
 
+/// `DF(u)` for `F(u) = P(u) − u`, by central differences in doubles. Steering only.
+pub fn float_jacobian(map: &PoincareMap, u: &[f64]) -> Result<DMatrix<f64>, MapFailure> {
+    let m = u.len();
+    let residual = |u: &[f64]| -> Result<Vec<f64>, MapFailure> {
+        let (pu, _) = map.float_map(u)?;
+        Ok(pu.iter().zip(u).map(|(a, b)| a - b).collect())
+    };
+    let mut jac = DMatrix::zeros(m, m);
+    for j in 0..m {
+        let d = 1e-7 * (1.0 + u[j].abs());
+        let mut up = u.to_vec();
+        let mut um = u.to_vec();
+        up[j] += d;
+        um[j] -= d;
+        let (fp, fm) = (residual(&up)?, residual(&um)?);
+        for i in 0..m {
+            jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * d);
+        }
+    }
+    Ok(jac)
+}
+
 /// A Krawczyk proof of one fixed point, with what it rests on.
 #[derive(Clone, Debug)]
 pub struct FixedPointProof {
@@ -243,10 +252,16 @@ pub struct FixedPointProof {
     pub unique: bool,
     /// `P(m) − m`.
     pub f_m: Vec<I>,
-    /// `DP` over `X`.
+    /// `DP` over the derivative box.
     pub dp: Vec<Vec<I>>,
-    /// The map over `X` (return time, transversality, counting rule at the crossing).
+    /// The box over which `DP` and the map were enclosed: `X` itself, or a larger box that
+    /// contains it (steering: `DF(X) ⊆ DF(D)` for every `D ⊇ X`).
+    pub derivative_box: Vec<I>,
+    /// The map over the derivative box (transversality, counting rule at the crossing).
     pub over_box: MapEnclosure,
+    /// The return time over `X`: the direct enclosure over the derivative box intersected with
+    /// the mean value form `τ(m) + ∇τ(D) (X − m)`.
+    pub time: I,
     /// The map at `m`.
     pub at_m: MapEnclosure,
     /// `‖I − C DF(X)‖∞` (a record).
@@ -319,10 +334,29 @@ pub fn krawczyk_with(
     x: &[I],
     precise: Option<&Precise>,
 ) -> Result<FixedPointProof, MapFailure> {
-    let mut p = krawczyk_at(map, m, x, precise, &ThinRuns::default())?;
+    krawczyk_over(map, m, x, x, precise)
+}
+
+/// [`krawczyk_with`] with `DF` (and the map's crossing) enclosed over the derivative box
+/// `d ⊇ X`: `DF(X) ⊆ DF(d)`, so the proof is valid for any such `d` (steering), and one C¹
+/// run over `d` serves every box inside it.
+pub fn krawczyk_over(
+    map: &PoincareMap,
+    m: &[f64],
+    x: &[I],
+    d: &[I],
+    precise: Option<&Precise>,
+) -> Result<FixedPointProof, MapFailure> {
+    if x.len() != d.len() || !x.iter().zip(d).all(|(a, b)| a.subset(*b)) {
+        return Err(MapFailure(
+            "the derivative box does not contain the box".into(),
+        ));
+    }
+    let over = map.enclose(d, true)?;
+    let mut p = krawczyk_from(map, m, x, d, &over, precise, &ThinRuns::default())?;
     if let Some(pr) = precise {
         let t = pr.time_over(map, x)?;
-        p.over_box.time = t.intersect(p.over_box.time).unwrap_or(t);
+        p.time = t.intersect(p.time).unwrap_or(t);
     }
     Ok(p)
 }
@@ -356,12 +390,15 @@ impl ThinRuns {
     }
 }
 
-/// `K(X)` with `F(m)` in extended precision when `precise` is given (the return time over `X`
-/// in double); `P(m)` in double from `thin`, which serves one map.
-fn krawczyk_at(
+/// `K(X)` from `over`, the C¹ enclosure of the map over the derivative box `d ⊇ x`, with `F(m)`
+/// in extended precision when `precise` is given (the return time over `X` in double); `P(m)`
+/// in double from `thin`, which serves one map.
+fn krawczyk_from(
     map: &PoincareMap,
     m: &[f64],
     x: &[I],
+    d: &[I],
+    over: &MapEnclosure,
     precise: Option<&Precise>,
     thin: &ThinRuns,
 ) -> Result<FixedPointProof, MapFailure> {
@@ -370,11 +407,15 @@ fn krawczyk_at(
     if !x.iter().zip(m).all(|(b, &v)| b.contains(v)) {
         return Err(MapFailure("the box does not contain its centre m".into()));
     }
-    let over_box = map.enclose(x, true)?;
+    if x.len() != d.len() || !x.iter().zip(d).all(|(a, b)| a.subset(*b)) {
+        return Err(MapFailure(
+            "the derivative box does not contain the box".into(),
+        ));
+    }
     // F(m): with a continued parameter Γ, by the mean value form in it,
     // F(m, Γ) ⊆ F(m, γ̂) + ∂P/∂γ(X, Γ) (Γ − γ̂), which keeps the correlation that the direct
     // enclosure loses at the crossing.
-    let (at_m, f_m, centre_terms) = match (map.continued_parameter(), &over_box.param_jacobian) {
+    let (at_m, f_m, centre_terms) = match (map.continued_parameter(), &over.param_jacobian) {
         (Some((_, range)), Some(dp_gamma)) => {
             let at_m = thin.at(map, m, true)?;
             let offset = range - I::point(range.mid());
@@ -399,7 +440,7 @@ fn krawczyk_at(
             (at_m, f, None)
         }
     };
-    let dp = over_box
+    let dp = over
         .jacobian
         .clone()
         .ok_or_else(|| MapFailure("no derivative".into()))?;
@@ -418,7 +459,7 @@ fn krawczyk_at(
     // `C F(m)`: with a continued parameter, `C F(m, γ̂) + (C ∂P/∂γ)(Γ − γ̂)`, the product
     // `C ∂P/∂γ` taken first, so that the cancellation within it is not lost to the offset's
     // width (the branch's true slope is far smaller than |C| |∂P/∂γ|).
-    let c_f_m: Vec<I> = match (&centre_terms, &over_box.param_jacobian) {
+    let c_f_m: Vec<I> = match (&centre_terms, &over.param_jacobian) {
         (Some((f0, offset)), Some(dp_gamma)) => (0..n)
             .map(|i| {
                 let mut at_centre = I::point(0.0);
@@ -458,6 +499,14 @@ fn krawczyk_at(
     } else {
         stability(&dp)
     };
+    // The return time over X: τ(X) ⊆ τ(m) + ∇τ(D)(X − m) (τ is C¹ on the convex box D, the
+    // crossing being transversal there), intersected with the direct enclosure over D. With a
+    // continued parameter, τ(m) is at the parameter's centre, and only the direct one holds.
+    let mut time = over.time;
+    if let (None, Some(grad)) = (map.continued_parameter(), &over.time_gradient) {
+        let mv = (0..n).fold(at_m.time, |s, j| s + grad[j] * (x[j] - mi[j]));
+        time = mv.intersect(time).unwrap_or(mv);
+    }
     Ok(FixedPointProof {
         m: m.to_vec(),
         x: x.to_vec(),
@@ -465,15 +514,19 @@ fn krawczyk_at(
         unique,
         f_m,
         dp,
-        over_box,
+        derivative_box: d.to_vec(),
+        over_box: over.clone(),
+        time,
         at_m,
         contraction,
         stability,
     })
 }
 
-/// Prove a fixed point near `m`: boxes of growing radius until `K(X) ⊆ int X`, then the
-/// tightest box `K` suggests (steering), keeping the best proof.
+/// Prove a fixed point near `m`: first on the box that `F(m)` predicts (one run at `m`, then
+/// one C¹ run over the box), shrunk around `K(X)` with the same `DF`; failing that, boxes of
+/// growing radius, each with its own C¹ run, until `K(X) ⊆ int X`, then the tightest box `K`
+/// suggests (steering), keeping the best proof.
 pub fn prove(map: &PoincareMap, m: &[f64]) -> Result<FixedPointProof, MapFailure> {
     prove_with(map, m, None)
 }
@@ -492,7 +545,7 @@ pub fn prove_with(
     };
     let finish = |mut p: FixedPointProof| -> Result<FixedPointProof, MapFailure> {
         let t = pr.time_over(map, &p.x)?;
-        p.over_box.time = t.intersect(p.over_box.time).unwrap_or(t);
+        p.time = t.intersect(p.time).unwrap_or(t);
         Ok(p)
     };
     let mut best = p;
@@ -516,7 +569,25 @@ pub fn prove_with(
         {
             break;
         }
-        match krawczyk_at(map, &centre, &boxed, Some(pr), &ThinRuns::default()) {
+        let inside = boxed
+            .iter()
+            .zip(&best.derivative_box)
+            .all(|(a, b)| a.subset(*b));
+        let next = if inside {
+            let (d, over) = (best.derivative_box.clone(), best.over_box.clone());
+            krawczyk_from(
+                map,
+                &centre,
+                &boxed,
+                &d,
+                &over,
+                Some(pr),
+                &ThinRuns::default(),
+            )
+        } else {
+            krawczyk_over(map, &centre, &boxed, &boxed, Some(pr))
+        };
+        match next {
             Ok(q) if q.unique => best = q,
             _ => break,
         }
@@ -524,27 +595,96 @@ pub fn prove_with(
     finish(best)
 }
 
+/// Per coordinate, the largest distance from `m` to an end of `K(X)`.
+fn spreads(p: &FixedPointProof, m: &[f64]) -> Vec<f64> {
+    p.k.iter()
+        .zip(m)
+        .map(|(k, &v)| (k.inf() - v).abs().max((k.sup() - v).abs()))
+        .collect()
+}
+
+/// The box that `F(m)` predicts, `hull(m, m − C F(m))` with `C ≈ DF(m)⁻¹` in doubles, widened
+/// by a quarter and a few units in the last place; one C¹ run over it (the derivative box), then
+/// Krawczyk on it and on boxes shaped by `K(X)` inside it, with no further run. `None` when it
+/// is not proved.
+fn prove_in_predicted_box(
+    map: &PoincareMap,
+    m: &[f64],
+    precise: Option<&Precise>,
+    thin: &ThinRuns,
+) -> Option<FixedPointProof> {
+    let n = m.len();
+    let at_m = thin.at(map, m, map.continued_parameter().is_some()).ok()?;
+    let mut f: Vec<I> = (0..n).map(|i| at_m.unknowns[i] - I::point(m[i])).collect();
+    if let (Some(pr), None) = (precise, map.continued_parameter()) {
+        let fine = pr.f_at(map, m).ok()?;
+        for (a, b) in f.iter_mut().zip(fine) {
+            *a = b.intersect(*a).unwrap_or(b);
+        }
+    }
+    let c = float_jacobian(map, m).ok()?.try_inverse()?;
+    let shape = |k: &[I], widen: f64| -> Vec<I> {
+        k.iter()
+            .zip(m)
+            .map(|(k, &v)| {
+                let h = k.hull(I::point(v));
+                h.inflate(widen * h.wid() + 4.0 * f64::EPSILON * v.abs(), 0.0)
+            })
+            .collect()
+    };
+    let newton: Vec<I> = (0..n)
+        .map(|i| I::point(m[i]) - (0..n).fold(I::point(0.0), |s, j| s + I::point(c[(i, j)]) * f[j]))
+        .collect();
+    if newton.iter().any(|v| !v.wid().is_finite()) {
+        return None;
+    }
+    let d = shape(&newton, 0.25);
+    let over = map.enclose(&d, true).ok()?;
+    let mut best = krawczyk_from(map, m, &d, &d, &over, precise, thin).ok()?;
+    if !best.unique {
+        return None;
+    }
+    // Boxes shaped by K: hull(m, K(X)), widened by 5% and a few units in the last place (as
+    // the engine's tight box, hull(m, m − C H(m))), while each is proved and narrower.
+    for _ in 0..8 {
+        let x = shape(&best.k, 0.05);
+        if !x.iter().zip(&d).all(|(a, b)| a.subset(*b))
+            || x.iter().zip(&best.x).all(|(a, b)| a.wid() >= 0.9 * b.wid())
+        {
+            break;
+        }
+        match krawczyk_from(map, m, &x, &d, &over, precise, thin) {
+            Ok(q) if q.unique => best = q,
+            _ => break,
+        }
+    }
+    Some(best)
+}
+
 fn prove_around(
     map: &PoincareMap,
     m: &[f64],
     precise: Option<&Precise>,
 ) -> Result<FixedPointProof, MapFailure> {
+    let thin = ThinRuns::default();
+    if let Some(p) = prove_in_predicted_box(map, m, precise, &thin) {
+        return Ok(p);
+    }
     let scale = 1.0 + m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let box_of = |r: f64| -> Vec<I> {
         m.iter()
             .map(|&v| I::new(v - r, v + r).expect("finite"))
             .collect()
     };
-    let spread = |p: &FixedPointProof| {
-        p.k.iter().zip(m).fold(0.0f64, |a, (k, &v)| {
-            a.max((k.inf() - v).abs()).max((k.sup() - v).abs())
-        })
+    let spread = |p: &FixedPointProof| spreads(p, m).iter().fold(0.0f64, |a, &s| a.max(s));
+    let run = |x: &[I]| -> Result<FixedPointProof, MapFailure> {
+        let over = map.enclose(x, true)?;
+        krawczyk_from(map, m, x, x, &over, precise, &thin)
     };
     let mut r = 1e-12 * scale;
     let mut last = None;
-    let thin = ThinRuns::default();
     for _ in 0..16 {
-        let p = krawczyk_at(map, m, &box_of(r), precise, &thin)?;
+        let p = run(&box_of(r))?;
         if p.unique {
             // Tighten: a box just around K(X).
             let mut best = p;
@@ -553,7 +693,7 @@ fn prove_around(
                 if r2 >= 0.9 * best.x[0].rad() {
                     break;
                 }
-                match krawczyk_at(map, m, &box_of(r2), precise, &thin) {
+                match run(&box_of(r2)) {
                     Ok(q) if q.unique => best = q,
                     _ => break,
                 }

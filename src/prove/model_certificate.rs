@@ -34,13 +34,14 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
         field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
         field("m", Kind::Steering, "the Krawczyk centre, used (it must lie in the box), never trusted"),
+        field("derivative_box", Kind::Steering, "the box over which DP is enclosed (absent: the box itself), used (it must contain the box), never trusted"),
         field("claims", Kind::Claim, "the claims below"),
         field("claims.unique", Kind::Claim, "must equal the recomputed verdict K(X) ⊆ int X"),
         field("claims.box", Kind::Claim, "the box X of the theorem: Krawczyk re-run on it"),
         field("claims.krawczyk_image", Kind::Claim, "must contain the recomputed K(X)"),
         field("claims.return_time", Kind::Claim, "must contain the recomputed time enclosure over X"),
-        field("claims.transversality", Kind::Claim, "must contain the recomputed ∇g·f at the crossing (and be positive)"),
-        field("claims.derivative", Kind::Claim, "must contain the recomputed DP over X, entry by entry (symmetric shooting: DG = I + DH)"),
+        field("claims.transversality", Kind::Claim, "must contain the recomputed ∇g·f at the crossing over the derivative box (and be positive)"),
+        field("claims.derivative", Kind::Claim, "must contain the recomputed DP over the derivative box, entry by entry (symmetric shooting: DG = I + DH)"),
         field("claims.trace", Kind::Claim, "must contain the recomputed trace of DP"),
         field("claims.determinant", Kind::Claim, "must contain the recomputed determinant of DP"),
         field("claims.multipliers", Kind::Claim, "must contain the recomputed eigenvalue enclosures, of the same shape"),
@@ -117,6 +118,8 @@ pub struct ModelCertificate {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formulas: Option<crate::models::formula::Formulas>,
     pub m: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derivative_box: Option<Vec<Stored>>,
     pub claims: Claims,
     pub statement: String,
     pub tool_version: String,
@@ -321,7 +324,7 @@ fn claims_of(p: &FixedPointProof, lower: Option<&(Vec<I>, bool)>) -> Claims {
         unique: p.unique,
         x: p.x.iter().map(|&v| st(v)).collect(),
         krawczyk_image: p.k.iter().map(|&v| st(v)).collect(),
-        return_time: st(p.over_box.time),
+        return_time: st(p.time),
         transversality: st(p.over_box.transversality),
         derivative: p
             .dp
@@ -528,6 +531,9 @@ pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure>
         min_time: map.settings().min_time,
         formulas: file.formulas.clone(),
         m: proof.m.clone(),
+        derivative_box: (proof.derivative_box.iter().zip(&proof.x))
+            .any(|(d, x)| d.inf() != x.inf() || d.sup() != x.sup())
+            .then(|| proof.derivative_box.iter().map(|&v| st(v)).collect()),
         claims,
         tool_version: env!("CARGO_PKG_VERSION").into(),
         seconds: start.elapsed().as_secs_f64(),
@@ -601,6 +607,14 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         c.x.iter()
             .map(|s| iv(s).ok_or_else(|| "a box entry is not an interval".to_string()))
             .collect::<Result<_, _>>()?;
+    let d: Vec<I> = match &cert.derivative_box {
+        None => x.clone(),
+        Some(stored) if stored.len() == m => stored
+            .iter()
+            .map(|s| iv(s).ok_or_else(|| "a derivative box entry is not an interval".to_string()))
+            .collect::<Result<_, _>>()?,
+        Some(_) => return Err(format!("`derivative_box` must have {m} entries")),
+    };
     if !c.unique {
         return Ok(ModelVerification {
             checks: vec![Check::new(
@@ -641,7 +655,7 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
     let decimals = formula_model.map(|m| m.decimals).unwrap_or_default();
     let precise = precise_for(cert.precision, &texts, &decimals)?;
     let mut checks = Vec::new();
-    let proof = match fixed_point::krawczyk_with(&map, &cert.m, &x, precise.as_ref()) {
+    let proof = match fixed_point::krawczyk_over(&map, &cert.m, &x, &d, precise.as_ref()) {
         Ok(p) => p,
         Err(e) => {
             checks.push(Check::new("unique", false, format!("re-proof failed: {e}")));
@@ -698,8 +712,8 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
     ));
     checks.push(Check::new(
         "return_time",
-        contains(&c.return_time, proof.over_box.time),
-        format!("recomputed {}", proof.over_box.time),
+        contains(&c.return_time, proof.time),
+        format!("recomputed {}", proof.time),
     ));
     checks.push(Check::new(
         "transversality",

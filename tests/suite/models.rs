@@ -244,6 +244,22 @@ fn forged_model_certificates_are_refused() {
         let (lo, hi) = (x[0].as_f64().unwrap(), x[1].as_f64().unwrap());
         *x = serde_json::json!([lo + 0.4 * (hi - lo), hi - 0.4 * (hi - lo)]);
     };
+    // Steering that does not contain the box, or so wide that the proof fails.
+    let derivative_box_off: Edit = |v| {
+        for k in 0..2 {
+            for e in 0..2 {
+                let x = v["derivative_box"][k][e].as_f64().unwrap();
+                v["derivative_box"][k][e] = (x + 1e-3).into();
+            }
+        }
+    };
+    let derivative_box_wide: Edit = |v| {
+        for k in 0..2 {
+            let lo = v["derivative_box"][k][0].as_f64().unwrap();
+            let hi = v["derivative_box"][k][1].as_f64().unwrap();
+            v["derivative_box"][k] = serde_json::json!([lo - 0.1, hi + 0.1]);
+        }
+    };
     for (name, edit) in [
         ("shift-box", shift_box),
         ("narrow-image", narrow_image),
@@ -253,6 +269,8 @@ fn forged_model_certificates_are_refused() {
         ("slope", slope),
         ("multipliers", multipliers),
         ("determinant", determinant),
+        ("derivative-box-off", derivative_box_off),
+        ("derivative-box-wide", derivative_box_wide),
     ] {
         let mut v = honest.clone();
         edit(&mut v);
@@ -260,6 +278,15 @@ fn forged_model_certificates_are_refused() {
         assert_eq!(c, 1, "{name} must be refused as a failing claim: {out}");
         assert!(out.contains("FAILS"), "{name}: {out}");
     }
+    // Steering is never trusted, so without it the claims still verify (over the box itself).
+    assert!(
+        honest["derivative_box"].is_array(),
+        "the certificate steers DP"
+    );
+    let mut v = honest.clone();
+    v.as_object_mut().unwrap().remove("derivative_box");
+    let (c, out) = verify_code(&v, "no-derivative-box");
+    assert_eq!(c, 0, "without the steering box: {out}");
     // Claims no theorem: exit 1, saying so.
     let mut v = honest.clone();
     v["claims"]["unique"] = false.into();
@@ -278,6 +305,12 @@ fn forged_model_certificates_are_refused() {
         ("bad-decimal", |v| v["parameters"]["slope"] = "0.0.9".into()),
         ("extra-parameter", |v| {
             v["parameters"]["gravity"] = "1".into()
+        }),
+        ("derivative-box-length", |v| {
+            v["derivative_box"].as_array_mut().unwrap().pop();
+        }),
+        ("derivative-box-entry", |v| {
+            v["derivative_box"][0] = "wide".into()
         }),
     ] {
         let mut v = honest.clone();
@@ -1039,4 +1072,70 @@ fn formula_files_continue_in_pieces_that_merge_and_verify() {
         "continue", &vdp, "--param", "#0", "--from", "1", "--to", "1.1",
     ]);
     assert_eq!(code(&o), 2, "{}", stderr(&o));
+}
+
+/// The C¹ enclosure over a box of radius 1e-6 around a fixed point: the crossing time's
+/// gradient and `DP` must contain the central differences of the double map across the box (each
+/// is, by the mean value theorem, a value of the derivative at a point of the box), for the
+/// simplest walker (a reset, dimension 4: the step's halves on two threads) and van der Pol.
+#[test]
+fn the_crossing_times_gradient_and_the_derivative_contain_central_differences() {
+    use walker_prove::models::model_file::ModelFile;
+    use walker_prove::prove::fixed_point;
+    for path in [STABLE, "proofs/van-der-pol/params.toml"] {
+        let file = ModelFile::read(&project(path)).unwrap();
+        let tapes = file.tapes();
+        let map = walker_prove::prove::model_certificate::map_of(&file, &tapes).unwrap();
+        let guess = file.guess_f64();
+        let m = fixed_point::search(&map, &guess).unwrap().point;
+        // Radius 1e-6, except in a coordinate pinned near 0 by the section (van der Pol's x).
+        let pinned = |v: f64| v.abs() < 1e-3;
+        let radius = |v: f64| if pinned(v) { 1e-15 } else { 1e-6 };
+        let d: Vec<I> = m
+            .iter()
+            .map(|&v| I::new(v - radius(v), v + radius(v)).unwrap())
+            .collect();
+        let over = map.enclose(&d, true).unwrap();
+        let grad = over.time_gradient.as_ref().expect("C¹ gives ∇τ");
+        let dp = over.jacobian.as_ref().expect("C¹ gives DP");
+        for j in (0..m.len()).filter(|&j| !pinned(m[j])) {
+            let delta = 0.5 * radius(m[j]);
+            let (mut up, mut down) = (m.clone(), m.clone());
+            up[j] += delta;
+            down[j] -= delta;
+            let (p_up, t_up) = map.float_map(&up).unwrap();
+            let (p_down, t_down) = map.float_map(&down).unwrap();
+            // The doubles' own error, about 1e-13 in each value, over 2δ = 1e-6.
+            let slack = 1e-6;
+            let dt = (t_up - t_down) / (2.0 * delta);
+            assert!(
+                grad[j].inflate(slack, 0.0).contains(dt),
+                "∂τ/∂u{j}: {dt} ∉ {}",
+                grad[j]
+            );
+            assert!(
+                grad[j].wid() < 0.1 * grad[j].mag().max(1.0),
+                "∂τ/∂u{j} = {} is too wide",
+                grad[j]
+            );
+            for i in 0..m.len() {
+                let fd = (p_up[i] - p_down[i]) / (2.0 * delta);
+                assert!(
+                    dp[i][j].inflate(slack, 0.0).contains(fd),
+                    "DP[{i}][{j}]: {fd} ∉ {}",
+                    dp[i][j]
+                );
+            }
+        }
+        // The proof's time over its box: the mean value form in ∇τ, inside the direct one.
+        let proof = fixed_point::prove(&map, &m).unwrap();
+        assert!(proof.unique);
+        assert!(proof.time.subset(proof.over_box.time));
+        let (_, t_m) = map.float_map(&m).unwrap();
+        assert!(
+            proof.time.inflate(1e-12, 0.0).contains(t_m),
+            "{t_m} ∉ {}",
+            proof.time
+        );
+    }
 }

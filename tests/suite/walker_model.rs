@@ -53,7 +53,7 @@ fn the_library_proves_the_walker_engines_gait_by_symmetric_shooting() {
             engine_box[i]
         );
     }
-    let t = p.over_box.time;
+    let t = p.time;
     assert!(
         t.intersect(engine_half_period).is_some(),
         "half period {t} misses the engine's {engine_half_period}"
