@@ -1414,7 +1414,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let empty = || {
             CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
                 t: t.mid() + s_cross,
-                reason: "the crossing-time enclosure is empty".into(),
+                reason: "two enclosures at the crossing are disjoint (one of them is wrong)".into(),
             })
         };
         // x_j(τ) = x_j(s̃) − θ1(s̃) ẋ_j(ξ_j)/θ̇1(ξ_1) and τ − t_k = s̃ − θ1(s̃)/θ̇1(ξ_1), with the
@@ -1432,10 +1432,14 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         let mut f_between = f_y;
         for _refinement in 0..2 {
             let dt_hull = (offset - I::point(s_cross)).hull(I::zero());
-            let z: IVec = std::array::from_fn(|i| {
-                let zi = xs_hull[i] + dt_hull * f_between[i];
-                zi.intersect(ap.y[i]).unwrap_or(zi)
-            });
+            // Both Z and the a-priori box hold the states between s̃ and the crossing, and both
+            // f enclosures hold ẋ at the ξ's: disjoint enclosures fail, they are never chosen.
+            let mut z: IVec = [I::zero(); 6];
+            for i in 0..6 {
+                z[i] = (xs_hull[i] + dt_hull * f_between[i])
+                    .intersect(ap.y[i])
+                    .ok_or_else(empty)?;
+            }
             let f_z = self.ws.vector_field(self.params, &z);
             if !f_z[0].is_certainly_negative() {
                 break;
@@ -1445,15 +1449,17 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             offset = offset
                 .intersect(I::point(s_cross) - theta1_s / f_z[0])
                 .ok_or_else(empty)?;
-            f_between = std::array::from_fn(|i| f_z[i].intersect(f_between[i]).unwrap_or(f_z[i]));
+            for i in 0..6 {
+                f_between[i] = f_z[i].intersect(f_between[i]).ok_or_else(empty)?;
+            }
         }
         let crossing_time = t + offset;
         // The state over the crossing times: x(τ) ∈ x(s̃) + (τ − s̃) ẋ(Z).
         let dt = offset - I::point(s_cross);
         let mut x_tau: IVec = std::array::from_fn(|i| xs_hull[i] + dt * f_between[i]);
         x_tau[0] = I::zero();
-        x_tau[1] = x_tau[1].intersect(h1).unwrap_or(h1);
-        x_tau[2] = x_tau[2].intersect(h2).unwrap_or(h2);
+        x_tau[1] = x_tau[1].intersect(h1).ok_or_else(empty)?;
+        x_tau[2] = x_tau[2].intersect(h2).ok_or_else(empty)?;
         let mut grad = None;
         let split = ve1.and_then(|v1| {
             self.split_jacobian_at(&over_set, &ap, offset)

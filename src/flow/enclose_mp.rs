@@ -736,8 +736,14 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
                 + dt.clone() * interval_to_mp(f_y[i])
         });
         x_tau[0] = MpInterval::zero();
-        x_tau[1] = x_tau[1].intersect(&h1).unwrap_or_else(|| h1.clone());
-        x_tau[2] = x_tau[2].intersect(&h2).unwrap_or_else(|| h2.clone());
+        let disjoint = || {
+            Fallback::Fail(EncloseError::CrossingNotSeparated {
+                t: t_f + s_cross,
+                reason: "the two enclosures of the state at the section are disjoint".into(),
+            })
+        };
+        x_tau[1] = x_tau[1].intersect(&h1).ok_or_else(disjoint)?;
+        x_tau[2] = x_tau[2].intersect(&h2).ok_or_else(disjoint)?;
         let energy_at_section = self.fe.ws.energy(self.params_mp, &x_tau);
         Ok(PointEnclosureMp {
             h: [h1, h2],

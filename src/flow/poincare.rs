@@ -112,6 +112,16 @@ pub(crate) fn fail<T>(msg: impl Into<String>) -> Result<T, MapFailure> {
     Err(MapFailure(msg.into()))
 }
 
+/// `a ∩ b` for two enclosures of one quantity. Both contain it, so they meet; if they do not,
+/// one of them is wrong, and the step fails naming `what` instead of choosing one.
+pub(crate) fn meet(a: I, b: I, what: &str) -> Result<I, MapFailure> {
+    a.intersect(b).ok_or_else(|| {
+        MapFailure(format!(
+            "the two enclosures of {what} are disjoint ({a} and {b}): one of them is wrong"
+        ))
+    })
+}
+
 /// Taylor coefficients `x_0..=x_order` of the solution through `x0`, over any coefficient type:
 /// from the model's mass-matrix form when it gives one, else from its explicit field.
 pub fn series<C: Scalar>(tapes: &ModelTapes, params: &[C], x0: &[C], order: usize) -> Vec<Vec<C>> {
@@ -555,13 +565,7 @@ impl JacobianSet {
             .map(|(r1, r2)| {
                 r1.iter()
                     .zip(r2)
-                    .map(|(&x, &y)| {
-                        x.intersect(y).ok_or_else(|| {
-                            MapFailure(format!(
-                                "the flow Jacobian's two enclosures are disjoint ({x} and {y})"
-                            ))
-                        })
-                    })
+                    .map(|(&x, &y)| meet(x, y, "the flow Jacobian"))
                     .collect()
             })
             .collect()
@@ -982,7 +986,7 @@ impl<'a> PoincareMap<'a> {
     /// `g(x(τ))` over the set by the mean value form `g(x_c) + (∇g(x(τ)) J B) r`, intersected
     /// with the direct enclosure: the row `∇g J B` is formed before it meets `r`, so the set is
     /// not wrapped into a box first.
-    fn section_over(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> I {
+    fn section_over(&self, st: &Step, tau: I, b: &DMatrix<f64>, r: &[I]) -> Result<I, MapFailure> {
         let t = self.tapes;
         let (x, _, xc, jb) = self.at_parts(st, tau, b, r);
         let direct = eval(&t.section, &self.params, &x)[0];
@@ -992,7 +996,7 @@ impl<'a> PoincareMap<'a> {
             .collect();
         let g_c = eval(&t.section, &self.params, &xc)[0];
         let mv = row.iter().zip(r).fold(g_c, |s, (&a, &b)| s + a * b);
-        mv.intersect(direct).unwrap_or(mv)
+        meet(mv, direct, "g on the set")
     }
 
     /// Whether no zero of the section that counts lies in the enclosure `x`.
@@ -1430,11 +1434,10 @@ impl<'a> PoincareMap<'a> {
             if lo <= 0.0 || hi >= st.h || lo >= hi {
                 continue;
             }
-            if g_at(I::point(lo)).sup() >= 0.0 || g_at(I::point(hi)).inf() <= 0.0 {
+            let (g_lo, g_hi) = (g_at(I::point(lo))?, g_at(I::point(hi))?);
+            if g_lo.sup() >= 0.0 || g_hi.inf() <= 0.0 {
                 reasons.push(format!(
-                    "±{delta:.1e}: the sign of g is not certain at the ends (g ∈ {} and {})",
-                    g_at(I::point(lo)),
-                    g_at(I::point(hi))
+                    "±{delta:.1e}: the sign of g is not certain at the ends (g ∈ {g_lo} and {g_hi})"
                 ));
                 continue;
             }
@@ -1478,7 +1481,7 @@ impl<'a> PoincareMap<'a> {
         for _ in 0..12 {
             let (_, slope) = slope_over(tt);
             let tm = I::point(tt.mid());
-            let newton = tm - g_at(tm) / slope;
+            let newton = tm - g_at(tm)? / slope;
             match newton.intersect(tt) {
                 Some(x) if x.wid() < 0.9 * tt.wid() => tt = x,
                 Some(x) => {
@@ -1511,10 +1514,13 @@ impl<'a> PoincareMap<'a> {
                     .zip(r)
                     .fold(xc[i] - shift * g_c, |s, (&a, &b)| s + a * b);
                 let a = xm[i] + f_t[i] * (tt - tm);
-                let a = a.intersect(xt[i]).unwrap_or(a);
-                mv.intersect(a).unwrap_or(mv)
+                meet(
+                    mv,
+                    meet(a, xt[i], "the crossing point")?,
+                    "the crossing point",
+                )
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         // f and ∇g at the crossing point itself (not over the whole of x(T)).
         let f_c = eval(&t.field, &self.params, &crossing);
         let (_, grad) = eval_jacobian(&t.section, &self.params, &crossing);
@@ -1583,5 +1589,23 @@ impl<'a> PoincareMap<'a> {
             steps,
             split_steps,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two enclosures of one quantity meet; disjoint ones are a failure naming the quantity,
+    /// never a silent choice of either.
+    #[test]
+    fn disjoint_enclosures_fail_instead_of_choosing_one() {
+        let a = I::new(1.0, 2.0).unwrap();
+        let b = I::new(1.5, 3.0).unwrap();
+        assert_eq!(meet(a, b, "x"), Ok(I::new(1.5, 2.0).unwrap()));
+        let c = I::new(2.5, 3.0).unwrap();
+        let e = meet(a, c, "the return time").unwrap_err();
+        assert!(e.0.contains("the return time"), "{e}");
+        assert!(e.0.contains("disjoint"), "{e}");
     }
 }

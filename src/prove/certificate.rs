@@ -539,12 +539,21 @@ pub fn verify(
         format!("recomputed [{}, {}]", k[0], k[1]),
     );
     let mut cond = certify::conditions(&params, x, &over_box);
-    cond.half_period = certify::tight_half_period_at(point.crossing_time, &over_box, m, x);
-    check(
-        "half period ⊆ claimed",
-        cond.half_period.subset(half_claim),
-        format!("recomputed {}", cond.half_period),
-    );
+    match certify::tight_half_period_at(point.crossing_time, &over_box, m, x) {
+        Some(t) => {
+            cond.half_period = t;
+            check(
+                "half period ⊆ claimed",
+                t.subset(half_claim),
+                format!("recomputed {t}"),
+            );
+        }
+        None => check(
+            "half period ⊆ claimed",
+            false,
+            "the two enclosures of the half period are disjoint".to_string(),
+        ),
+    }
     check(
         "lift-off acceleration ⊆ claimed",
         cond.lift_off_acceleration.subset(lift_claim),

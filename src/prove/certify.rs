@@ -45,6 +45,8 @@ pub enum CertifyError {
     BoxEnclosure(EncloseError),
     #[error("DH(m) is singular: no preconditioner")]
     SingularJacobian,
+    #[error("the two enclosures of the half period are disjoint (one of them is wrong)")]
+    DisjointHalfPeriod,
 }
 
 /// A three-valued verdict on a condition: proved to hold, proved to fail, or neither. A boolean
@@ -427,7 +429,8 @@ pub fn certify_with(
     // The conditions over the tight box follow from the enclosure over the isolating box that
     // contains it (a superset gives valid, slightly wider bounds).
     let mut conditions = conditions(&params, x, &over_iso);
-    conditions.half_period = tight_half_period_at(point.crossing_time, &over_iso, m, x);
+    conditions.half_period = tight_half_period_at(point.crossing_time, &over_iso, m, x)
+        .ok_or(CertifyError::DisjointHalfPeriod)?;
     let digits = digits_check(pf, x);
     report("done", 1.0);
     Ok(Certification {
@@ -519,18 +522,23 @@ pub fn tight_half_period(
     over_iso: &MapEnclosure,
     m: [f64; 2],
     x: [I; 2],
-) -> I {
+) -> Option<I> {
     tight_half_period_at(point.crossing_time, over_iso, m, x)
 }
 
-/// [`tight_half_period`] from the crossing time `tau_m` at `m`.
-pub fn tight_half_period_at(tau_m: I, over_iso: &MapEnclosure, m: [f64; 2], x: [I; 2]) -> I {
+/// [`tight_half_period`] from the crossing time `tau_m` at `m`; `None` if the two enclosures
+/// are disjoint (which no correct computation gives).
+pub fn tight_half_period_at(
+    tau_m: I,
+    over_iso: &MapEnclosure,
+    m: [f64; 2],
+    x: [I; 2],
+) -> Option<I> {
     let Some(g) = over_iso.grad_tau else {
-        return over_iso.crossing_time;
+        return Some(over_iso.crossing_time);
     };
     let t = tau_m + g[0] * (x[0] - I::point(m[0])) + g[1] * (x[1] - I::point(m[1]));
     t.intersect(over_iso.crossing_time)
-        .unwrap_or(over_iso.crossing_time)
 }
 
 /// Whether the box lies inside the rounding intervals of the guess's decimals.

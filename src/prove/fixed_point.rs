@@ -15,7 +15,7 @@
 use crate::arith::interval::Interval as I;
 use crate::arith::mp_interval::{with_precision, MpInterval};
 use crate::arith::scalar::Scalar;
-use crate::flow::poincare::{MapEnclosure, MapFailure, PoincareMap};
+use crate::flow::poincare::{meet, MapEnclosure, MapFailure, PoincareMap};
 use crate::flow::poincare_mp::{enclose_mp, from_interval, to_interval};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -356,7 +356,7 @@ pub fn krawczyk_over(
     let mut p = krawczyk_from(map, m, x, d, &over, precise, &ThinRuns::default())?;
     if let Some(pr) = precise {
         let t = pr.time_over(map, x)?;
-        p.time = t.intersect(p.time).unwrap_or(t);
+        p.time = meet(t, p.time, "the return time")?;
     }
     Ok(p)
 }
@@ -434,7 +434,7 @@ fn krawczyk_from(
             if let Some(pr) = precise {
                 let fine = pr.f_at(map, m)?;
                 for (a, b) in f.iter_mut().zip(fine) {
-                    *a = b.intersect(*a).unwrap_or(b);
+                    *a = meet(b, *a, "F(m)")?;
                 }
             }
             (at_m, f, None)
@@ -505,7 +505,7 @@ fn krawczyk_from(
     let mut time = over.time;
     if let (None, Some(grad)) = (map.continued_parameter(), &over.time_gradient) {
         let mv = (0..n).fold(at_m.time, |s, j| s + grad[j] * (x[j] - mi[j]));
-        time = mv.intersect(time).unwrap_or(mv);
+        time = meet(mv, time, "the return time")?;
     }
     Ok(FixedPointProof {
         m: m.to_vec(),
@@ -545,7 +545,7 @@ pub fn prove_with(
     };
     let finish = |mut p: FixedPointProof| -> Result<FixedPointProof, MapFailure> {
         let t = pr.time_over(map, &p.x)?;
-        p.time = t.intersect(p.time).unwrap_or(t);
+        p.time = meet(t, p.time, "the return time")?;
         Ok(p)
     };
     let mut best = p;
@@ -619,7 +619,7 @@ fn prove_in_predicted_box(
     if let (Some(pr), None) = (precise, map.continued_parameter()) {
         let fine = pr.f_at(map, m).ok()?;
         for (a, b) in f.iter_mut().zip(fine) {
-            *a = b.intersect(*a).unwrap_or(b);
+            *a = meet(b, *a, "F(m)").ok()?;
         }
     }
     let c = float_jacobian(map, m).ok()?.try_inverse()?;

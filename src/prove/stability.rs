@@ -639,9 +639,10 @@ pub fn certify_touchdown(
     let foot_ahead = hybrid::foot_ahead(params, &rx0);
     let acc = model::accelerations(params, &rx0);
     let alpha = model::swing_foot_acceleration_with(params, &rx0, &acc);
-    // Both enclose the same number (the model is odd in q at rest): intersect.
+    // Both enclose the same number (the model is odd in q at rest): intersect. Disjoint ones
+    // (which no correct computation gives) leave the touchdown unproved.
     let lift = cert.conditions.lift_off_acceleration;
-    let vertical = alpha[1].intersect(lift).unwrap_or(alpha[1]);
+    let vertical = alpha[1].intersect(lift)?;
     let quadratic = vertical / I::from_exact(2.0);
     let acceleration_norm = (alpha[0].sqr() + vertical.sqr()).sqrt();
     let ahead_min = params.leg_length * I::of_shortest_decimal(min_foot_ahead);

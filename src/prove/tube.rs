@@ -23,7 +23,7 @@
 //! hull's width. `m`, `v`, `C` and `γ̂` steer; any values give a valid proof.
 
 use crate::arith::interval::Interval as I;
-use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
+use crate::flow::poincare::{meet, MapFailure, MapSettings, PoincareMap};
 use crate::models::model::ModelTapes;
 use crate::prove::fixed_point::{stability_from, StabilityProof};
 use nalgebra::DMatrix;
@@ -152,6 +152,16 @@ impl TubeMaps<'_> {
         let row = |a: usize, j: usize| k + a * cols + j;
         // H[a][j][l] = ∂²P_a/∂u_j∂u_l; Hg[a][j] = ∂²P_a/∂u_j∂γ (two enclosures, intersected);
         // Hgg[a] = ∂²P_a/∂γ².
+        // The two enclosures of each mixed partial must meet (checked once, up front), so the
+        // fallbacks below are never taken.
+        for a in 0..k {
+            for j in 0..k {
+                for l in 0..k {
+                    meet(j2[row(a, j)][l], j2[row(a, l)][j], "a second derivative")?;
+                }
+                meet(p2[row(a, j)], j2[row(a, k)][j], "a second derivative")?;
+            }
+        }
         let h = |a: usize, j: usize, l: usize| {
             let x = j2[row(a, j)][l];
             x.intersect(j2[row(a, l)][j]).unwrap_or(x)
@@ -241,7 +251,7 @@ impl TubeMaps<'_> {
             .zip(y)
             .map(|(a, b)| a.intersect(*b).unwrap_or(*b))
             .collect();
-        let stab = mean_value_stability(&dp0, &dp_t, &s, &|a, j, l| h(a, j, l), delta, &kbox);
+        let stab = mean_value_stability(&dp0, &dp_t, &s, &|a, j, l| h(a, j, l), delta, &kbox)?;
         Ok(TubeProof {
             centre,
             m: m.to_vec(),
@@ -266,7 +276,7 @@ fn mean_value_stability(
     h: &dyn Fn(usize, usize, usize) -> I,
     delta: I,
     kbox: &[I],
-) -> StabilityProof {
+) -> Result<StabilityProof, MapFailure> {
     let k = dp0.len();
     let zero = I::point(0.0);
     let one = I::point(1.0);
@@ -294,10 +304,11 @@ fn mean_value_stability(
             .collect();
         crate::prove::fixed_point::stability(&a1)
     };
-    let meet = |x: I, y: I| x.intersect(y).unwrap_or(x);
-    match k {
+    // Both forms enclose the same numbers over the tube's fixed points: they meet.
+    let meet = |x: I, y: I| meet(x, y, "a multiplier's polynomial");
+    Ok(match k {
         1 => {
-            let l = meet(form(dp0[0][0], &|_, _| one), direct.trace);
+            let l = meet(form(dp0[0][0], &|_, _| one), direct.trace)?;
             stability_from(l, l, one + l, one - l, 1)
         }
         2 => {
@@ -311,18 +322,18 @@ fn mean_value_stability(
             };
             let tr0 = dp0[0][0] + dp0[1][1];
             let det0 = dp0[0][0] * dp0[1][1] - dp0[0][1] * dp0[1][0];
-            let tr = meet(form(tr0, &id), direct.trace);
-            let det = meet(form(det0, &cof), direct.determinant);
+            let tr = meet(form(tr0, &id), direct.trace)?;
+            let det = meet(form(det0, &cof), direct.determinant)?;
             let pm1 = meet(
                 form(one + tr0 + det0, &|a, j| id(a, j) + cof(a, j)),
                 direct.char_at_minus_one,
-            );
+            )?;
             let p1 = meet(
                 form(one - tr0 + det0, &|a, j| cof(a, j) - id(a, j)),
                 direct.char_at_one,
-            );
+            )?;
             stability_from(tr, det, pm1, p1, 2)
         }
         _ => direct,
-    }
+    })
 }
