@@ -37,6 +37,10 @@ fn set_order(file: &mut ModelFile, order: Option<usize>) -> Result<(), ExitCode>
             return Err(ExitCode::from(BAD_INPUT));
         }
         file.order = o;
+        if let Some(q) = file.jacobian_order.filter(|&q| q > o) {
+            eprintln!("error: --order {o} is below the file's `certify.jacobian_order` = {q}");
+            return Err(ExitCode::from(BAD_INPUT));
+        }
     }
     Ok(())
 }
@@ -185,6 +189,7 @@ pub fn certify_if_model(
                 "stability": c.stability,
                 "steps": p.over_box.steps,
                 "order": file.order,
+                "jacobian_order": cert.jacobian_order.unwrap_or(file.order),
                 "seconds": cert.seconds,
             })
         );

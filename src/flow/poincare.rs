@@ -53,6 +53,8 @@ pub struct MapSettings {
     /// The model continuation pins it to the Taylor order, the computation its documents were
     /// proved with.
     pub point_jacobian_order: Option<usize>,
+    /// The Jacobian order of C¹ steps (steering; `None`: the Taylor order).
+    pub c1_jacobian_order: Option<usize>,
 }
 
 impl Default for MapSettings {
@@ -65,6 +67,7 @@ impl Default for MapSettings {
             min_time: 0.0,
             wrapping: Wrapping::Qr,
             point_jacobian_order: None,
+            c1_jacobian_order: None,
         }
     }
 }
@@ -815,16 +818,23 @@ impl<'a> PoincareMap<'a> {
     /// `p` the set moves by the flow Jacobian, the polynomial of order `q − 1` with its
     /// remainder `Dx_q(U) W_U τ^q`.
     /// - With `c1` the map's derivative is wanted to the last digits, and `q = p` (in a trial
-    ///   while choosing, two thirds of it widened van der Pol's `DP` by orders of magnitude).
-    /// - So it is when the set carries a continued parameter, whose whole interval the
-    ///   Jacobian multiplies.
+    ///   while choosing, two thirds of it widened van der Pol's `DP` by orders of magnitude),
+    ///   unless [`MapSettings::c1_jacobian_order`] says otherwise.
+    /// - With a continued parameter, whose whole interval the Jacobian multiplies, `q = p`.
     /// - Otherwise the Jacobian only multiplies the set's small radius in the mean value form,
     ///   and [`MapSettings::point_jacobian_order`] serves (by default `p/2`, which leaves the
     ///   shipped models' boxes as they were; in a trial `p/3` widened the Brusselator's).
     fn jacobian_order(&self, c1: bool, continued: bool) -> usize {
         let p = self.settings.order;
-        if c1 || continued {
+        if continued {
             return p;
+        }
+        if c1 {
+            return self
+                .settings
+                .c1_jacobian_order
+                .unwrap_or(p)
+                .clamp(4.min(p), p);
         }
         self.settings
             .point_jacobian_order

@@ -63,6 +63,9 @@ pub struct ModelFile {
     pub precision: u32,
     /// The Lohner sets' basis (`[certify] wrapping`, one of [`WRAPPINGS`]; steering).
     pub wrapping: String,
+    /// The Taylor order of the C¹ runs' Jacobian series (`[certify] jacobian_order`; steering,
+    /// any order is sound); `None`: [`ModelFile::c1_order`]'s default.
+    pub jacobian_order: Option<usize>,
     /// For `kind = "ode"`: the formulas (the parameters are then sorted by name).
     pub formulas: Option<Formulas>,
 }
@@ -110,6 +113,25 @@ fn physical_ranges(kind: &str) -> &'static [(&'static str, f64, f64)] {
 }
 
 impl ModelFile {
+    /// The Jacobian order of the C¹ runs: the file's `[certify] jacobian_order`, else the
+    /// Taylor order, or half of it for a symmetric model (whose `DG` claims no multiplier and
+    /// serves only Krawczyk, multiplying the box's radius: for the Gomes–Ruina walker a third
+    /// less time, the box 0.3% wider).
+    ///
+    /// # Errors
+    /// The file's order is above the Taylor order (lowered by `--order`).
+    pub fn c1_order(&self, symmetric: bool) -> Result<usize, String> {
+        match self.jacobian_order {
+            Some(q) if jacobian_orders(self.order).contains(&q) => Ok(q),
+            Some(q) => Err(format!(
+                "`certify.jacobian_order` = {q} is above the Taylor order {}",
+                self.order
+            )),
+            None if symmetric => Ok((self.order / 2).max(*jacobian_orders(self.order).start())),
+            None => Ok(self.order),
+        }
+    }
+
     /// Read and parse `path`.
     ///
     /// # Errors
@@ -223,6 +245,7 @@ impl ModelFile {
             period,
             precision,
             wrapping,
+            jacobian_order,
         } = certify_settings(table("certify")?, source, &err)?;
         if tapes.symmetric && period != 1 {
             return Err(err(format!(
@@ -239,6 +262,7 @@ impl ModelFile {
             period,
             precision,
             wrapping,
+            jacobian_order,
             formulas: None,
         })
     }
@@ -415,6 +439,7 @@ fn parse_ode(
         period,
         precision,
         wrapping,
+        jacobian_order,
     } = certify_settings(certify, source, err)?;
     Ok(ModelFile {
         path: path.to_string(),
@@ -425,6 +450,7 @@ fn parse_ode(
         period,
         precision,
         wrapping,
+        jacobian_order,
         formulas: Some(formulas),
     })
 }
@@ -435,10 +461,11 @@ struct CertifyKeys {
     period: usize,
     precision: u32,
     wrapping: String,
+    jacobian_order: Option<usize>,
 }
 
-/// The `[certify]` table: the Taylor order, the period, the working precision in bits and the
-/// Lohner sets' wrapping.
+/// The `[certify]` table: the Taylor order, the period, the working precision in bits, the
+/// Lohner sets' wrapping and the C¹ runs' Jacobian order.
 fn certify_settings(
     t: Option<&toml_edit::Table>,
     source: &str,
@@ -452,12 +479,13 @@ fn certify_settings(
             period,
             precision,
             wrapping,
+            jacobian_order: None,
         });
     };
     check_keys(
         t,
         "certify",
-        &["order", "period", "precision", "wrapping"],
+        &["order", "period", "precision", "wrapping", "jacobian_order"],
         source,
         err,
     )?;
@@ -497,10 +525,30 @@ fn certify_settings(
             })?
             .to_string();
     }
+    let jacobian_order = match t.get("jacobian_order") {
+        Some(i) => {
+            let q = positive_integer(i, "certify.jacobian_order", *ORDERS.end(), source, err)?;
+            if !jacobian_orders(order).contains(&q) {
+                return Err(err(format!(
+                    "`certify.jacobian_order` = {q} must be in {}..={order} (at most the Taylor \
+                     order)",
+                    jacobian_orders(order).start()
+                )));
+            }
+            Some(q)
+        }
+        None => None,
+    };
     Ok(CertifyKeys {
         order,
         period,
         precision,
         wrapping,
+        jacobian_order,
     })
+}
+
+/// The Jacobian orders a C¹ run of Taylor order `order` accepts.
+pub fn jacobian_orders(order: usize) -> std::ops::RangeInclusive<usize> {
+    4.min(order)..=order
 }

@@ -6,7 +6,7 @@ use crate::arith::interval::Interval as I;
 use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
 use crate::flow::step::Wrapping;
 use crate::models::model::ModelTapes;
-use crate::models::model_file::{tapes_of, ModelFile, ORDERS};
+use crate::models::model_file::{jacobian_orders, tapes_of, ModelFile, ORDERS};
 use crate::prove::document::{check_fields, Check};
 use crate::prove::fixed_point::{self, FixedPointProof, Multipliers, Search, Stability};
 use serde::{Deserialize, Serialize};
@@ -28,6 +28,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("kind", Kind::Input, "the model, recorded anew from this tool's code"),
         field("parameters", Kind::Input, "each decimal text, or range `[lo, hi]` (every value in it), re-enclosed exactly"),
         field("order", Kind::Input, "the Taylor order, re-run"),
+        field("jacobian_order", Kind::Input, "the Taylor order of the C¹ runs' Jacobian series (absent: order), re-run"),
         field("precision", Kind::Input, "bits of the extended-precision enclosures of F(m) and of the return time (absent: 53, double), re-run"),
         field("wrapping", Kind::Input, "the Lohner sets' basis, qr or parallelepiped (absent: qr), re-run"),
         field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
@@ -107,6 +108,9 @@ pub struct ModelCertificate {
     pub kind: String,
     pub parameters: BTreeMap<String, String>,
     pub order: usize,
+    /// The C¹ runs' Jacobian order (absent: `order`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jacobian_order: Option<usize>,
     #[serde(default = "double", skip_serializing_if = "is_double")]
     pub precision: u32,
     #[serde(default = "qr", skip_serializing_if = "is_qr")]
@@ -440,7 +444,7 @@ pub fn min_time_for(file: &ModelFile, tapes: &ModelTapes) -> Result<f64, MapFail
         tapes,
         file.params_interval(),
         &[],
-        settings_of(file, 0.0)?,
+        settings_of(file, tapes, 0.0)?,
         1,
     );
     let (_, t) = map.float_map(&file.guess_f64())?;
@@ -455,19 +459,24 @@ pub fn map_of<'a>(file: &ModelFile, tapes: &'a ModelTapes) -> Result<PoincareMap
         tapes,
         file.params_interval(),
         &texts_of(file),
-        settings_of(file, min_time)?,
+        settings_of(file, tapes, min_time)?,
         file.period,
     ))
 }
 
 /// The map settings a file asks for, with the map's `min_time`.
-fn settings_of(file: &ModelFile, min_time: f64) -> Result<MapSettings, MapFailure> {
+fn settings_of(
+    file: &ModelFile,
+    tapes: &ModelTapes,
+    min_time: f64,
+) -> Result<MapSettings, MapFailure> {
     let wrapping = Wrapping::parse(&file.wrapping)
         .ok_or_else(|| MapFailure(format!("unknown wrapping `{}`", file.wrapping)))?;
     Ok(MapSettings {
         order: file.order,
         min_time,
         wrapping,
+        c1_jacobian_order: Some(file.c1_order(tapes.symmetric).map_err(MapFailure)?),
         ..MapSettings::default()
     })
 }
@@ -525,6 +534,10 @@ pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure>
         ),
         parameters,
         order: file.order,
+        jacobian_order: map
+            .settings()
+            .c1_jacobian_order
+            .filter(|&q| q != file.order),
         precision: bits,
         wrapping: file.wrapping.clone(),
         period: file.period,
@@ -595,6 +608,14 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             ORDERS.end()
         ));
     }
+    let jacobian_order = cert.jacobian_order.unwrap_or(cert.order);
+    if !jacobian_orders(cert.order).contains(&jacobian_order) {
+        return Err(format!(
+            "`jacobian_order` must be in {}..={} (at most `order`)",
+            jacobian_orders(cert.order).start(),
+            cert.order
+        ));
+    }
     let m = tapes.n_unknowns();
     let c = &cert.claims;
     if c.x.len() != m || c.krawczyk_image.len() != m || cert.m.len() != m {
@@ -649,6 +670,7 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         order: cert.order,
         min_time: cert.min_time,
         wrapping,
+        c1_jacobian_order: Some(jacobian_order),
         ..MapSettings::default()
     };
     let map = map_for(&tapes, params, &texts, settings, cert.period);

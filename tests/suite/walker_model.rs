@@ -98,6 +98,12 @@ fn the_walker_model_file_refuses_what_the_walker_engine_refuses() {
             "",
             "guess.torso_rate",
         ),
+        (
+            "jacobian-order",
+            "wrapping = \"parallelepiped\"",
+            "wrapping = \"parallelepiped\"\njacobian_order = 21",
+            "certify.jacobian_order",
+        ),
     ] {
         assert!(good.contains(from), "{name}: the shipped file has `{from}`");
         let f = write(&d, &format!("{name}.toml"), &good.replace(from, to));
@@ -105,6 +111,18 @@ fn the_walker_model_file_refuses_what_the_walker_engine_refuses() {
         assert_eq!(code(&o), 2, "{name}: {}", stderr(&o));
         assert!(stderr(&o).contains(says), "{name}: {}", stderr(&o));
     }
+    // `--order` below the file's Jacobian order is refused, not clamped.
+    let f = write(
+        &d,
+        "jacobian-12.toml",
+        &good.replace(
+            "wrapping = \"parallelepiped\"",
+            "wrapping = \"parallelepiped\"\njacobian_order = 12",
+        ),
+    );
+    let o = run(&["certify", &f, "--order", "10"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("jacobian_order"), "{}", stderr(&o));
     // Its continuation needs a stability that symmetric shooting does not give: refused.
     let o = run(&[
         "continue", MODEL_FILE, "--param", "spring", "--from", "1.5", "--to", "1.5001",
@@ -195,5 +213,43 @@ fn the_scalar_inverse_encloses_the_inverse_of_every_matrix_in_the_box() {
         for e in 0..9 {
             assert!(enclosure[e].contains(pi[(e / 3, e % 3)]), "entry {e}");
         }
+    }
+}
+
+/// The symmetric model's C¹ runs use half the Taylor order (recorded as `jacobian_order`, an
+/// input): the shipped certificate says so, a certificate re-run at a lower order than the one
+/// its claims came from fails, and an order above the Taylor order is malformed.
+#[test]
+fn the_walker_models_jacobian_order_is_an_input_that_verify_re_runs() {
+    let d = scratch("walker-model-jacobian-order");
+    let honest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(project("proofs/gomes-ruina-2005/certificate-model.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    let order = honest["order"].as_u64().unwrap();
+    assert_eq!(
+        honest["jacobian_order"].as_u64(),
+        Some(order / 2),
+        "{honest}"
+    );
+    let mut low = honest.clone();
+    low["jacobian_order"] = 4.into();
+    let o = run(&["verify", &write(&d, "low.json", &low.to_string())]);
+    assert_eq!(code(&o), 1, "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("FAILS"));
+    for (name, q) in [("high", order + 1), ("zero", 0)] {
+        let mut bad = honest.clone();
+        bad["jacobian_order"] = q.into();
+        let o = run(&[
+            "verify",
+            &write(&d, &format!("{name}.json"), &bad.to_string()),
+        ]);
+        assert_eq!(code(&o), 2, "{name}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("jacobian_order"),
+            "{name}: {}",
+            stderr(&o)
+        );
     }
 }
