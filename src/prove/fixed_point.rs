@@ -279,10 +279,13 @@ pub struct Precise {
     pub bits: u32,
     /// The parameters, in the map's order.
     pub params: Vec<MpInterval>,
-    /// `F(m)` for the centres met so far (the search's boxes grow around one centre); one
-    /// `Precise` serves one map.
-    cache: std::cell::RefCell<Vec<(Vec<f64>, Vec<I>)>>,
+    /// `F(m)` and the return time at `m` for the centres met so far (the search's boxes grow
+    /// around one centre); one `Precise` serves one map.
+    cache: std::cell::RefCell<Vec<PreciseRun>>,
 }
+
+/// A centre `m`, `F(m)` and the return time at `m`, in extended precision rounded to doubles.
+type PreciseRun = (Vec<f64>, Vec<I>, I);
 
 impl Precise {
     /// Extended precision at `bits` with the parameters' enclosures `params` (in the map's
@@ -297,8 +300,13 @@ impl Precise {
 
     /// `F(m)` in extended precision, rounded outward to doubles.
     fn f_at(&self, map: &PoincareMap, m: &[f64]) -> Result<Vec<I>, MapFailure> {
-        if let Some((_, f)) = self.cache.borrow().iter().find(|(c, _)| c == m) {
-            return Ok(f.clone());
+        Ok(self.at(map, m)?.0)
+    }
+
+    /// `F(m)` and the return time at the point `m`, in extended precision.
+    fn at(&self, map: &PoincareMap, m: &[f64]) -> Result<(Vec<I>, I), MapFailure> {
+        if let Some((_, f, t)) = self.cache.borrow().iter().find(|(c, _, _)| c == m) {
+            return Ok((f.clone(), *t));
         }
         let u: Vec<MpInterval> = m.iter().map(|&v| MpInterval::from_exact(v)).collect();
         let image = with_precision(self.bits, || enclose_mp(map, &self.params, &u))?;
@@ -308,8 +316,30 @@ impl Precise {
             .zip(&u)
             .map(|(a, b)| to_interval(&(a.clone() - b.clone())))
             .collect();
-        self.cache.borrow_mut().push((m.to_vec(), f.clone()));
-        Ok(f)
+        let t = to_interval(&image.time);
+        self.cache.borrow_mut().push((m.to_vec(), f.clone(), t));
+        Ok((f, t))
+    }
+
+    /// The return time over the box `x` by the mean value form around its point `m`,
+    /// `τ(m) + ∇τ(D)(X − m)`, with `τ(m)` in extended precision and `∇τ` over the derivative box
+    /// `D ⊇ X` (convex, the crossing transversal on it); `None` where the map gives no `∇τ` or
+    /// carries a continued parameter (whose interval `τ(m)` would have to cover).
+    fn time_by_mean_value(
+        &self,
+        map: &PoincareMap,
+        p: &FixedPointProof,
+    ) -> Result<Option<I>, MapFailure> {
+        let (None, Some(grad)) = (map.continued_parameter(), &p.over_box.time_gradient) else {
+            return Ok(None);
+        };
+        let (_, tau_m) = self.at(map, &p.m)?;
+        Ok(Some(
+            p.x.iter()
+                .zip(&p.m)
+                .zip(grad)
+                .fold(tau_m, |s, ((&x, &m), &g)| s + g * (x - I::point(m))),
+        ))
     }
 
     /// The return time over the box `x` in extended precision.
@@ -355,8 +385,13 @@ pub fn krawczyk_over(
     let over = map.enclose(d, true)?;
     let mut p = krawczyk_from(map, m, x, d, &over, precise, &ThinRuns::default())?;
     if let Some(pr) = precise {
+        // Both the direct run over X and the mean value form (what `prove_with` stores), so
+        // that a recomputation lies inside a stored time from either.
         let t = pr.time_over(map, x)?;
         p.time = meet(t, p.time, "the return time")?;
+        if let Some(mv) = pr.time_by_mean_value(map, &p)? {
+            p.time = meet(mv, p.time, "the return time")?;
+        }
     }
     Ok(p)
 }
@@ -543,8 +578,13 @@ pub fn prove_with(
     let Some(pr) = precise else {
         return Ok(p);
     };
+    // The time over the final box: by the mean value form around its centre, whose
+    // extended-precision run the last Krawczyk test made; else by a run over the box.
     let finish = |mut p: FixedPointProof| -> Result<FixedPointProof, MapFailure> {
-        let t = pr.time_over(map, &p.x)?;
+        let t = match pr.time_by_mean_value(map, &p)? {
+            Some(t) => t,
+            None => pr.time_over(map, &p.x)?,
+        };
         p.time = meet(t, p.time, "the return time")?;
         Ok(p)
     };

@@ -1139,3 +1139,58 @@ fn the_crossing_times_gradient_and_the_derivative_contain_central_differences() 
         );
     }
 }
+
+/// At 128 bits the return time over a box is the mean value form around its centre (what
+/// `certify` stores) met with a run over the box: it must hold the extended-precision time at
+/// every corner (each a thin run), on the certified box and on one wide enough (radius 1e-9)
+/// that the form's gradient term, not rounding, sets its width.
+#[test]
+fn the_128_bit_time_over_a_box_holds_the_time_at_every_corner() {
+    use walker_prove::arith::mp_interval::{with_precision, MpInterval};
+    use walker_prove::flow::poincare_mp::{enclose_mp, to_interval};
+    use walker_prove::models::model_file::ModelFile;
+    use walker_prove::prove::{fixed_point, model_certificate};
+    let file = ModelFile::read(&project("proofs/brusselator/params-128bit.toml")).unwrap();
+    let run = model_certificate::certify_with(&file, 128).unwrap();
+    assert!(run.proof.unique);
+    let tapes = file.tapes();
+    let map = model_certificate::map_of(&file, &tapes).unwrap();
+    let precise = model_certificate::precise_of(&file, 128).unwrap().unwrap();
+    let m = run.proof.m.clone();
+    let wide: Vec<I> = m
+        .iter()
+        .map(|&v| I::new(v - 1e-9, v + 1e-9).unwrap())
+        .collect();
+    let over_wide = fixed_point::krawczyk_over(&map, &m, &wide, &wide, Some(&precise)).unwrap();
+    for (x, time, name) in [
+        (&run.proof.x, run.proof.time, "certified"),
+        (&wide, over_wide.time, "wide"),
+    ] {
+        let n = x.len();
+        let mut spread = I::point(time.mid());
+        for corner in 0..(1usize << n) {
+            let u: Vec<MpInterval> = (0..n)
+                .map(|i| {
+                    let v = if corner >> i & 1 == 1 {
+                        x[i].sup()
+                    } else {
+                        x[i].inf()
+                    };
+                    MpInterval::from_f64_interval(v, v)
+                })
+                .collect();
+            let at = with_precision(128, || enclose_mp(&map, &precise.params, &u)).unwrap();
+            let t = to_interval(&at.time);
+            spread = spread.hull(t);
+            assert!(
+                t.subset(time),
+                "{name}, corner {corner}: τ ∈ {t} is not inside the box's time {time}"
+            );
+        }
+        if name == "wide" {
+            // The corners' times span most of the enclosure: one that left out part of the
+            // variation over the box would miss a corner.
+            assert!(spread.wid() > 0.5 * time.wid(), "{spread} vs {time}");
+        }
+    }
+}
