@@ -398,19 +398,6 @@ fn subset(a: &[I], b: &[I]) -> bool {
     a.iter().zip(b).all(|(x, y)| x.subset(*y))
 }
 
-/// `(a(), b())`, on two threads when `parallel`.
-fn join<A: Send, B: Send>(
-    parallel: bool,
-    a: impl FnOnce() -> A + Send,
-    b: impl FnOnce() -> B + Send,
-) -> (A, B) {
-    if parallel {
-        rayon::join(a, b)
-    } else {
-        (a(), b())
-    }
-}
-
 /// A box `U` with `image(U) ⊆ U`, by inflation from `start`, or `None` after 30 tries.
 fn validate(start: &[I], image: impl Fn(&[I]) -> Vec<I>) -> Option<Vec<I>> {
     let mut u = start.to_vec();
@@ -620,9 +607,9 @@ impl StateBasisJacobian {
     }
 }
 
-/// The a-priori box `U`, the remainder coefficient `x_p(U)`, and (where `W_U` is needed) the
-/// derivatives' remainder coefficient over `U`.
-type APriori = (Vec<I>, Vec<I>, Option<Vec<DualVec<I>>>);
+/// The remainder coefficient `x_p(U)` over the a-priori box `U`, and (where `W_U` is needed)
+/// the derivatives' remainder coefficient over `U`.
+type APriori = (Vec<I>, Option<Vec<DualVec<I>>>);
 
 /// The state of one validated step: the a-priori box, the series it needs, and the set.
 pub(crate) struct Step {
@@ -870,34 +857,47 @@ impl<'a> PoincareMap<'a> {
         let needs_w = c1 || q < p;
         // Two independent halves: the series with derivatives over the hull and the centre's
         // series; and the a-priori box with, where `W_U` is needed, the derivatives' remainder
-        // coefficient over it. For states of dimension 4 and more they run on two threads
-        // (rayon's pool); below, a step is too short to repay the hand-over.
-        let ((hull_series, centre), apriori) = join(
-            n >= 4,
-            || {
-                (
-                    series(tapes, &pd, &dual(hull), q),
-                    series(tapes, &p_centre, &c[..n], p - 1),
-                )
-            },
-            || -> Option<APriori> {
-                let hull_values = series(tapes, &p_hull, &hull[..n], p);
-                let base = horner(&hull_values[..p], p, &span);
-                // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
-                let spanp = power(p);
-                let u = validate(&base, |u| {
-                    let rem = series(tapes, &p_hull, u, p).swap_remove(p);
-                    base.iter()
-                        .zip(&rem)
-                        .map(|(&b, &r)| b + r * spanp)
-                        .collect()
-                })?;
-                let remainder = series(tapes, &p_hull, &u, p).swap_remove(p);
-                let at_u = needs_w.then(|| series(tapes, &pd, &dual(&u), q).swap_remove(q));
-                Some((u, remainder, at_u))
-            },
-        );
-        let Some((_u, remainder, at_u)) = apriori else {
+        // coefficient over it.
+        let with_derivatives = || {
+            (
+                series(tapes, &pd, &dual(hull), q),
+                series(tapes, &p_centre, &c[..n], p - 1),
+            )
+        };
+        // `hull_values`: the values over the hull to the Taylor order, if already known.
+        let apriori = |hull_values: Option<Vec<Vec<I>>>| -> Option<APriori> {
+            let hull_values = hull_values.unwrap_or_else(|| series(tapes, &p_hull, &hull[..n], p));
+            let base = horner(&hull_values[..p], p, &span);
+            // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
+            let spanp = power(p);
+            let u = validate(&base, |u| {
+                let rem = series(tapes, &p_hull, u, p).swap_remove(p);
+                base.iter()
+                    .zip(&rem)
+                    .map(|(&b, &r)| b + r * spanp)
+                    .collect()
+            })?;
+            let remainder = series(tapes, &p_hull, &u, p).swap_remove(p);
+            let at_u = needs_w.then(|| series(tapes, &pd, &dual(&u), q).swap_remove(q));
+            Some((remainder, at_u))
+        };
+        // For states of dimension 4 and more the halves run on two threads (rayon's pool);
+        // below, a step is too short to repay the hand-over, and at the full Jacobian order the
+        // hull's values are the duals' own (the same operations), not a second series.
+        let ((hull_series, centre), apriori) = if n >= 4 {
+            rayon::join(with_derivatives, || apriori(None))
+        } else {
+            let first = with_derivatives();
+            let values = (q == p).then(|| {
+                first
+                    .0
+                    .iter()
+                    .map(|row| row.iter().map(|d| d.v).collect())
+                    .collect()
+            });
+            (first, apriori(values))
+        };
+        let Some((remainder, at_u)) = apriori else {
             return fail(format!("no a-priori enclosure for a step of {h:e}"));
         };
         // The variational part: W_U ⊇ Σ_{k<q} Dx_k(H)[0,h]^k + Dx_q(U) W_U [0,h]^q, the same

@@ -377,7 +377,8 @@ pub fn krawczyk_over(
     d: &[I],
     precise: Option<&Precise>,
 ) -> Result<FixedPointProof, MapFailure> {
-    if x.len() != d.len() || !x.iter().zip(d).all(|(a, b)| a.subset(*b)) {
+    // Checked before the C¹ run too (krawczyk_from checks it again), so as not to spend one.
+    if !inside(x, d) {
         return Err(MapFailure(
             "the derivative box does not contain the box".into(),
         ));
@@ -442,7 +443,7 @@ fn krawczyk_from(
     if !x.iter().zip(m).all(|(b, &v)| b.contains(v)) {
         return Err(MapFailure("the box does not contain its centre m".into()));
     }
-    if x.len() != d.len() || !x.iter().zip(d).all(|(a, b)| a.subset(*b)) {
+    if !inside(x, d) {
         return Err(MapFailure(
             "the derivative box does not contain the box".into(),
         ));
@@ -609,11 +610,7 @@ pub fn prove_with(
         {
             break;
         }
-        let inside = boxed
-            .iter()
-            .zip(&best.derivative_box)
-            .all(|(a, b)| a.subset(*b));
-        let next = if inside {
+        let next = if inside(&boxed, &best.derivative_box) {
             let (d, over) = (best.derivative_box.clone(), best.over_box.clone());
             krawczyk_from(
                 map,
@@ -635,12 +632,9 @@ pub fn prove_with(
     finish(best)
 }
 
-/// Per coordinate, the largest distance from `m` to an end of `K(X)`.
-fn spreads(p: &FixedPointProof, m: &[f64]) -> Vec<f64> {
-    p.k.iter()
-        .zip(m)
-        .map(|(k, &v)| (k.inf() - v).abs().max((k.sup() - v).abs()))
-        .collect()
+/// Whether the box `d` certainly contains the box `x` (of the same dimension).
+fn inside(x: &[I], d: &[I]) -> bool {
+    x.len() == d.len() && x.iter().zip(d).all(|(a, b)| a.subset(*b))
 }
 
 /// The box that `F(m)` predicts, `hull(m, m − C F(m))` with `C ≈ DF(m)⁻¹` in doubles, widened
@@ -688,9 +682,7 @@ fn prove_in_predicted_box(
     // the engine's tight box, hull(m, m − C H(m))), while each is proved and narrower.
     for _ in 0..8 {
         let x = shape(&best.k, 0.05);
-        if !x.iter().zip(&d).all(|(a, b)| a.subset(*b))
-            || x.iter().zip(&best.x).all(|(a, b)| a.wid() >= 0.9 * b.wid())
-        {
+        if !inside(&x, &d) || x.iter().zip(&best.x).all(|(a, b)| a.wid() >= 0.9 * b.wid()) {
             break;
         }
         match krawczyk_from(map, m, &x, &d, &over, precise, thin) {
@@ -716,7 +708,11 @@ fn prove_around(
             .map(|&v| I::new(v - r, v + r).expect("finite"))
             .collect()
     };
-    let spread = |p: &FixedPointProof| spreads(p, m).iter().fold(0.0f64, |a, &s| a.max(s));
+    let spread = |p: &FixedPointProof| {
+        p.k.iter().zip(m).fold(0.0f64, |a, (k, &v)| {
+            a.max((k.inf() - v).abs()).max((k.sup() - v).abs())
+        })
+    };
     let run = |x: &[I]| -> Result<FixedPointProof, MapFailure> {
         let over = map.enclose(x, true)?;
         krawczyk_from(map, m, x, x, &over, precise, &thin)
