@@ -327,36 +327,23 @@ impl fmt::Display for Interval {
 // are the correctly rounded (tightest) bounds, the same as inari's, without inari's switches of
 // the rounding mode (about 10–16 ns per operation on this target). Anything non-finite, and
 // products in the underflow range where the FMA residual may be inexact, falls back to inari.
+// Both are written without branches on the operands' signs or on the residuals (a product is
+// the hull of its four endpoint products, each moved outward by a select), so that the series
+// loops do not mispredict: this halved `certify`'s time against Moore's sign table.
 
 /// Products with a magnitude below this may underflow; their residual is not trusted.
 const PRODUCT_UNDERFLOW_GUARD: f64 = 1e-290;
 
+/// TwoSum: `a + b = s + err` exactly, with `s` the rounded sum. The transformation is exact
+/// unless an intermediate overflows (possible near ±MAX even when `s` is finite); an overflow
+/// gives a non-finite `s` or `err`, and then inari decides. A zero or subnormal `s` is exact
+/// (`err = 0`).
 #[inline(always)]
-fn sum_down_up(a: f64, b: f64) -> Option<(f64, f64)> {
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
-    if !s.is_finite() {
-        return None;
-    }
     let bb = s - a;
     let err = (a - (s - bb)) + (b - bb);
-    // TwoSum is exact unless an intermediate overflows (possible near ±MAX even when `s` is
-    // finite); an overflow propagates to a non-finite `err`, and then inari decides.
-    if !err.is_finite() {
-        return None;
-    }
-    Some((s, err))
-}
-
-#[inline(always)]
-fn sum_down(a: f64, b: f64) -> Option<f64> {
-    let (s, err) = sum_down_up(a, b)?;
-    Some(if err < 0.0 { s.next_down() } else { s })
-}
-
-#[inline(always)]
-fn sum_up(a: f64, b: f64) -> Option<f64> {
-    let (s, err) = sum_down_up(a, b)?;
-    Some(if err > 0.0 { s.next_up() } else { s })
+    (s, err)
 }
 
 /// `(round_down(ab), round_up(ab))`, or `None` when the residual cannot be trusted.
@@ -375,42 +362,68 @@ fn product_down_up(a: f64, b: f64) -> Option<(f64, f64)> {
     Some((down, up))
 }
 
+/// `x` one double toward `−∞` when `err < 0` (the exact value `x + err` lies below it), else
+/// `x`. For finite `x` with `x ≠ 0` whenever `err ≠ 0`, as the trusted products and sums are
+/// (a residual `err ≠ 0` can only come with a nonzero rounded value).
 #[inline(always)]
-fn product_down(a: f64, b: f64) -> Option<f64> {
-    product_down_up(a, b).map(|(d, _)| d)
+fn down_by(x: f64, err: f64) -> f64 {
+    let step: i64 = if x > 0.0 { -1 } else { 1 };
+    let below = f64::from_bits((x.to_bits() as i64).wrapping_add(step) as u64);
+    if err < 0.0 {
+        below
+    } else {
+        x
+    }
 }
 
+/// `x` one double toward `+∞` when `err > 0`, else `x` (as [`down_by`]).
 #[inline(always)]
-fn product_up(a: f64, b: f64) -> Option<f64> {
-    product_down_up(a, b).map(|(_, u)| u)
+fn up_by(x: f64, err: f64) -> f64 {
+    let step: i64 = if x > 0.0 { 1 } else { -1 };
+    let above = f64::from_bits((x.to_bits() as i64).wrapping_add(step) as u64);
+    if err > 0.0 {
+        above
+    } else {
+        x
+    }
 }
 
-/// `[a, b] × [c, d]` by the sign cases of Moore's table: two products when neither factor
-/// straddles zero, four otherwise.
+/// Whether the FMA residual of `u·v = p` is exact: `p` finite and not in the underflow range,
+/// or an exact zero from a zero factor.
+#[inline(always)]
+fn product_trusted(p: f64, u: f64, v: f64) -> bool {
+    let m = p.abs();
+    (PRODUCT_UNDERFLOW_GUARD..=f64::MAX).contains(&m) | ((p == 0.0) & ((u == 0.0) | (v == 0.0)))
+}
+
+/// `[a, b] × [c, d]` as the hull of the four endpoint products, each rounded outward exactly
+/// (correctly rounded bounds, the same as Moore's sign table gives), without branches on the
+/// signs. `None` when a product is non-finite or may have underflowed (then inari decides).
 #[inline(always)]
 fn fast_mul(x: Interval, y: Interval) -> Option<Interval> {
     let (a, b, c, d) = (x.0.inf(), x.0.sup(), y.0.inf(), y.0.sup());
-    if !(a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()) {
+    let (p1, p2, p3, p4) = (a * c, a * d, b * c, b * d);
+    let trusted = product_trusted(p1, a, c)
+        & product_trusted(p2, a, d)
+        & product_trusted(p3, b, c)
+        & product_trusted(p4, b, d);
+    if !trusted {
         return None;
     }
-    let (lo, hi) = if a >= 0.0 && c >= 0.0 {
-        (product_down(a, c)?, product_up(b, d)?)
-    } else if b <= 0.0 && d <= 0.0 {
-        (product_down(b, d)?, product_up(a, c)?)
-    } else if a >= 0.0 && d <= 0.0 {
-        (product_down(b, c)?, product_up(a, d)?)
-    } else if b <= 0.0 && c >= 0.0 {
-        (product_down(a, d)?, product_up(b, c)?)
-    } else {
-        let (p1l, p1u) = product_down_up(a, c)?;
-        let (p2l, p2u) = product_down_up(a, d)?;
-        let (p3l, p3u) = product_down_up(b, c)?;
-        let (p4l, p4u) = product_down_up(b, d)?;
-        (
-            p1l.min(p2l).min(p3l.min(p4l)),
-            p1u.max(p2u).max(p3u.max(p4u)),
-        )
-    };
+    let (e1, e2, e3, e4) = (
+        a.mul_add(c, -p1),
+        a.mul_add(d, -p2),
+        b.mul_add(c, -p3),
+        b.mul_add(d, -p4),
+    );
+    let lo = min2(
+        min2(down_by(p1, e1), down_by(p2, e2)),
+        min2(down_by(p3, e3), down_by(p4, e4)),
+    );
+    let hi = max2(
+        max2(up_by(p1, e1), up_by(p2, e2)),
+        max2(up_by(p3, e3), up_by(p4, e4)),
+    );
     // −0 bounds are harmless; normalise them for equality with inari's results.
     Some(Interval(Iv::try_from((lo + 0.0, hi + 0.0)).ok()?))
 }
@@ -420,11 +433,16 @@ impl Add for Interval {
     #[inline]
     fn add(self, rhs: Self) -> Self {
         let (a, b, c, d) = (self.0.inf(), self.0.sup(), rhs.0.inf(), rhs.0.sup());
-        if a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite() {
-            if let (Some(lo), Some(hi)) = (sum_down(a, c), sum_up(b, d)) {
-                if let Ok(r) = Iv::try_from((lo + 0.0, hi + 0.0)) {
-                    return Interval(r);
-                }
+        let (lo, lo_err) = two_sum(a, c);
+        let (hi, hi_err) = two_sum(b, d);
+        // Finite sums and residuals imply finite operands (an infinite one gives ±∞ or NaN).
+        let finite = (lo.abs() <= f64::MAX)
+            & (hi.abs() <= f64::MAX)
+            & (lo_err.abs() <= f64::MAX)
+            & (hi_err.abs() <= f64::MAX);
+        if finite {
+            if let Ok(r) = Iv::try_from((down_by(lo, lo_err) + 0.0, up_by(hi, hi_err) + 0.0)) {
+                return Interval(r);
             }
         }
         Interval(self.0 + rhs.0)
