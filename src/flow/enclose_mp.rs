@@ -444,9 +444,21 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             if !(h.is_finite() && h > 0.0) {
                 return Err(EncloseError::BlowUp { t: t_f });
             }
-            // The multiprecision series at the thin centre, without its constant term.
-            let inc = self.increment_series(&set.c);
-            if let Some(s_cross) = first_root_theta1(&s64, p, h * 1.02) {
+            // The multiprecision series at the thin centre (without its constant term) and,
+            // away from the section, the f64 interval series over the hull with the a-priori
+            // box, on two threads (the working precision is per thread).
+            let crossing = first_root_theta1(&s64, p, h * 1.02);
+            let bits = self.settings.bits;
+            let (inc, early) = if crossing.is_some() {
+                (self.increment_series(&set.c), None)
+            } else {
+                let (inc, early) = rayon::join(
+                    || mp_interval::with_precision(bits, || self.increment_series(&set.c)),
+                    || self.apriori_step(&hull, h, t_f),
+                );
+                (inc, Some(early))
+            };
+            if let Some(s_cross) = crossing {
                 match self.crossing_step(
                     &set,
                     &inc,
@@ -467,27 +479,9 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
                     Err(Fallback::Fail(e)) => return Err(e),
                 }
             }
-            let over_set = self.fe.hull_series(&hull, false);
-            let mut attempt = 0;
-            let ap = loop {
-                if let Some(ap) = self.fe.apriori(&over_set, h) {
-                    if ap.y[0].is_certainly_positive() {
-                        break ap;
-                    }
-                }
-                attempt += 1;
-                h *= 0.5;
-                if attempt > 12 {
-                    let y = self
-                        .fe
-                        .apriori(&over_set, h)
-                        .map(|a| a.y[0])
-                        .unwrap_or_else(I::entire);
-                    if !y.is_certainly_positive() && y.inf().is_finite() {
-                        return Err(EncloseError::EarlierCrossingNotExcluded { t: t_f, theta1: y });
-                    }
-                    return Err(EncloseError::APrioriFailed { t: t_f, h });
-                }
+            let (over_set, ap, h) = match early {
+                Some(done) => done?,
+                None => self.apriori_step(&hull, h, t_f)?,
             };
             theta1_min_before = theta1_min_before.min(ap.y[0].inf());
             let h_mp = MpInterval::from_exact(h);
@@ -529,6 +523,38 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             t += h;
         }
         None
+    }
+
+    /// The f64 interval series over the set's hull and an a-priori box over `[0, h]` in which
+    /// θ1 is certainly positive, halving `h` until one is found; with the step size taken.
+    fn apriori_step(
+        &self,
+        hull: &IVec,
+        mut h: f64,
+        t_f: f64,
+    ) -> Result<(HullSeries, APriori, f64), EncloseError> {
+        let over_set = self.fe.hull_series(hull, false);
+        let mut attempt = 0;
+        loop {
+            if let Some(ap) = self.fe.apriori(&over_set, h) {
+                if ap.y[0].is_certainly_positive() {
+                    return Ok((over_set, ap, h));
+                }
+            }
+            attempt += 1;
+            h *= 0.5;
+            if attempt > 12 {
+                let y = self
+                    .fe
+                    .apriori(&over_set, h)
+                    .map(|a| a.y[0])
+                    .unwrap_or_else(I::entire);
+                if !y.is_certainly_positive() && y.inf().is_finite() {
+                    return Err(EncloseError::EarlierCrossingNotExcluded { t: t_f, theta1: y });
+                }
+                return Err(EncloseError::APrioriFailed { t: t_f, h });
+            }
+        }
     }
 
     /// `x_[k](c)` for `k = 1..=p+1` in multiprecision, with the constant term zeroed.

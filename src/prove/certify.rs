@@ -34,6 +34,10 @@ use num_bigint::BigInt;
 use std::time::Instant;
 use thiserror::Error;
 
+/// The working precision of the steering Newton step on `m` before an extended-precision run:
+/// about 1e-24 relative, far below a double's rounding of `m`, which limits the tight box.
+const STEERING_BITS: u32 = 80;
+
 /// Why certification could not even be attempted to the end.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum CertifyError {
@@ -283,7 +287,8 @@ pub fn certify(
 /// In extended precision, `m` is first refined by one Newton step `m − C·H̃(m)` with a
 /// non-rigorous multiprecision value `H̃(m)` (it only steers: the box and the theorem are proved
 /// for whatever `m` results), so that the tight box is limited by double rounding of `m`, not by
-/// the f64 search's accuracy.
+/// the f64 search's accuracy. That step runs at 80 bits whatever the working precision, beside
+/// the C¹ run over the isolating box (centred on the f64 root, which is within 1e-13 of `m`).
 ///
 /// # Errors
 /// As [`certify`].
@@ -305,37 +310,29 @@ pub fn certify_with(
         pf.search.tolerance,
         &|aw| search::shooting_map_taylor(&ws, &pmid, aw, &TaylorControl::default()),
     )?;
-    let mut m = root.aw;
+    let m0 = root.aw;
     let c = krawczyk::inverse2(root.map.dh.expect("Taylor map has DH"))
         .ok_or(CertifyError::SingularJacobian)?;
     let params_mp = point_mp.map(|s| enclose_mp::params_mp(pf, s.bits));
-    if let (Some(s), Some(pm)) = (point_mp, &params_mp) {
-        progress("steering in extended precision", 0.0);
-        if let Some(h) = MpEncloser::new(&params, pm, s.clone()).approximate_point(m) {
-            let step: [f64; 2] = std::array::from_fn(|i| c[i][0] * h[0] + c[i][1] * h[1]);
-            let next: [f64; 2] = std::array::from_fn(|i| m[i] - step[i]);
-            // Only a small correction is taken (the f64 root is already close).
-            if (0..2).all(|i| next[i].is_finite() && step[i].abs() <= 1e-9 * (1.0 + m[i].abs())) {
-                m = next;
-            }
-        }
-    }
     let t_est = root.map.half_period;
     let r_iso = policy.isolating_radius;
+    // The isolating boxes are centred on the f64 root, so that the C¹ run over them can start
+    // at once; the Krawczyk centre `m` (refined below in extended precision) lies inside them.
     let iso_box = |r: f64| -> [I; 2] {
         let d = I::new(-r, r).expect("r > 0");
-        [I::point(m[0]) + d, I::point(m[1]) + d]
+        [I::point(m0[0]) + d, I::point(m0[1]) + d]
     };
     let x_iso = iso_box(r_iso);
 
-    // Point enclosure ‖ C¹ enclosure over the isolating box.
+    // (Steering in extended precision, then the point enclosure) ‖ C¹ enclosure over the
+    // isolating box.
     let progress = std::sync::Mutex::new(progress);
     let report = |stage: &str, f: f64| {
         if let Ok(mut p) = progress.lock() {
             p(stage, f)
         }
     };
-    let (point, over_iso) = std::thread::scope(|scope| {
+    let (m, point, over_iso) = std::thread::scope(|scope| {
         let c1 = scope.spawn(|| {
             FlowEncloser::new(&params, settings.clone()).enclose_map(
                 x_iso[0],
@@ -344,6 +341,11 @@ pub fn certify_with(
                 |_| {},
             )
         });
+        let mut m = m0;
+        if let (Some(s), Some(pm)) = (point_mp, &params_mp) {
+            report("steering in extended precision", 0.0);
+            m = steer_in_extended_precision(pf, &params, pm, s, c, m0);
+        }
         let point = point_enclosure(
             &params,
             params_mp.as_ref().zip(point_mp),
@@ -351,7 +353,7 @@ pub fn certify_with(
             m,
             |t| report("point and C¹ enclosures", (t / t_est).min(1.0)),
         );
-        (point, c1.join().expect("the C¹ thread does not panic"))
+        (m, point, c1.join().expect("the C¹ thread does not panic"))
     });
     let point = point.map_err(CertifyError::PointEnclosure)?;
     let over_iso = over_iso.map_err(CertifyError::BoxEnclosure)?;
@@ -455,6 +457,33 @@ pub fn certify_with(
         seconds: start.elapsed().as_secs_f64(),
         box_enclosure: over_iso,
     })
+}
+
+/// One steering Newton step `m − C·H̃(m)` with a non-rigorous multiprecision value `H̃(m)`,
+/// taken only when it is a small correction (the f64 root is already close); else `m`.
+fn steer_in_extended_precision(
+    pf: &ParamFile,
+    params: &Params<I>,
+    pm: &Params<MpInterval>,
+    s: &MpSettings,
+    c: [[f64; 2]; 2],
+    m: [f64; 2],
+) -> [f64; 2] {
+    // The step only has to bring `m` to well within a double's rounding of the root, so an
+    // approximate value at `STEERING_BITS` serves for any working precision.
+    let steer = MpSettings::for_precision(s.bits.min(STEERING_BITS));
+    let steer_params = (steer.bits < s.bits).then(|| enclose_mp::params_mp(pf, steer.bits));
+    let steer_pm = steer_params.as_ref().unwrap_or(pm);
+    let Some(h) = MpEncloser::new(params, steer_pm, steer).approximate_point(m) else {
+        return m;
+    };
+    let step: [f64; 2] = std::array::from_fn(|i| c[i][0] * h[0] + c[i][1] * h[1]);
+    let next: [f64; 2] = std::array::from_fn(|i| m[i] - step[i]);
+    if (0..2).all(|i| next[i].is_finite() && step[i].abs() <= 1e-9 * (1.0 + m[i].abs())) {
+        next
+    } else {
+        m
+    }
 }
 
 /// The point enclosure of `H(m)` that the certifier and `verify` use.
