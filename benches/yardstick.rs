@@ -9,7 +9,7 @@
 //!
 //! Cases: `certify` and `certify-128` (the paper's file, in double and at 128 bits; the default),
 //! and `continue-1.300`, `continue-2.000`, `continue-3.000` (a cold `continue` on one thread over
-//! a stretch of length 0.005; minutes each). `RUNS` (default 7) sets the number of runs of each
+//! a stretch of length 0.005 with no segment budget; minutes each). `RUNS` (default 7) sets the number of runs of each
 //! binary per case. Without `YARDSTICK` it says how to build one and measures nothing.
 
 use std::path::Path;
@@ -28,7 +28,8 @@ fn children_cpu_seconds() -> f64 {
     seconds(usage.ru_utime) + seconds(usage.ru_stime)
 }
 
-/// One whole process: (wall seconds, CPU seconds), or why it could not be run.
+/// One whole process: (wall seconds, CPU seconds), or why it could not be run. A negative
+/// answer (exit 1: a stretch not certified) is a measured run too; only exit 2 or a signal fail.
 fn run_once(binary: &Path, args: &[String]) -> Result<(f64, f64), String> {
     let cpu = children_cpu_seconds();
     let start = Instant::now();
@@ -39,7 +40,7 @@ fn run_once(binary: &Path, args: &[String]) -> Result<(f64, f64), String> {
         .status()
         .map_err(|e| format!("{}: {e}", binary.display()))?;
     let wall = start.elapsed().as_secs_f64();
-    if !status.success() {
+    if !matches!(status.code(), Some(0 | 1)) {
         return Err(format!("{} {}: {status}", binary.display(), args.join(" ")));
     }
     Ok((wall, children_cpu_seconds() - cpu))

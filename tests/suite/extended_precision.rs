@@ -242,6 +242,25 @@ fn h_at_m_in_extended_precision_is_consistent_with_the_double_run() {
     }
 }
 
+#[test]
+fn the_steered_128_bit_box_is_a_few_doubles_wide() {
+    // The steering Newton step (at 80 bits) brings m to within a double's rounding of the root,
+    // and that is what makes the box this tight: from the f64 root itself it is about 20 to 30
+    // doubles wide in each unknown.
+    let (_, run) = certified_128();
+    assert!(run.tight.is_unique());
+    let x = run.tight.x();
+    for i in 0..2 {
+        let ulp = run.m[i].abs().next_up() - run.m[i].abs();
+        let radius_in_doubles = 0.5 * x[i].wid() / ulp;
+        assert!(
+            radius_in_doubles <= 12.0,
+            "box[{i}] = {} is {radius_in_doubles:.1} doubles in radius",
+            x[i]
+        );
+    }
+}
+
 fn walker_prove() -> Command {
     Command::new(env!("CARGO_BIN_EXE_walker-prove"))
 }
