@@ -484,8 +484,77 @@ pub struct ContinuationSettings {
     pub tolerance: f64,
 }
 
+/// The share of a failed width's predicted norm that becomes the target: a failure's norm lies
+/// well above the threshold (4.7 against about 3 on the walker's branch at spring 1.3).
+const FAILED_NORM_SHARE: f64 = 0.6;
+
+/// The segment width, steered by the measured contraction `‖I − C·DH‖∞` (steering only: any
+/// widths give valid segments).
+///
+/// Along a branch the norm grows like a power of the width (about `w^2.2` on the walker's), and a
+/// segment certifies while it stays below a threshold that moves slowly along the branch (about
+/// 3 at spring 1.3). So the next width is the one predicted to reach a target norm, with the
+/// exponent fitted from the last two certified segments. Until a width fails, widths grow by 1.5;
+/// then the target is 0.6 of the norm predicted for the failed width, drifting up by 2% per
+/// success and dropping again at each failure. A failure takes 0.7 of the width.
+struct WidthControl {
+    width: f64,
+    min: f64,
+    max: f64,
+    /// The target norm, once a width has failed (before that, widths grow by 1.5).
+    target: Option<f64>,
+    exponent: f64,
+    last: Option<(f64, f64)>,
+}
+
+impl WidthControl {
+    fn new(width: f64, min: f64, max: f64) -> Self {
+        WidthControl {
+            width: width.clamp(min, max),
+            min,
+            max,
+            target: None,
+            exponent: 2.0,
+            last: None,
+        }
+    }
+
+    fn certified(&mut self, width: f64, norm: Option<f64>) {
+        let Some(c) = norm.filter(|c| c.is_finite() && *c > 0.0) else {
+            self.width = (width * 1.5).clamp(self.min, self.max);
+            return;
+        };
+        if let Some((w0, c0)) = self.last {
+            let ratio = width / w0;
+            if (ratio - 1.0).abs() > 0.05 {
+                self.exponent = ((c / c0).ln() / ratio.ln()).clamp(1.0, 4.0);
+            }
+        }
+        self.last = Some((width, c));
+        let grow = match &mut self.target {
+            None => 1.5,
+            Some(target) => {
+                *target = target.max(c) * 1.02;
+                (*target / c).powf(1.0 / self.exponent).clamp(0.5, 2.0)
+            }
+        };
+        self.width = (width * grow).clamp(self.min, self.max);
+    }
+
+    /// A segment of width `width` (at most the controller's) failed.
+    fn failed(&mut self, width: f64) {
+        if let Some((w0, c0)) = self.last {
+            let predicted = FAILED_NORM_SHARE * c0 * (width / w0).powf(self.exponent);
+            if predicted.is_finite() {
+                self.target = Some(self.target.map_or(predicted, |t| t.min(predicted)));
+            }
+        }
+        self.width = (width.min(self.width) * 0.7).max(self.min);
+    }
+}
+
 /// Certify one piece `[lo, hi]` sequentially, starting at the end `bp.kappa` (one of `lo`, `hi`)
-/// and moving away from it; widths grow by 1.5 after a success and halve after a failure.
+/// and moving away from it, with widths from [`WidthControl`].
 #[allow(clippy::too_many_arguments)]
 pub fn run_piece(
     ws: &WalkerSeries,
@@ -500,7 +569,7 @@ pub fn run_piece(
     let up = start.kappa <= lo;
     let mut k = if up { lo } else { hi };
     let end = if up { hi } else { lo };
-    let mut width = s.initial_width;
+    let mut control = WidthControl::new(s.initial_width, s.min_width, s.max_width);
     let mut bp = start.clone();
     let mut out = Vec::new();
     let mut tried = 0usize;
@@ -518,6 +587,7 @@ pub fn run_piece(
             break;
         }
         tried += 1;
+        let width = control.width;
         // Take the rest of the piece when less than half a width would be left over.
         let next = if (end - k).abs() <= 1.5 * width {
             end
@@ -552,9 +622,9 @@ pub fn run_piece(
         let seg = certify_segment(params, s.index, a, b, &centre_bp, &s.enclose);
         if seg.outcome == SegmentOutcome::Certified {
             failures_in_a_row = 0;
-            width = (width * 1.5).min(s.max_width);
+            control.certified(b - a, seg.contraction);
         } else if width > s.min_width {
-            width = (width * 0.5).max(s.min_width);
+            control.failed(b - a);
             continue;
         } else {
             failures_in_a_row += 1;
@@ -835,6 +905,58 @@ pub fn verify_segment(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A branch whose segments certify while `‖I − C·DH‖∞ = 3 (w / w*)^2.2 < 3` (as the walker's
+    /// at spring 1.3, with `w* = 1.4e-4`): the controller's attempts from a cold start.
+    fn controlled_attempts(n: usize) -> Vec<(f64, bool)> {
+        let limit = 1.4e-4;
+        let mut control = WidthControl::new(1e-5, 1e-9, 1e-3);
+        (0..n)
+            .map(|_| {
+                let w = control.width;
+                let norm = 3.0 * (w / limit).powf(2.2);
+                let ok = norm < 3.0;
+                if ok {
+                    control.certified(w, Some(norm));
+                } else {
+                    control.failed(w);
+                }
+                (w, ok)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_width_control_settles_near_the_limit_with_few_failures() {
+        let attempts = controlled_attempts(200);
+        let failures = attempts.iter().filter(|a| !a.1).count();
+        assert!(failures <= 20, "{failures} failures in 200 attempts");
+        let late: Vec<f64> = attempts[50..].iter().filter(|a| a.1).map(|a| a.0).collect();
+        let mean = late.iter().sum::<f64>() / late.len() as f64;
+        assert!(mean > 0.85 * 1.4e-4, "mean certified width {mean:e}");
+        // From a cold start at 1e-5 the limit is reached within ten attempts.
+        assert!(attempts[..10].iter().any(|a| a.0 > 0.8 * 1.4e-4));
+    }
+
+    #[test]
+    fn a_failure_shrinks_the_width_below_the_segment_that_failed() {
+        // At a piece's end the segment taken may be wider than the controller's width: a
+        // failure there must still shrink the next one, or the same remainder is retried forever.
+        let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
+        control.failed(1.8e-4);
+        assert!(
+            control.width <= 0.7 * 1e-4 * (1.0 + 1e-12),
+            "{}",
+            control.width
+        );
+        let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
+        control.failed(5e-5);
+        assert!(
+            control.width <= 0.7 * 5e-5 * (1.0 + 1e-12),
+            "{}",
+            control.width
+        );
+    }
 
     #[test]
     fn pieces_start_next_to_the_known_root_and_tile_the_range() {

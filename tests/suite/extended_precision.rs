@@ -249,14 +249,12 @@ fn the_steered_128_bit_box_is_a_few_doubles_wide() {
     // doubles wide in each unknown.
     let (_, run) = certified_128();
     assert!(run.tight.is_unique());
-    let x = run.tight.x();
-    for i in 0..2 {
-        let ulp = run.m[i].abs().next_up() - run.m[i].abs();
-        let radius_in_doubles = 0.5 * x[i].wid() / ulp;
+    for (i, (x, m)) in run.tight.x().iter().zip(run.m).enumerate() {
+        let ulp = m.abs().next_up() - m.abs();
+        let radius_in_doubles = 0.5 * x.wid() / ulp;
         assert!(
             radius_in_doubles <= 12.0,
-            "box[{i}] = {} is {radius_in_doubles:.1} doubles in radius",
-            x[i]
+            "box[{i}] = {x} is {radius_in_doubles:.1} doubles in radius"
         );
     }
 }
