@@ -484,19 +484,16 @@ pub struct ContinuationSettings {
     pub tolerance: f64,
 }
 
-/// The share of a failed width's predicted norm that becomes the target: a failure's norm lies
-/// well above the threshold (4.7 against about 3 on the walker's branch at spring 1.3).
-const FAILED_NORM_SHARE: f64 = 0.6;
-
 /// The segment width, steered by the measured contraction `‖I − C·DH‖∞` (steering only: any
 /// widths give valid segments).
 ///
 /// Along a branch the norm grows like a power of the width (about `w^2.2` on the walker's), and a
 /// segment certifies while it stays below a threshold that moves slowly along the branch (about
 /// 3 at spring 1.3). So the next width is the one predicted to reach a target norm, with the
-/// exponent fitted from the last two certified segments. Until a width fails, widths grow by 1.5;
-/// then the target is 0.6 of the norm predicted for the failed width, drifting up by 2% per
-/// success and dropping again at each failure. A failure takes 0.7 of the width.
+/// exponent fitted from the last two certified segments. Until a width fails, widths grow by
+/// `√(1/norm)` (between 1.5 and 4). A failure sets the target to 0.95 of the last certified
+/// segment's norm (or 0.9 of the norm predicted at the failed width, if less); it drifts up by
+/// 1% per success. A failure takes 0.7 of the width.
 struct WidthControl {
     width: f64,
     min: f64,
@@ -532,9 +529,10 @@ impl WidthControl {
         }
         self.last = Some((width, c));
         let grow = match &mut self.target {
-            None => 1.5,
+            // Exploring: fast while the norm is far below 1, where Krawczyk contracts.
+            None => (1.0 / c).sqrt().clamp(1.5, 4.0),
             Some(target) => {
-                *target = target.max(c) * 1.02;
+                *target = target.max(c) * 1.01;
                 (*target / c).powf(1.0 / self.exponent).clamp(0.5, 2.0)
             }
         };
@@ -544,9 +542,10 @@ impl WidthControl {
     /// A segment of width `width` (at most the controller's) failed.
     fn failed(&mut self, width: f64) {
         if let Some((w0, c0)) = self.last {
-            let predicted = FAILED_NORM_SHARE * c0 * (width / w0).powf(self.exponent);
-            if predicted.is_finite() {
-                self.target = Some(self.target.map_or(predicted, |t| t.min(predicted)));
+            let predicted = c0 * (width / w0).powf(self.exponent);
+            let t = (0.95 * c0).min(0.9 * predicted);
+            if t.is_finite() {
+                self.target = Some(self.target.map_or(t, |old| old.min(t)));
             }
         }
         self.width = (width.min(self.width) * 0.7).max(self.min);
