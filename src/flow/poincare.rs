@@ -1325,11 +1325,15 @@ impl<'a> PoincareMap<'a> {
                 }
             }
             h_cap = None;
-            // Advance the set and the C¹ part: x(h) ∈ T(c, h) + x_p(U) h^p + J(H, h) B r.
+            // Advance the set and the C¹ part: x(h) ∈ T(c, h) + x_p(U) h^p + J(H, h) B r, with
+            // T(c, h) − c evaluated without its constant term, so that its rounding errors are
+            // relative to the (small) increment rather than to the state.
             let p = self.settings.order;
             let hp = I::point(h);
             let hpp = (0..p).fold(I::point(1.0), |a, _| a * hp);
-            let centre_end: Vec<I> = horner(&st.centre, p, &hp)
+            let mut increment_series = st.centre.clone();
+            increment_series[0] = vec![zero; n];
+            let increment: Vec<I> = horner(&increment_series, p, &hp)
                 .iter()
                 .zip(&st.remainder)
                 .map(|(&x, &rem)| x + rem * hpp)
@@ -1345,11 +1349,22 @@ impl<'a> PoincareMap<'a> {
                 jt.push(last_row());
             }
             m0 = mat_mul(&jt, &point_mat(&basis));
-            let mut new_c: Vec<I> = centre_end.iter().map(|x| I::point(x.mid())).collect();
-            let mut e: Vec<I> = centre_end
+            // The new centre c' = c + mid(increment) only steers; the offset (c − c') +
+            // increment is enclosed (c − c' is exact for nearby doubles, by Sterbenz's lemma).
+            let moved: Vec<f64> = c[..n]
+                .iter()
+                .zip(&increment)
+                .map(|(x, d)| x.mid() + d.mid())
+                .collect();
+            if moved.iter().any(|x| !x.is_finite()) {
+                return fail("the state left the range of doubles");
+            }
+            let mut new_c: Vec<I> = moved.into_iter().map(I::point).collect();
+            let mut e: Vec<I> = c[..n]
                 .iter()
                 .zip(&new_c)
-                .map(|(&a, &b)| a - b)
+                .zip(&increment)
+                .map(|((&old, &new), &d)| (old - new) + d)
                 .collect();
             if extra == 1 {
                 new_c.push(c[n]);

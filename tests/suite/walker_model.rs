@@ -63,6 +63,30 @@ fn the_library_proves_the_walker_engines_gait_by_symmetric_shooting() {
 }
 
 #[test]
+fn the_generic_pipelines_box_and_half_period_are_no_wider_than_the_engines() {
+    // Issue 12's bar for the walker as a model: no enclosure wider than the engine's.
+    let width = |v: &serde_json::Value| v[1].as_f64().unwrap() - v[0].as_f64().unwrap();
+    let engine = run(&[
+        "certify",
+        &project("proofs/gomes-ruina-2005/params.toml"),
+        "--json",
+    ]);
+    let model = run(&["certify", &project(MODEL_FILE), "--json"]);
+    assert_eq!(code(&engine), 0, "{}", stderr(&engine));
+    assert_eq!(code(&model), 0, "{}", stderr(&model));
+    let (engine, model) = (json(&engine), json(&model));
+    for i in 0..2 {
+        let (e, g) = (width(&engine["box"][i]), width(&model["box"][i]));
+        assert!(
+            g <= e,
+            "unknown {i}: the generic box is {g:e} wide, the engine's {e:e}"
+        );
+    }
+    let (e, g) = (width(&engine["half_period"]), width(&model["half_period"]));
+    assert!(g <= e, "half period: generic {g:e}, engine {e:e}");
+}
+
+#[test]
 fn the_walker_model_file_refuses_what_the_walker_engine_refuses() {
     let d = scratch("walker-model-files");
     let good = std::fs::read_to_string(project(MODEL_FILE)).unwrap();
