@@ -941,20 +941,16 @@ mod tests {
     fn a_failure_shrinks_the_width_below_the_segment_that_failed() {
         // At a piece's end the segment taken may be wider than the controller's width: a
         // failure there must still shrink the next one, or the same remainder is retried forever.
-        let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
-        control.failed(1.8e-4);
-        assert!(
-            control.width <= 0.7 * 1e-4 * (1.0 + 1e-12),
-            "{}",
-            control.width
-        );
-        let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
-        control.failed(5e-5);
-        assert!(
-            control.width <= 0.7 * 5e-5 * (1.0 + 1e-12),
-            "{}",
-            control.width
-        );
+        // (the segment that failed, the largest next width allowed)
+        for (failed, most) in [(1.8e-4, 0.7e-4), (5e-5, 3.5e-5)] {
+            let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
+            control.failed(failed);
+            assert!(
+                control.width <= most * (1.0 + 1e-12),
+                "after {failed:e} failed: {}",
+                control.width
+            );
+        }
     }
 
     #[test]
