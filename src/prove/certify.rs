@@ -288,7 +288,8 @@ pub fn certify(
 /// non-rigorous multiprecision value `H̃(m)` (it only steers: the box and the theorem are proved
 /// for whatever `m` results), so that the tight box is limited by double rounding of `m`, not by
 /// the f64 search's accuracy. That step runs at 80 bits whatever the working precision, beside
-/// the C¹ run over the isolating box (centred on the f64 root, which is within 1e-13 of `m`).
+/// the C¹ run over the isolating box (centred on the f64 root; the step is at most half its
+/// radius, so that `m` stays inside it).
 ///
 /// # Errors
 /// As [`certify`].
@@ -344,7 +345,7 @@ pub fn certify_with(
         let mut m = m0;
         if let (Some(s), Some(pm)) = (point_mp, &params_mp) {
             report("steering in extended precision", 0.0);
-            m = steer_in_extended_precision(pf, &params, pm, s, c, m0);
+            m = steer_in_extended_precision(pf, &params, pm, s, c, m0, 0.5 * r_iso);
         }
         let point = point_enclosure(
             &params,
@@ -460,7 +461,9 @@ pub fn certify_with(
 }
 
 /// One steering Newton step `m − C·H̃(m)` with a non-rigorous multiprecision value `H̃(m)`,
-/// taken only when it is a small correction (the f64 root is already close); else `m`.
+/// taken only when it is a small correction (the f64 root is already close) of at most
+/// `max_step` in each unknown, so that the refined `m` stays well inside the isolating box
+/// centred on the f64 root; else `m`.
 fn steer_in_extended_precision(
     pf: &ParamFile,
     params: &Params<I>,
@@ -468,6 +471,7 @@ fn steer_in_extended_precision(
     s: &MpSettings,
     c: [[f64; 2]; 2],
     m: [f64; 2],
+    max_step: f64,
 ) -> [f64; 2] {
     // The step only has to bring `m` to well within a double's rounding of the root, so an
     // approximate value at `STEERING_BITS` serves for any working precision.
@@ -479,7 +483,8 @@ fn steer_in_extended_precision(
     };
     let step: [f64; 2] = std::array::from_fn(|i| c[i][0] * h[0] + c[i][1] * h[1]);
     let next: [f64; 2] = std::array::from_fn(|i| m[i] - step[i]);
-    if (0..2).all(|i| next[i].is_finite() && step[i].abs() <= 1e-9 * (1.0 + m[i].abs())) {
+    let small = |i: usize| step[i].abs() <= max_step.min(1e-9 * (1.0 + m[i].abs()));
+    if (0..2).all(|i| next[i].is_finite() && small(i)) {
         next
     } else {
         m
