@@ -11,7 +11,7 @@ use walker_prove::flow::taylor::WalkerSeries;
 use walker_prove::models::gomes_ruina::params::ParamFile;
 use walker_prove::models::gomes_ruina::PARAM_NAMES;
 use walker_prove::pictures::plot;
-use walker_prove::prove::certify::{self, Verdict};
+use walker_prove::prove::certify::Verdict;
 use walker_prove::prove::continuation::{
     self as cont, BranchPoint, ContinuationDoc, ContinuationSettings, SegmentOutcome,
     SettingsRecord,
@@ -47,6 +47,11 @@ pub enum ContinueCommand {
         /// Segments tried per piece before the rest of the piece is reported as not attempted.
         #[arg(long, default_value_t = 50)]
         max_segments: usize,
+        /// Bisect a certified segment whose paper's conditions or unilateral contact is
+        /// undecided until its parts are decided or narrower than this (0: never); a verdict
+        /// boundary is then located to a few times this width.
+        #[arg(long, default_value_t = 5e-8)]
+        refine_width: f64,
         /// Pieces certified in parallel (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -100,6 +105,7 @@ pub fn run(c: ContinueCommand) -> ExitCode {
             min_width,
             max_width,
             max_segments,
+            refine_width,
             threads,
             shard,
             survey,
@@ -126,6 +132,7 @@ pub fn run(c: ContinueCommand) -> ExitCode {
                 min_width,
                 max_width,
                 max_segments,
+                refine_width,
                 threads,
                 shard,
             };
@@ -169,6 +176,7 @@ struct Request {
     min_width: f64,
     max_width: f64,
     max_segments: usize,
+    refine_width: f64,
     threads: Option<usize>,
     shard: Option<String>,
     survey: usize,
@@ -234,9 +242,10 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
         || r.min_width > r.width
         || r.width > r.max_width
         || r.max_segments == 0
+        || !(r.refine_width.is_finite() && r.refine_width >= 0.0)
     {
         return Err(bad(
-            "the widths must be positive with --min-width ≤ --width ≤ --max-width, and --max-segments ≥ 1"
+            "the widths must be positive with --min-width ≤ --width ≤ --max-width, --refine-width ≥ 0, and --max-segments ≥ 1"
                 .into(),
         ));
     }
@@ -271,8 +280,9 @@ fn cmd_continue(r: &Request) -> Result<ContinuationDoc, ExitCode> {
         max_width: r.max_width,
         max_segments: r.max_segments,
         threads,
-        enclose: certify::settings_from(&pf),
+        enclose: cont::segment_settings(),
         tolerance: pf.search.tolerance,
+        refine_width: r.refine_width,
     };
     let started = Instant::now();
     let ws = WalkerSeries::new();

@@ -1430,6 +1430,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             .intersect(I::new(0.0, h_y).expect("h_y > 0"))
             .ok_or_else(empty)?;
         let mut f_between = f_y;
+        let mut between = ap.y;
         for _refinement in 0..2 {
             let dt_hull = (offset - I::point(s_cross)).hull(I::zero());
             // Both Z and the a-priori box hold the states between s̃ and the crossing, and both
@@ -1444,6 +1445,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             if !f_z[0].is_certainly_negative() {
                 break;
             }
+            between = z;
             h1 = h1.intersect(h_of(1, f_z[1] / f_z[0])).ok_or_else(empty)?;
             h2 = h2.intersect(h_of(2, f_z[2] / f_z[0])).ok_or_else(empty)?;
             offset = offset
@@ -1451,6 +1453,20 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 .ok_or_else(empty)?;
             for i in 0..6 {
                 f_between[i] = f_z[i].intersect(f_between[i]).ok_or_else(empty)?;
+            }
+        }
+        if let Some(dir) = self.param.as_ref() {
+            let along = SetAt {
+                ys: &ys,
+                a: &a_s,
+                ak: &ak_s,
+                ak2: &ak2_s,
+            };
+            if let Some([s1, s2]) =
+                self.section_to_second_order(dir, set, &along, &xs_hull, &ap.y, &between)
+            {
+                h1 = h1.intersect(s1).ok_or_else(empty)?;
+                h2 = h2.intersect(s2).ok_or_else(empty)?;
             }
         }
         let crossing_time = t + offset;
@@ -1477,12 +1493,33 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             let grad_tau: [I; 2] =
                 std::array::from_fn(|j| -((d0[0][j] + d1[0][j] * set.dk) / f[0]));
             grad = Some(grad_tau);
-            Some(std::array::from_fn(|i| {
+            // The projection P (I − f e_θ1ᵀ/θ̇1), with ρ split as mid(ρ) + (ρ − mid ρ), applied
+            // to the rows of J B before they multiply R_V: rows whose wide parts cancel under the
+            // projection are combined before R_V's widths enter (4x tighter in DH's first row on
+            // the walker's branch), and only ρ's own width meets the θ1 row of DΦ E.
+            let project = |b: &IMat, i: usize, rho: I| -> [I; 6] {
+                std::array::from_fn(|k| b[1 + i][k] - rho * b[0][k])
+            };
+            let times = |row: &[I; 6], v: &IJac, j: usize| -> I {
+                (0..6).fold(I::zero(), |acc, k| acc + row[k] * v[k][j])
+            };
+            // Both forms enclose the same DH: they are intersected, and disjoint ones fail.
+            let mut dh = [[I::zero(); 2]; 2];
+            for (i, row) in dh.iter_mut().enumerate() {
                 let rho = f[1 + i] / f[0];
-                std::array::from_fn(|j| {
-                    (d0[1 + i][j] - rho * d0[0][j]) + (d1[1 + i][j] - rho * d1[0][j]) * set.dk
-                })
-            }))
+                let rho_mid = I::point(rho.mid());
+                let (p0, p1) = (project(&b0, i, rho_mid), project(&b1, i, rho_mid));
+                for (j, entry) in row.iter_mut().enumerate() {
+                    let direct =
+                        (d0[1 + i][j] - rho * d0[0][j]) + (d1[1 + i][j] - rho * d1[0][j]) * set.dk;
+                    let projected = times(&p0, ve, j)
+                        + times(&p1, v1, j) * d2
+                        + (times(&p0, v1, j) + times(&p1, ve, j)) * set.dk
+                        - (rho - rho_mid) * (d0[0][j] + d1[0][j] * set.dk);
+                    *entry = direct.intersect(projected).ok_or_else(empty)?;
+                }
+            }
+            Some(dh)
         } else if c1 {
             // DΦ at τ: J_S V_k with J_S = Σ V_[i](hull) S^i + S^{q+1} V_[q+1](Y, W).
             let j_step = self.jacobian_at(&over_set, &ap, offset);
@@ -1513,6 +1550,112 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
             order: p,
             apriori_iterations: self.apriori_iterations.load(Ordering::Relaxed),
         })
+    }
+}
+
+/// The affine form `ys + A r + a_κ Δ + a_κκ Δ²` of the set at the predicted crossing offset.
+struct SetAt<'s> {
+    ys: &'s IVec,
+    a: &'s IMat,
+    ak: &'s IVec,
+    ak2: &'s IVec,
+}
+
+impl<D: Dynamics> FlowEncloser<'_, D> {
+    /// `H_j = x_j(τ)` (`j` = 1, 2) over the set, to second order in `Δ = κ − κ0`, so that its
+    /// enclosure shrinks like `δ³` rather than `δ²`.
+    ///
+    /// Along one solution (κ fixed), with θ = θ1 as the independent variable near the section
+    /// (θ̇1 < 0 on the a-priori box `Y`), `x_j` has `dx_j/dθ = ρ_j = ẋ_j/θ̇1` and
+    /// `d²x_j/dθ² = σ_j = (∇_x ρ_j · ẋ)/θ̇1`; so, with `θ_s = θ1(s̃)`,
+    ///
+    /// `x_j(τ) = x_j(s̃) − θ_s ρ_j(x(s̃), κ) + ½ θ_s² σ_j(ξ)`, `ξ` between `s̃` and `τ` (in `Z`),
+    ///
+    /// and by the mean value theorem on the segment from `(x̂, κ0)` to `(x(s̃), κ)`, inside
+    /// `X × K` (`X` = the set's hull at `s̃`, within `Y`),
+    /// `ρ_j(x(s̃), κ) = ρ_j(x̂, κ0) + ∇_x ρ_j(X, K)·(x(s̃) − x̂) + ∂_κ ρ_j(X, K) Δ`.
+    ///
+    /// Every factor is an affine form in `(r, Δ)`; the products are expanded and their `Δ²`
+    /// terms gathered into one coefficient, whose width is of order `δ`. The first-order form
+    /// (ρ over all of `Z`) wraps `θ_s ∝ Δ` against `ρ`'s own `Δ`-width, a `δ²` term. `None`
+    /// when a quotient's denominator is not certainly negative (the caller keeps the
+    /// first-order enclosure, which holds in any case).
+    fn section_to_second_order(
+        &self,
+        dir: &ParameterDirection,
+        set: &LohnerSet,
+        at: &SetAt,
+        xs_hull: &IVec,
+        apriori: &IVec,
+        between: &IVec,
+    ) -> Option<[I; 2]> {
+        let mut x = [I::zero(); 6];
+        for i in 0..6 {
+            x[i] = xs_hull[i].intersect(apriori[i])?;
+        }
+        let dk = set.dk;
+        let d2 = dk.sqr();
+        let identity = identity_imat();
+        // ρ_j and its gradients over X × K: ∇ρ_j = (∇f_j − ρ_j ∇f_0)/f_0.
+        let jx = self
+            .ws
+            .vector_field(&self.params_dual, &dual_seed(&x, &identity));
+        let kx = self
+            .ws
+            .vector_field(&dir.params_kdual, &x.map(Dual::constant));
+        let f0 = jx[0].v;
+        if !f0.is_certainly_negative() || !kx[0].v.is_certainly_negative() {
+            return None;
+        }
+        let hat: IVec = std::array::from_fn(|i| I::point(x[i].mid()));
+        let f_hat = self.ws.vector_field(&dir.params_centre, &hat);
+        if !f_hat[0].is_certainly_negative() {
+            return None;
+        }
+        // σ_j over Z (κ over K): (∇ρ_j(Z) · f(Z)) / f_0(Z).
+        let jz = self
+            .ws
+            .vector_field(&self.params_dual, &dual_seed(between, &identity));
+        let fz0 = jz[0].v;
+        if !fz0.is_certainly_negative() {
+            return None;
+        }
+        // θ_s = t_a + t_b Δ and x(s̃) − x̂ = e + (a_κ + a_κκ Δ) Δ.
+        let row = |i: usize| {
+            let mut acc = at.ys[i];
+            for k in 0..6 {
+                acc += at.a[i][k] * set.r[k];
+            }
+            acc
+        };
+        let t_a = row(0);
+        let t_b = at.ak[0] + at.ak2[0] * dk;
+        let e: IVec = std::array::from_fn(|i| row(i) - hat[i]);
+        let slope: IVec = std::array::from_fn(|i| at.ak[i] + at.ak2[i] * dk);
+        let half = I::point(0.5);
+        Some(std::array::from_fn(|n| {
+            let j = n + 1;
+            let rho_x = jx[j].v / f0;
+            let grad: [I; 6] = std::array::from_fn(|k| (jx[j].d[k] - rho_x * jx[0].d[k]) / f0);
+            let grad_k = (kx[j].d[0] - (kx[j].v / kx[0].v) * kx[0].d[0]) / kx[0].v;
+            let rho_z = jz[j].v / fz0;
+            let sigma = (0..6).fold(I::zero(), |acc, k| {
+                acc + (jz[j].d[k] - rho_z * jz[0].d[k]) / fz0 * jz[k].v
+            }) / fz0;
+            let rho_hat = f_hat[j] / f_hat[0];
+            let u_a = (0..6).fold(I::zero(), |acc, i| acc + grad[i] * e[i]);
+            let u_b = (0..6).fold(grad_k, |acc, i| acc + grad[i] * slope[i]);
+            // x_j(s̃) − ρ̂ θ_s without its Δ² part, with the coefficients of r combined.
+            let mut base = at.ys[j] - rho_hat * at.ys[0];
+            for k in 0..6 {
+                base += (at.a[j][k] - rho_hat * at.a[0][k]) * set.r[k];
+            }
+            base += (at.ak[j] - rho_hat * at.ak[0]) * dk;
+            let c2 = (at.ak2[j] - rho_hat * at.ak2[0]) - t_b * u_b + half * sigma * t_b.sqr();
+            base - t_a * u_a - (t_a * u_b + t_b * u_a) * dk
+                + half * sigma * (t_a.sqr() + I::point(2.0) * t_a * t_b * dk)
+                + c2 * d2
+        }))
     }
 }
 

@@ -465,6 +465,21 @@ pub fn certify_segment(
     fail(last)
 }
 
+/// The integrator's settings for continuation segments: Taylor order 14, the C¹ run's at 8, and
+/// a step tolerance of 1e-13. A segment's enclosures are about 1e-7 wide, so the single gait's
+/// 1e-18 tolerance and order 20 only cost time: measured on one segment of width 1.6e-4 at
+/// spring 1.3, these take 0.51 s against 0.67 s, with a slightly smaller `‖I − C·D_yG‖` (more,
+/// shorter steps wrap less). Recorded in every document and re-run by `verify`.
+pub fn segment_settings() -> EncloseSettings {
+    EncloseSettings {
+        order: 14,
+        jacobian_order: 8,
+        point_jacobian_order: 4,
+        step_tolerance: 1e-13,
+        ..EncloseSettings::default()
+    }
+}
+
 /// How a run covers its range.
 #[derive(Clone, Debug)]
 pub struct ContinuationSettings {
@@ -482,6 +497,10 @@ pub struct ContinuationSettings {
     pub threads: usize,
     pub enclose: EncloseSettings,
     pub tolerance: f64,
+    /// A certified segment whose paper's conditions or unilateral contact is undecided is
+    /// bisected until its parts are decided or narrower than this (0: never), so that a verdict
+    /// boundary is located to a few times this width.
+    pub refine_width: f64,
 }
 
 /// The segment width, steered by the measured contraction `‖I − C·DH‖∞` (steering only: any
@@ -628,7 +647,13 @@ pub fn run_piece(
         } else {
             failures_in_a_row += 1;
         }
-        out.push(seg);
+        let mut budget = REFINEMENTS_PER_SEGMENT;
+        let parts = refine(ws, params, p64, &centre_bp, seg, s, &mut budget);
+        if up {
+            out.extend(parts);
+        } else {
+            out.extend(parts.into_iter().rev());
+        }
         k = next;
         bp = centre_bp;
         progress(k);
@@ -647,6 +672,58 @@ pub fn run_piece(
         }
     }
     out
+}
+
+/// The most segments certified while refining one segment.
+const REFINEMENTS_PER_SEGMENT: usize = 400;
+
+/// Whether a verdict that bisection can decide (the paper's conditions, unilateral contact) is
+/// undecided on a certified segment.
+fn undecided(seg: &Segment) -> bool {
+    seg.outcome == SegmentOutcome::Certified
+        && (seg.admissible == Some(Verdict::Undecided)
+            || seg.unilateral == Some(Verdict::Undecided))
+}
+
+/// Bisect a certified segment with an undecided verdict until every part is decided or narrower
+/// than `s.refine_width`, each half certified afresh around its own branch point (found from
+/// `bp`, the segment's). A half that does not certify, or an exhausted `budget`, leaves its
+/// parent as it was. Returns the parts in increasing order of the parameter.
+fn refine(
+    ws: &WalkerSeries,
+    params: &Params<I>,
+    p64: &Params<f64>,
+    bp: &BranchPoint,
+    seg: Segment,
+    s: &ContinuationSettings,
+    budget: &mut usize,
+) -> Vec<Segment> {
+    let mid = seg.lo + 0.5 * (seg.hi - seg.lo);
+    if !undecided(&seg)
+        || seg.width() <= s.refine_width
+        || *budget < 2
+        || !(seg.lo < mid && mid < seg.hi)
+    {
+        return vec![seg];
+    }
+    *budget -= 2;
+    let mut halves = Vec::with_capacity(2);
+    for (a, b) in [(seg.lo, mid), (mid, seg.hi)] {
+        let centre = a + 0.5 * (b - a);
+        let Ok(at) = branch_point(ws, p64, s.index, centre, predict(bp, centre), s.tolerance)
+        else {
+            return vec![seg];
+        };
+        let half = certify_segment(params, s.index, a, b, &at, &s.enclose);
+        if half.outcome != SegmentOutcome::Certified {
+            return vec![seg];
+        }
+        halves.push((half, at));
+    }
+    halves
+        .into_iter()
+        .flat_map(|(half, at)| refine(ws, params, p64, &at, half, s, budget))
+        .collect()
 }
 
 /// Split `[from, to]` into pieces that each start next to `start` (the parameter value whose

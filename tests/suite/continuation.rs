@@ -700,3 +700,96 @@ fn every_refined_normal_force_piece_bounds_the_force_along_an_independent_trajec
     }
     assert!(sampled > 400, "{sampled} samples");
 }
+
+/// The tube's enclosures against independent f64 evaluations at spring 1.3.
+/// - On a thin tube of width 4e-5, where `G(0, κ)` is a parabola in `κ − κ0` (the tube
+///   follows the branch's tangent) and its enclosure is within a few times the parabola's
+///   height, `G(0, κ)` and `DH(0, κ)` must contain the f64 `H` and `DH` on the tube's centre
+///   line.
+/// - On a segment of width 2.4e-4 (about the widths continuation now takes there; before the
+///   crossing was enclosed to second order in the parameter and DH projected before the
+///   Jacobian's widths enter, segments there stopped near 1.9e-4), `DH` over the tube with an
+///   offset box `Y` must contain the f64 `DH` at the centre and corners of `Y`, and the segment
+///   certifies (`K(Y) ⊂ int Y`).
+#[test]
+fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
+    use walker_prove::arith::interval::Interval as I;
+    use walker_prove::flow::enclose::{FlowEncloser, LohnerSet, ParameterDirection};
+    use walker_prove::models::gomes_ruina::{self as model, Params};
+    use walker_prove::studies::search::{self, TaylorControl};
+    const EMBEDDING: [[f64; 2]; 6] = [
+        [1.0, 0.0],
+        [-1.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 1.0],
+    ];
+    let pf = ParamFile::read(PAPER).unwrap();
+    let ws = WalkerSeries::new();
+    let p64 = pf.params_f64();
+    let index = continuation::parameter_index("spring").unwrap();
+    let start = continuation::branch_point(&ws, &p64, index, 1.5, pf.guess_f64(), 1e-13).unwrap();
+    let bp = continuation::track_branch(&ws, &p64, index, &start, 1.3, 1e-13).unwrap();
+    let settings = continuation::segment_settings();
+    let t = bp.tangent;
+    let ctl = TaylorControl::default();
+    let inside = |what: &str, e: I, v: f64, slack: f64| {
+        assert!(
+            e.inf() - slack <= v && v <= e.sup() + slack,
+            "{what} = {v} outside {e}"
+        );
+    };
+    for (half_width, r) in [(2e-5, [0.0, 0.0]), (1.2e-4, [2e-7, 2.5e-6])] {
+        let (lo, hi) = (1.3 - half_width, 1.3 + half_width);
+        let mut a = pf.params_interval().to_array();
+        a[index] = I::new(lo, hi).unwrap();
+        let sp = Params::from_array(a);
+        let dir = ParameterDirection::new(&sp, index, 1.3).unwrap();
+        let offset = dir.offset;
+        let enc = FlowEncloser::new(&sp, settings.clone()).with_parameter(dir);
+        let y = [I::new(-r[0], r[0]).unwrap(), I::new(-r[1], r[1]).unwrap()];
+        let x = model::symmetric_initial_state(
+            I::point(bp.root[0]) + y[0],
+            I::point(bp.root[1]) + y[1],
+        );
+        let set = LohnerSet::from_box_along(&x, [t[0], -t[0], 0.0, 0.0, 0.0, t[1]], offset);
+        let e = enc.enclose_set(set, &EMBEDDING, true, |_| {}).unwrap();
+        let dh = e.dh.unwrap();
+        let mut pk = p64.to_array();
+        for k in 0..=16 {
+            let kappa = lo + (hi - lo) * k as f64 / 16.0;
+            pk[index] = kappa;
+            let p = Params::from_array(pk);
+            let d = kappa - 1.3;
+            let line = [bp.root[0] + t[0] * d, bp.root[1] + t[1] * d];
+            let corners: &[(f64, f64)] = if r[0] == 0.0 {
+                &[(0.0, 0.0)]
+            } else {
+                &[
+                    (0.0, 0.0),
+                    (1.0, 1.0),
+                    (1.0, -1.0),
+                    (-1.0, 1.0),
+                    (-1.0, -1.0),
+                ]
+            };
+            for &(s0, s1) in corners {
+                let x = [line[0] + s0 * r[0], line[1] + s1 * r[1]];
+                let f = search::shooting_map_taylor(&ws, &p, x, &ctl).unwrap();
+                for i in 0..2 {
+                    if r[0] == 0.0 {
+                        inside(&format!("H[{i}] at κ = {kappa}"), e.h[i], f.h[i], 1e-13);
+                    }
+                    for j in 0..2 {
+                        let what = format!("DH[{i}][{j}] at κ = {kappa}, y = ({s0}, {s1})");
+                        inside(&what, dh[i][j], f.dh.unwrap()[i][j], 1e-9);
+                    }
+                }
+            }
+        }
+    }
+    let (lo, hi) = (1.3 - 1.2e-4, 1.3 + 1.2e-4);
+    let seg = continuation::certify_segment(&pf.params_interval(), index, lo, hi, &bp, &settings);
+    assert_eq!(seg.outcome, SegmentOutcome::Certified, "{:?}", seg.reason);
+}
