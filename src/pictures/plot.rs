@@ -850,6 +850,20 @@ fn draw_branch(doc: &crate::prove::continuation::ContinuationDoc, path: &Path) -
         .iter()
         .filter(|s| s.outcome == SegmentOutcome::Certified)
         .collect();
+    // A long branch is drawn from about MAX_DRAWN evenly spaced segments, and every segment
+    // whose colour differs from a neighbour's (a picture, not a claim: the document holds all).
+    const MAX_DRAWN: usize = 2500;
+    let step = (certified.len() / MAX_DRAWN).max(1);
+    let certified: Vec<_> = (0..certified.len())
+        .filter(|&i| {
+            let c = colour(certified[i]);
+            i % step == 0
+                || (i > 0 && colour(certified[i - 1]) != c)
+                || (i + 1 < certified.len() && colour(certified[i + 1]) != c)
+        })
+        .map(|i| certified[i])
+        .collect();
+    let tried: Vec<_> = tried.iter().copied().step_by(step).collect();
     let boundaries = crate::prove::continuation::verdict_boundaries(&doc.segments);
     for (k, (area, (label, pick))) in panels
         .iter()
@@ -1014,14 +1028,22 @@ fn draw_branch(doc: &crate::prove::continuation::ContinuationDoc, path: &Path) -
         .label_style((FONT, 12))
         .draw()?;
     let min_w = 2.0 * (r_hi - r_lo) / 1100.0;
-    chart.draw_series(doc.segments.iter().map(|s| {
+    // Runs of adjacent segments of one colour as one rectangle each.
+    let mut runs: Vec<(f64, f64, RGBColor)> = Vec::new();
+    for s in &doc.segments {
         let c = match s.outcome {
             SegmentOutcome::Certified => colour(s),
             SegmentOutcome::NotCertified => BLACK,
             SegmentOutcome::NotAttempted => RGBColor(210, 210, 210),
         };
-        let w = (s.hi - s.lo).max(min_w);
-        let x0 = (s.lo + s.hi) / 2.0 - w / 2.0;
+        match runs.last_mut() {
+            Some((_, hi, rc)) if *hi == s.lo && *rc == c => *hi = s.hi,
+            _ => runs.push((s.lo, s.hi, c)),
+        }
+    }
+    chart.draw_series(runs.iter().map(|&(lo, hi, c)| {
+        let w = (hi - lo).max(min_w);
+        let x0 = (lo + hi) / 2.0 - w / 2.0;
         Rectangle::new([(x0, 0.1), (x0 + w, 0.9)], c.filled())
     }))?;
     root.present()?;

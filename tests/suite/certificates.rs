@@ -12,7 +12,7 @@
 //! * A theorem certificate (`walker-prove theorem certificate`) sits beside its `region.toml`,
 //!   and its `region_text` is that file verbatim.
 //! * A continuation document (`walker-prove continuation`, e.g.
-//!   `certificate-continuation-spring.json`) sits beside the `params.toml` it was made from; a
+//!   `certificate-continuation-branch.json`) sits beside the `params.toml` it was made from; a
 //!   sample of its certified segments is re-proved here (every verdict boundary and two more;
 //!   `.ci/run` re-proves more), and a shipped one must cover its whole range (a survey,
 //!   `--survey N`, certifies spots by design).

@@ -777,13 +777,13 @@ fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
             for &(s0, s1) in corners {
                 let x = [line[0] + s0 * r[0], line[1] + s1 * r[1]];
                 let f = search::shooting_map_taylor(&ws, &p, x, &ctl).unwrap();
-                for i in 0..2 {
+                for (i, row) in dh.iter().enumerate() {
                     if r[0] == 0.0 {
                         inside(&format!("H[{i}] at κ = {kappa}"), e.h[i], f.h[i], 1e-13);
                     }
-                    for j in 0..2 {
+                    for (j, &e) in row.iter().enumerate() {
                         let what = format!("DH[{i}][{j}] at κ = {kappa}, y = ({s0}, {s1})");
-                        inside(&what, dh[i][j], f.dh.unwrap()[i][j], 1e-9);
+                        inside(&what, e, f.dh.unwrap()[i][j], 1e-9);
                     }
                 }
             }
@@ -792,4 +792,51 @@ fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
     let (lo, hi) = (1.3 - 1.2e-4, 1.3 + 1.2e-4);
     let seg = continuation::certify_segment(&pf.params_interval(), index, lo, hi, &bp, &settings);
     assert_eq!(seg.outcome, SegmentOutcome::Certified, "{:?}", seg.reason);
+}
+
+/// Issue 11, section 2: the whole branch in one document. It certifies spring ∈ [0.85, 3.6]
+/// throughout (a unique gait in its tube for every spring) and locates each verdict change
+/// inside 1e-6: admissibility twice (violated → holds near 1.2479456, holds → violated near
+/// 3.3362975) and unilateral contact once (holds → violated near 0.977513). So, from its claims
+/// (which `verify` re-proves: every boundary segment in the tests and CI, all of them with
+/// `--full`): the paper's conditions hold for every spring in [K1⁺, K2⁻] and the ground must
+/// pull there, and they fail, proved, on [0.85, K1⁻] and [K2⁺, 3.6].
+#[test]
+fn the_whole_branch_is_certified_and_its_admissible_range_located() {
+    use walker_prove::prove::certify::Verdict;
+    let path = format!(
+        "{}/proofs/gomes-ruina-2005/certificate-continuation-branch.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let doc: continuation::ContinuationDoc =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!((doc.from.as_str(), doc.to.as_str()), ("0.85", "3.6"));
+    assert!(doc.certified_throughout(), "certified over the whole range");
+    let b = continuation::verdict_boundaries(&doc.segments);
+    let of = |v: &str| -> Vec<_> { b.iter().filter(|x| x.verdict == v).collect() };
+    let (adm, uni) = (of("admissible"), of("unilateral"));
+    assert_eq!(adm.len(), 2, "{adm:?}");
+    assert_eq!(uni.len(), 1, "{uni:?}");
+    for (x, before, after, near) in [
+        (adm[0], Verdict::Violated, Verdict::Holds, 1.2479456),
+        (adm[1], Verdict::Holds, Verdict::Violated, 3.3362975),
+        (uni[0], Verdict::Holds, Verdict::Violated, 0.977513),
+    ] {
+        assert_eq!((x.before, x.after), (before, after), "{x:?}");
+        assert!(x.width() <= 1e-6, "{x:?}: width {}", x.width());
+        assert!((x.lo - near).abs() < 2e-6, "{x:?}");
+    }
+    let (k1, k2) = (adm[0], adm[1]);
+    for s in &doc.segments {
+        if s.hi <= k1.lo || s.lo >= k2.hi {
+            assert_eq!(s.admissible, Some(Verdict::Violated), "{s:?}");
+        } else if s.lo >= k1.hi && s.hi <= k2.lo {
+            assert_eq!(s.admissible, Some(Verdict::Holds), "{s:?}");
+            assert_eq!(
+                s.unilateral,
+                Some(Verdict::Violated),
+                "the ground must pull: {s:?}"
+            );
+        }
+    }
 }
