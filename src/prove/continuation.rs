@@ -50,7 +50,7 @@ use crate::studies::search::{self, SearchError, TaylorControl};
 use serde::{Deserialize, Serialize};
 
 /// `E`: the initial state's Jacobian with respect to `(half_phi, torso_rate)`.
-const EMBEDDING: [[f64; 2]; 6] = [
+pub const EMBEDDING: [[f64; 2]; 6] = [
     [1.0, 0.0],
     [-1.0, 0.0],
     [0.0, 0.0],

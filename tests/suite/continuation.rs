@@ -716,15 +716,8 @@ fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
     use walker_prove::arith::interval::Interval as I;
     use walker_prove::flow::enclose::{FlowEncloser, LohnerSet, ParameterDirection};
     use walker_prove::models::gomes_ruina::{self as model, Params};
+    use walker_prove::prove::continuation::EMBEDDING;
     use walker_prove::studies::search::{self, TaylorControl};
-    const EMBEDDING: [[f64; 2]; 6] = [
-        [1.0, 0.0],
-        [-1.0, 0.0],
-        [0.0, 0.0],
-        [0.0, 0.0],
-        [0.0, 0.0],
-        [0.0, 1.0],
-    ];
     let pf = ParamFile::read(PAPER).unwrap();
     let ws = WalkerSeries::new();
     let p64 = pf.params_f64();
