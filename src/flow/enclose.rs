@@ -1621,13 +1621,7 @@ impl<D: Dynamics> FlowEncloser<'_, D> {
             return None;
         }
         // θ_s = t_a + t_b Δ and x(s̃) − x̂ = e + (a_κ + a_κκ Δ) Δ.
-        let row = |i: usize| {
-            let mut acc = at.ys[i];
-            for k in 0..6 {
-                acc += at.a[i][k] * set.r[k];
-            }
-            acc
-        };
+        let row = |i: usize| affine_row(at.ys, at.a, &set.r, i);
         let t_a = row(0);
         let t_b = at.ak[0] + at.ak2[0] * dk;
         let e: IVec = std::array::from_fn(|i| row(i) - hat[i]);
