@@ -29,6 +29,12 @@ pub enum SearchError {
     NewtonDiverged { iterations: usize, residual: f64 },
     #[error("the Jacobian of H is singular at ({a}, {w})")]
     SingularJacobian { a: f64, w: f64 },
+    #[error("Newton at parameter {kappa} lands {distance:.3e} from the tangent's prediction even for a step of {step:.1e} (a fold, or another branch?)")]
+    OffTheBranch {
+        kappa: f64,
+        distance: f64,
+        step: f64,
+    },
 }
 
 /// Integration method of the f64 modes.

@@ -352,6 +352,35 @@ fn unusable_requests_exit_2() {
 }
 
 #[test]
+fn long_tracking_steps_land_on_the_branch_short_steps_follow() {
+    // track_branch takes steps up to 0.1 from the file's spring 1.5; stepping Newton by 0.01
+    // from the same start, each from the last root, must reach the same roots at both ends of
+    // the branch's certified range.
+    let pf = ParamFile::read(PAPER).unwrap();
+    let ws = WalkerSeries::new();
+    let p64 = pf.params_f64();
+    let index = continuation::parameter_index("spring").unwrap();
+    let start = continuation::branch_point(&ws, &p64, index, 1.5, pf.guess_f64(), 1e-13).unwrap();
+    for (end, steps) in [(0.85, 65), (3.6, 210)] {
+        let long = continuation::track_branch(&ws, &p64, index, &start, end, 1e-13).unwrap();
+        let mut short = start.clone();
+        for k in 1..=steps {
+            let kappa = 1.5 + (end - 1.5) * k as f64 / steps as f64;
+            short = continuation::branch_point(&ws, &p64, index, kappa, short.root, 1e-13).unwrap();
+        }
+        assert_eq!(long.kappa, end);
+        for i in 0..2 {
+            assert!(
+                (long.root[i] - short.root[i]).abs() < 1e-10,
+                "at spring {end}: {:?} against {:?}",
+                long.root,
+                short.root
+            );
+        }
+    }
+}
+
+#[test]
 fn independent_f64_roots_lie_in_the_certified_tube() {
     // The tube claims: for every κ of the segment the gait is at x0 + x′(κ − κ0) + y, y ∈ Y.
     // Newton at parameter values across the segment (from a guess off the tube) must land there.
