@@ -94,24 +94,33 @@ fn enclosures(c: &mut Criterion) {
         })
     });
     // One continuation segment of width 1e-4 in the spring at the published gait: the thin tube,
-    // the C¹ tube and Krawczyk (issue 6); the f64 branch point is computed outside the loop.
+    // the C¹ tube and Krawczyk (issue 6); the f64 branch point is computed outside the loop. With
+    // the single gait's settings, and with `continue`'s own (`continuation::segment_settings`).
     let index = continuation::parameter_index("spring").expect("a parameter");
     let bp = continuation::branch_point(&ws, &pmid, index, 1.5, m, pf.search.tolerance)
         .expect("the branch point");
-    g.bench_function("continuation segment, width 1e-4", |b| {
-        b.iter(|| {
-            let s = continuation::certify_segment(
-                black_box(&params),
-                index,
-                1.5 - 5e-5,
-                1.5 + 5e-5,
-                &bp,
-                &settings,
-            );
-            assert_eq!(s.outcome, continuation::SegmentOutcome::Certified);
-            black_box(s)
-        })
-    });
+    for (name, settings) in [
+        ("continuation segment, width 1e-4", settings.clone()),
+        (
+            "continuation segment, width 1e-4, continue's settings",
+            continuation::segment_settings(),
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let s = continuation::certify_segment(
+                    black_box(&params),
+                    index,
+                    1.5 - 5e-5,
+                    1.5 + 5e-5,
+                    &bp,
+                    &settings,
+                );
+                assert_eq!(s.outcome, continuation::SegmentOutcome::Certified);
+                black_box(s)
+            })
+        });
+    }
     g.finish();
 }
 

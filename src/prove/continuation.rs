@@ -401,42 +401,25 @@ pub fn certify_segment(
     bp: &BranchPoint,
     settings: &EncloseSettings,
 ) -> Segment {
-    certify_segment_measured(params, index, lo, hi, bp, settings).0
-}
-
-/// [`certify_segment`], with the last `‖I − C·DH‖∞` computed when the segment failed after its
-/// C¹ run (steering for the width: the norm at which this stretch stops certifying).
-fn certify_segment_measured(
-    params: &Params<I>,
-    index: usize,
-    lo: f64,
-    hi: f64,
-    bp: &BranchPoint,
-    settings: &EncloseSettings,
-) -> (Segment, Option<f64>) {
     let start = std::time::Instant::now();
-    let mut norm = None;
-    let fail = |why: String, norm: Option<f64>| {
+    let fail = |why: String| {
         let mut s = Segment::unproved(lo, hi, bp, SegmentOutcome::NotCertified, why);
         s.seconds = start.elapsed().as_secs_f64();
-        (s, norm)
+        s
     };
     let Some(c) = inverse2(bp.dh) else {
-        return fail(
-            "DH is singular at the f64 branch point (a fold?)".into(),
-            None,
-        );
+        return fail("DH is singular at the f64 branch point (a fold?)".into());
     };
     let Some(sp) = segment_params(params, index, lo, hi) else {
-        return fail("empty parameter interval".into(), None);
+        return fail("empty parameter interval".into());
     };
     let tube = match Tube::new(&sp, index, bp.kappa, bp.root, bp.tangent, settings) {
         Ok(t) => t,
-        Err(e) => return fail(e, norm),
+        Err(e) => return fail(e),
     };
     let g0 = match tube.g0() {
         Ok(g) => g,
-        Err(e) => return fail(e, norm),
+        Err(e) => return fail(e),
     };
     // Y from 2 |C·G(0, [κ])|, then inflated from K at most twice (ε-inflation).
     let cg = |i: usize| {
@@ -452,16 +435,15 @@ fn certify_segment_measured(
     for _attempt in 0..3 {
         let (Some(y0), Some(y1)) = (I::new(-radius[0], radius[0]), I::new(-radius[1], radius[1]))
         else {
-            return fail("non-finite offset box".into(), norm);
+            return fail("non-finite offset box".into());
         };
         let y = [y0, y1];
         let proof = match tube.prove(&sp, g0, y, c) {
             Ok(p) => p,
-            Err(e) => return fail(e, norm),
+            Err(e) => return fail(e),
         };
-        norm = Some(proof.contraction);
         if let (true, Some(cond)) = (proof.krawczyk.is_unique(), &proof.conditions) {
-            let segment = Segment {
+            return Segment {
                 lo,
                 hi,
                 centre: bp.kappa,
@@ -483,7 +465,6 @@ fn certify_segment_measured(
                 torso_rate: Some(pair(proof.tube[1])),
                 seconds: start.elapsed().as_secs_f64(),
             };
-            return (segment, None);
         }
         last = match &proof.krawczyk {
             KrawczykOutcome::Inconclusive { reason, .. } => reason.clone(),
@@ -499,7 +480,7 @@ fn certify_segment_measured(
             radius[1].max(1.5 * k[1].mag()),
         ];
     }
-    fail(last, norm)
+    fail(last)
 }
 
 /// The integrator's settings for continuation segments: Taylor order 14, the C¹ run's at 8, and
@@ -547,11 +528,9 @@ pub struct ContinuationSettings {
 /// segment certifies while it stays below a threshold that moves slowly along the branch (about
 /// 3 at spring 1.3). So the next width is the one predicted to reach a target norm, with the
 /// exponent fitted from the last two certified segments. Until a width fails, widths grow by
-/// `√(1/norm)` (between 1.5 and 8). A failure sets the target to the geometric mean of the
-/// last certified segment's norm and the failed one's (at most twice the first and 0.9 of the
-/// second; without a failed norm, 0.95 of the certified one or 0.9 of the norm predicted at the
-/// failed width, if less), and at most 0.97 of the target before; it drifts up by 1% per
-/// success. A failure takes 0.7 of the width.
+/// `√(1/norm)` (between 1.5 and 4). A failure sets the target to 0.95 of the last certified
+/// segment's norm (or 0.9 of the norm predicted at the failed width, if less); it drifts up by
+/// 1% per success. A failure takes 0.7 of the width.
 struct WidthControl {
     width: f64,
     min: f64,
@@ -588,7 +567,7 @@ impl WidthControl {
         self.last = Some((width, c));
         let grow = match &mut self.target {
             // Exploring: fast while the norm is far below 1, where Krawczyk contracts.
-            None => (1.0 / c).sqrt().clamp(1.5, 8.0),
+            None => (1.0 / c).sqrt().clamp(1.5, 4.0),
             Some(target) => {
                 *target = target.max(c) * 1.01;
                 (*target / c).powf(1.0 / self.exponent).clamp(0.5, 2.0)
@@ -597,20 +576,13 @@ impl WidthControl {
         self.width = (width * grow).clamp(self.min, self.max);
     }
 
-    /// A segment of width `width` (at most the controller's) failed, at the norm `norm` if its
-    /// C¹ run finished.
-    fn failed(&mut self, width: f64, norm: Option<f64>) {
+    /// A segment of width `width` (at most the controller's) failed.
+    fn failed(&mut self, width: f64) {
         if let Some((w0, c0)) = self.last {
             let predicted = c0 * (width / w0).powf(self.exponent);
-            // The limit lies between the last certified norm and the failed one: aim at their
-            // geometric mean, at most twice the certified one (a first failure far above a low
-            // norm would otherwise keep the widths small).
-            let t = match norm.filter(|c| c.is_finite() && *c > c0) {
-                Some(c) => (c0 * c).sqrt().min(2.0 * c0).min(0.9 * c),
-                None => (0.95 * c0).min(0.9 * predicted),
-            };
+            let t = (0.95 * c0).min(0.9 * predicted);
             if t.is_finite() {
-                self.target = Some(self.target.map_or(t, |old| t.min(0.97 * old)));
+                self.target = Some(self.target.map_or(t, |old| old.min(t)));
             }
         }
         self.width = (width.min(self.width) * 0.7).max(self.min);
@@ -683,13 +655,12 @@ pub fn run_piece(
                 break;
             }
         };
-        let (seg, failed_norm) =
-            certify_segment_measured(params, s.index, a, b, &centre_bp, &s.enclose);
+        let seg = certify_segment(params, s.index, a, b, &centre_bp, &s.enclose);
         if seg.outcome == SegmentOutcome::Certified {
             failures_in_a_row = 0;
             control.certified(b - a, seg.contraction);
         } else if width > s.min_width {
-            control.failed(b - a, failed_norm);
+            control.failed(b - a);
             continue;
         } else {
             failures_in_a_row += 1;
@@ -1042,7 +1013,7 @@ mod tests {
                 if ok {
                     control.certified(w, Some(norm));
                 } else {
-                    control.failed(w, Some(norm));
+                    control.failed(w);
                 }
                 (w, ok)
             })
@@ -1057,29 +1028,8 @@ mod tests {
         let late: Vec<f64> = attempts[50..].iter().filter(|a| a.1).map(|a| a.0).collect();
         let mean = late.iter().sum::<f64>() / late.len() as f64;
         assert!(mean > 0.85 * 1.4e-4, "mean certified width {mean:e}");
-        // From a cold start at 1e-5 the limit is reached within three attempts.
-        assert!(attempts[..3].iter().any(|a| a.0 > 0.8 * 1.4e-4));
-    }
-
-    #[test]
-    fn a_failure_with_its_norm_aims_between_the_certified_norm_and_the_failed_one() {
-        // Certified at norm 1.2, failed at 4.8: the limit is between, so aim at √(1.2·4.8).
-        let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
-        control.certified(1e-4, Some(1.2));
-        control.failed(1.8e-4, Some(4.8));
-        assert!((control.target.unwrap() - 2.4).abs() < 1e-12);
-        // At most twice the certified norm, and every failure lowers the target by 3% at least.
-        control.failed(1.2e-4, Some(100.0));
-        assert!((control.target.unwrap() - 0.97 * 2.4).abs() < 1e-12);
-        // Certified at 2.3 (the target drifts to 1.01 · 2.328), failed at 2.5: at most 0.9 · 2.5.
-        control.certified(1.1e-4, Some(2.3));
-        control.failed(1.3e-4, Some(2.5));
-        assert!((control.target.unwrap() - 0.9 * 2.5).abs() < 1e-12);
-        // Without a failed norm, 0.95 of the certified one.
-        let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
-        control.certified(1e-4, Some(1.2));
-        control.failed(1.05e-4, None);
-        assert!((control.target.unwrap() - 0.95 * 1.2).abs() < 1e-12);
+        // From a cold start at 1e-5 the limit is reached within ten attempts.
+        assert!(attempts[..10].iter().any(|a| a.0 > 0.8 * 1.4e-4));
     }
 
     #[test]
@@ -1089,7 +1039,7 @@ mod tests {
         // (the segment that failed, the largest next width allowed)
         for (failed, most) in [(1.8e-4, 0.7e-4), (5e-5, 3.5e-5)] {
             let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
-            control.failed(failed, None);
+            control.failed(failed);
             assert!(
                 control.width <= most * (1.0 + 1e-12),
                 "after {failed:e} failed: {}",
