@@ -127,7 +127,8 @@ const MAX_TRACKING_STEP: f64 = 0.1;
 /// Follow the f64 branch from `from` (a branch point) to `kappa` with the tangent as predictor,
 /// in steps that grow by 1.5 up to [`MAX_TRACKING_STEP`] while Newton lands within a tenth of
 /// the predicted move from the prediction (so that a long step cannot jump to another branch),
-/// and halve otherwise. Fails where Newton does: a fold or the end of the branch.
+/// and halve otherwise. Fails where Newton does (a fold or the end of the branch), or with
+/// [`SearchError::OffTheBranch`] when even a step of 1e-7 lands off the prediction.
 pub fn track_branch(
     ws: &WalkerSeries,
     p: &Params<f64>,
@@ -145,7 +146,9 @@ pub fn track_branch(
             (bp.kappa - step).max(kappa)
         };
         let guess = predict(&bp, next);
-        let moved = (next - bp.kappa).abs() * bp.tangent[0].abs().max(bp.tangent[1].abs());
+        // The predicted move, counted as at least |Δκ| so that a flat branch (x′ ≈ 0) still
+        // allows for its curvature.
+        let moved = (next - bp.kappa).abs() * bp.tangent[0].abs().max(bp.tangent[1].abs()).max(1.0);
         let found = branch_point(ws, p, index, next, guess, tolerance);
         let distance = found.as_ref().map_or(f64::INFINITY, |b| {
             (b.root[0] - guess[0])
