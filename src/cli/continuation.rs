@@ -35,8 +35,9 @@ pub enum ContinueCommand {
         from: String,
         #[arg(long, allow_hyphen_values = true)]
         to: String,
-        /// First segment width.
-        #[arg(long, default_value_t = 1e-5)]
+        /// First segment width (and a survey's spot width). Steering: the widths then follow
+        /// the measured contraction.
+        #[arg(long, default_value_t = 1e-4)]
         width: f64,
         /// Smallest segment width tried before a stretch is reported as not certified.
         #[arg(long, default_value_t = 1e-9)]

@@ -86,6 +86,10 @@ pub struct EncloseSettings {
     pub jacobian_order: usize,
     /// Taylor order of the flow's Jacobian without C¹ (a thin set, e.g. the point `m`).
     pub point_jacobian_order: usize,
+    /// With a parameter direction and C¹: the order to which the Jacobian is split as
+    /// `J0 + J1 Δ` (above it, the coefficients are taken over the hull and the parameter
+    /// interval). `None`: the whole Jacobian order.
+    pub split_jacobian_order: Option<usize>,
     /// Jorba–Zou tolerance for the step size.
     pub step_tolerance: f64,
     /// Give up after this many steps.
@@ -106,6 +110,7 @@ impl Default for EncloseSettings {
             order: 20,
             jacobian_order: 10,
             point_jacobian_order: 6,
+            split_jacobian_order: None,
             step_tolerance: 1e-18,
             max_steps: 2000,
             t_max: 20.0,
@@ -133,6 +138,11 @@ pub struct LohnerSet {
     pub bk2: Vector6<f64>,
     /// `Δ ∋ κ − κ0`.
     pub dk: I,
+    /// The offsets `r` of a second set with the same centre, basis and generators (so the same
+    /// pairing of states with parameter values), carried through the same run: one run then
+    /// encloses `H` over both (the thin tube `G(0, κ)` inside a continuation's tube). Every
+    /// enclosure of the run (hulls, a-priori boxes, the crossing's checks) covers it too.
+    pub inner: Option<IVec>,
 }
 
 impl LohnerSet {
@@ -147,7 +157,24 @@ impl LohnerSet {
             bk: Vector6::zeros(),
             bk2: Vector6::zeros(),
             dk: I::zero(),
+            inner: None,
         }
+    }
+
+    /// This set with the box `inner` carried beside it as [`Self::inner`] (its offsets about
+    /// this set's centre, the same generators and `Δ`).
+    pub fn with_inner(mut self, inner: &IVec) -> Self {
+        self.inner = Some(std::array::from_fn(|i| inner[i] - I::point(self.c[i])));
+        self
+    }
+
+    /// The inner set as a set of its own (its offsets as `r`).
+    pub fn inner_set(&self) -> Option<LohnerSet> {
+        self.inner.map(|r| LohnerSet {
+            r,
+            inner: None,
+            ..self.clone()
+        })
     }
 
     /// The box `[x0]` moved along `b_κ (κ − κ0)`: the set `{x + b_κ (κ − κ0)}` for
@@ -163,31 +190,45 @@ impl LohnerSet {
     /// The hull joined with the centre line `c + b_κ Δ`: the Taylor polynomial is taken at `c`
     /// and the mean-value form passes through `c + b_κ Δ`, so the a-priori enclosure and the
     /// Jacobians must cover those points too (rounding may leave `0 ∉ r`).
+    /// With an [`Self::inner`] set, its hull is joined too.
     pub fn hull_with_centre(&self) -> IVec {
         let h = self.hull();
         let curve = self.curve();
-        std::array::from_fn(|i| h[i].hull(curve[i]).hull(I::point(self.c[i])))
+        let mut out: IVec = std::array::from_fn(|i| h[i].hull(curve[i]).hull(I::point(self.c[i])));
+        if let Some(inner) = self.inner_set() {
+            let hi = inner.hull();
+            out = std::array::from_fn(|i| out[i].hull(hi[i]));
+        }
+        out
     }
 
-    /// The hull of `c + B r` (without the generator), joined with `c`.
+    /// The hull of `c + B r` (without the generator), joined with `c` (and with the
+    /// [`Self::inner`] set's `c + B r`).
     pub fn hull_without_generator(&self) -> IVec {
-        std::array::from_fn(|i| {
-            let mut s = I::point(self.c[i]);
-            for j in 0..6 {
-                s += I::point(self.b[(i, j)]) * self.r[j];
-            }
-            s.hull(I::point(self.c[i]))
-        })
+        let of = |r: &IVec| -> IVec { std::array::from_fn(|i| self.basis_row(r, i)) };
+        let mut out = of(&self.r);
+        if let Some(inner) = &self.inner {
+            let hi = of(inner);
+            out = std::array::from_fn(|i| out[i].hull(hi[i]));
+        }
+        std::array::from_fn(|i| out[i].hull(I::point(self.c[i])))
+    }
+
+    /// `(c + B r)_i`.
+    fn basis_row(&self, r: &IVec, i: usize) -> I {
+        let mut s = I::point(self.c[i]);
+        for j in 0..6 {
+            s += I::point(self.b[(i, j)]) * r[j];
+        }
+        s
     }
 
     /// The interval hull `c + B r + b_κ Δ`.
     pub fn hull(&self) -> IVec {
         std::array::from_fn(|i| {
-            let mut s = I::point(self.c[i]);
-            for j in 0..6 {
-                s += I::point(self.b[(i, j)]) * self.r[j];
-            }
-            s + I::point(self.bk[i]) * self.dk + I::point(self.bk2[i]) * self.dk.sqr()
+            self.basis_row(&self.r, i)
+                + I::point(self.bk[i]) * self.dk
+                + I::point(self.bk2[i]) * self.dk.sqr()
         })
     }
 
@@ -238,6 +279,8 @@ pub struct StepRecord {
 pub struct MapEnclosure {
     /// `H(a, w) = (θ2(t*), θ3(t*) − π)` over the box.
     pub h: [I; 2],
+    /// `H` over the initial set's [`LohnerSet::inner`] set, when it has one.
+    pub inner_h: Option<[I; 2]>,
     /// `DH` over the box (`dh[i][j] = ∂H_i/∂(a, w)_j`), when requested.
     pub dh: Option<[[I; 2]; 2]>,
     /// `∇τ`, the gradient of the crossing time with respect to `(a, w)` over the box, with `dh`.
@@ -846,7 +889,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 self.ws.series(
                     &d.params_centre_dual,
                     &dual_seed(&r_hull, &identity_imat()),
-                    q,
+                    self.split_order(q),
                 )
             }),
             jac1: self.param.as_ref().filter(|_| c1).map(|d| {
@@ -860,23 +903,46 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                         Dual::constant(if i == j { I::one() } else { I::zero() })
                     }),
                 });
-                self.ws.series(&d.params_jac_kdual, &x, q)
+                self.ws.series(&d.params_jac_kdual, &x, self.split_order(q))
             }),
             q,
         }
     }
 
+    /// The order of the split `J0 + J1 Δ` for the Jacobian order `q`
+    /// ([`EncloseSettings::split_jacobian_order`], at most `q`).
+    fn split_order(&self, q: usize) -> usize {
+        self.settings.split_jacobian_order.unwrap_or(q).clamp(1, q)
+    }
+
     /// `J0(s) + J1(s) Δ`'s two parts at `s` (with the variational remainder in `J0`).
+    ///
+    /// Coefficient by coefficient, `V_[i](x, κ) ∈ V_[i](c + B r, κ0) + D_(b,1)V_[i] Δ` for
+    /// `i ≤` [`Self::split_order`] (mean value along the generator), and `V_[i]` over the hull
+    /// and the parameter interval above it; then `s^{q+1} V_[q+1](Y, W)`.
     fn split_jacobian_at(&self, hs: &HullSeries, ap: &APriori, s: I) -> Option<(IMat, IMat)> {
         let (j0, j1) = (hs.jac0.as_ref()?, hs.jac1.as_ref()?);
         let q = hs.q;
-        let m0 = imat_add(
-            &jacobian_poly(j0, s, q),
-            &imat_scale(&ap.zd, pow_interval(s, q + 1)),
-        );
+        let q1 = self.split_order(q);
+        let mut m0: IMat = imat_scale(&ap.zd, I::one());
+        for k in (0..=q).rev() {
+            let coef = |i: usize| {
+                if k <= q1 {
+                    j0.coef[k][i].d
+                } else {
+                    hs.jac.coef[k][i].d
+                }
+            };
+            for (i, row) in m0.iter_mut().enumerate() {
+                let c = coef(i);
+                for (j, e) in row.iter_mut().enumerate() {
+                    *e = *e * s + c[j];
+                }
+            }
+        }
         let mut m1: IMat =
-            std::array::from_fn(|i| std::array::from_fn(|j| j1.coef[q][i].d[j].d[0]));
-        for k in (0..q).rev() {
+            std::array::from_fn(|i| std::array::from_fn(|j| j1.coef[q1][i].d[j].d[0]));
+        for k in (0..q1).rev() {
             for (i, row) in m1.iter_mut().enumerate() {
                 for (j, e) in row.iter_mut().enumerate() {
                     *e = *e * s + j1.coef[k][i].d[j].d[0];
@@ -1261,7 +1327,9 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 + (ak[i] - I::point(bk_new[i])) * set.dk
                 + (ak2[i] - I::point(bk2_new[i])) * set.dk.sqr()
         });
-        let r_new = ivec_add(&imat_ivec(&qa, &set.r), &imat_ivec(&qinv, &shift));
+        let moved = imat_ivec(&qinv, &shift);
+        let r_new = ivec_add(&imat_ivec(&qa, &set.r), &moved);
+        let inner = set.inner.map(|ri| ivec_add(&imat_ivec(&qa, &ri), &moved));
         (
             LohnerSet {
                 c: c_new,
@@ -1270,6 +1338,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 bk: bk_new,
                 bk2: bk2_new,
                 dk: set.dk,
+                inner,
             },
             js,
             qinv,
@@ -1384,32 +1453,32 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 rate: u1,
             }));
         }
-        // θ1 < 0 at the end of [0, h_y] over the whole set: a crossing exists.
+        // θ1 < 0 at the end of [0, h_y] over the whole set (and the inner one): a crossing exists.
         let end = self.affine_at(set, &over_set, &ap, h_y);
         let y_end = Self::absolute(set, &end.y);
         let d2 = set.dk.sqr();
-        let theta1_end =
-            affine_row(&y_end, &end.a, &set.r, 0) + end.ak[0] * set.dk + end.ak2[0] * d2;
-        if !theta1_end.is_certainly_negative() {
-            return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
-                t: t.mid() + h_y,
-                reason: format!(
-                    "θ1 ∈ {theta1_end} at the end of the crossing step is not certainly negative"
-                ),
-            }));
+        let inner = set.inner_set();
+        for one in std::iter::once(set).chain(inner.as_ref()) {
+            let theta1_end =
+                affine_row(&y_end, &end.a, &one.r, 0) + end.ak[0] * one.dk + end.ak2[0] * d2;
+            if !theta1_end.is_certainly_negative() {
+                return Err(CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
+                    t: t.mid() + h_y,
+                    reason: format!(
+                        "θ1 ∈ {theta1_end} at the end of the crossing step is not certainly negative"
+                    ),
+                }));
+            }
         }
         steps.push(self.record(t, h_y, &hull, &ap.y));
         // The affine enclosure at the predicted crossing.
         let at = self.affine_at(set, &over_set, &ap, s_cross);
-        let (a_s, ak_s, ak2_s) = (at.a, at.ak, at.ak2);
         let ys = Self::absolute(set, &at.y);
-        let theta1_s = affine_row(&ys, &a_s, &set.r, 0) + ak_s[0] * set.dk + ak2_s[0] * d2;
-        let h_of = |j: usize, rho: I| -> I {
-            let mut acc = ys[j] - rho * ys[0];
-            for k in 0..6 {
-                acc += (a_s[j][k] - rho * a_s[0][k]) * set.r[k];
-            }
-            acc + (ak_s[j] - rho * ak_s[0]) * set.dk + (ak2_s[j] - rho * ak2_s[0]) * d2
+        let along = SetAt {
+            ys: &ys,
+            a: &at.a,
+            ak: &at.ak,
+            ak2: &at.ak2,
         };
         let empty = || {
             CrossingFallback::Fail(EncloseError::CrossingNotSeparated {
@@ -1417,58 +1486,20 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
                 reason: "two enclosures at the crossing are disjoint (one of them is wrong)".into(),
             })
         };
-        // x_j(τ) = x_j(s̃) − θ1(s̃) ẋ_j(ξ_j)/θ̇1(ξ_1) and τ − t_k = s̃ − θ1(s̃)/θ̇1(ξ_1), with the
-        // ξ's between s̃ and τ. First with ẋ over the whole a-priori box Y; then, twice, with ẋ
-        // over Z, the states between s̃ and the crossing times just proved: Z is as narrow as
-        // the set, so the quotients ρ_j = ẋ_j/θ̇1 lose their first-order width.
-        let xs_hull: IVec = std::array::from_fn(|i| {
-            affine_row(&ys, &a_s, &set.r, i) + ak_s[i] * set.dk + ak2_s[i] * d2
-        });
-        let mut h1 = h_of(1, f_y[1] / u1);
-        let mut h2 = h_of(2, f_y[2] / u1);
-        let mut offset = (I::point(s_cross) - theta1_s / u1)
-            .intersect(I::new(0.0, h_y).expect("h_y > 0"))
-            .ok_or_else(empty)?;
-        let mut f_between = f_y;
-        let mut between = ap.y;
-        for _refinement in 0..2 {
-            let dt_hull = (offset - I::point(s_cross)).hull(I::zero());
-            // Both Z and the a-priori box hold the states between s̃ and the crossing, and both
-            // f enclosures hold ẋ at the ξ's: disjoint enclosures fail, they are never chosen.
-            let mut z: IVec = [I::zero(); 6];
-            for i in 0..6 {
-                z[i] = (xs_hull[i] + dt_hull * f_between[i])
-                    .intersect(ap.y[i])
-                    .ok_or_else(empty)?;
-            }
-            let f_z = self.ws.vector_field(self.params, &z);
-            if !f_z[0].is_certainly_negative() {
-                break;
-            }
-            between = z;
-            h1 = h1.intersect(h_of(1, f_z[1] / f_z[0])).ok_or_else(empty)?;
-            h2 = h2.intersect(h_of(2, f_z[2] / f_z[0])).ok_or_else(empty)?;
-            offset = offset
-                .intersect(I::point(s_cross) - theta1_s / f_z[0])
-                .ok_or_else(empty)?;
-            for i in 0..6 {
-                f_between[i] = f_z[i].intersect(f_between[i]).ok_or_else(empty)?;
-            }
-        }
-        if let Some(dir) = self.param.as_ref() {
-            let along = SetAt {
-                ys: &ys,
-                a: &a_s,
-                ak: &ak_s,
-                ak2: &ak2_s,
-            };
-            if let Some([s1, s2]) =
-                self.section_to_second_order(dir, set, &along, &xs_hull, &ap.y, &between)
-            {
-                h1 = h1.intersect(s1).ok_or_else(empty)?;
-                h2 = h2.intersect(s2).ok_or_else(empty)?;
-            }
-        }
+        let at_section = |one: &LohnerSet| {
+            self.section_values(one, &along, &ap.y, &f_y, s_cross, h_y)
+                .ok_or_else(empty)
+        };
+        let SectionValues {
+            h: [h1, h2],
+            offset,
+            xs_hull,
+            f_between,
+        } = at_section(set)?;
+        let inner_h = match &inner {
+            Some(one) => Some(at_section(one)?.h),
+            None => None,
+        };
         let crossing_time = t + offset;
         // The state over the crossing times: x(τ) ∈ x(s̃) + (τ − s̃) ẋ(Z).
         let dt = offset - I::point(s_cross);
@@ -1535,6 +1566,7 @@ impl<'a, D: Dynamics> FlowEncloser<'a, D> {
         };
         Ok(MapEnclosure {
             h: [h1, h2],
+            inner_h,
             dh,
             grad_tau: grad,
             crossing_time,
@@ -1561,7 +1593,88 @@ struct SetAt<'s> {
     ak2: &'s IVec,
 }
 
+/// What [`FlowEncloser::section_values`] proves about one set at the section.
+struct SectionValues {
+    h: [I; 2],
+    offset: I,
+    xs_hull: IVec,
+    f_between: IVec,
+}
+
 impl<D: Dynamics> FlowEncloser<'_, D> {
+    /// `H = (x_1, x_2)` at the section over one set, from its affine form at the predicted
+    /// crossing `s̃` (`at`), the a-priori box and `ẋ` over it (`f_y`, with `ẋ_0 < 0`): the values,
+    /// the crossing-time offset in `[0, h_y]`, the set's hull at `s̃` and `ẋ` between `s̃` and
+    /// the crossing. `None` when two enclosures of one quantity are disjoint (one is wrong).
+    ///
+    /// `x_j(τ) = x_j(s̃) − θ1(s̃) ẋ_j(ξ_j)/θ̇1(ξ_1)` and `τ − t_k = s̃ − θ1(s̃)/θ̇1(ξ_1)`, with the
+    /// ξ's between s̃ and τ. First with ẋ over the whole a-priori box; then, twice, with ẋ over
+    /// Z, the states between s̃ and the crossing times just proved: Z is as narrow as the set, so
+    /// the quotients ρ_j = ẋ_j/θ̇1 lose their first-order width.
+    fn section_values(
+        &self,
+        set: &LohnerSet,
+        at: &SetAt,
+        apriori: &IVec,
+        f_y: &IVec,
+        s_cross: f64,
+        h_y: f64,
+    ) -> Option<SectionValues> {
+        let (ys, a_s, ak_s, ak2_s) = (at.ys, at.a, at.ak, at.ak2);
+        let d2 = set.dk.sqr();
+        let u1 = f_y[0];
+        let theta1_s = affine_row(ys, a_s, &set.r, 0) + ak_s[0] * set.dk + ak2_s[0] * d2;
+        let h_of = |j: usize, rho: I| -> I {
+            let mut acc = ys[j] - rho * ys[0];
+            for k in 0..6 {
+                acc += (a_s[j][k] - rho * a_s[0][k]) * set.r[k];
+            }
+            acc + (ak_s[j] - rho * ak_s[0]) * set.dk + (ak2_s[j] - rho * ak2_s[0]) * d2
+        };
+        let xs_hull: IVec = std::array::from_fn(|i| {
+            affine_row(ys, a_s, &set.r, i) + ak_s[i] * set.dk + ak2_s[i] * d2
+        });
+        let mut h1 = h_of(1, f_y[1] / u1);
+        let mut h2 = h_of(2, f_y[2] / u1);
+        let mut offset = (I::point(s_cross) - theta1_s / u1).intersect(I::new(0.0, h_y)?)?;
+        let mut f_between = *f_y;
+        let mut between = *apriori;
+        for _refinement in 0..2 {
+            let dt_hull = (offset - I::point(s_cross)).hull(I::zero());
+            // Both Z and the a-priori box hold the states between s̃ and the crossing, and both
+            // f enclosures hold ẋ at the ξ's: disjoint enclosures fail, they are never chosen.
+            let mut z: IVec = [I::zero(); 6];
+            for i in 0..6 {
+                z[i] = (xs_hull[i] + dt_hull * f_between[i]).intersect(apriori[i])?;
+            }
+            let f_z = self.ws.vector_field(self.params, &z);
+            if !f_z[0].is_certainly_negative() {
+                break;
+            }
+            between = z;
+            h1 = h1.intersect(h_of(1, f_z[1] / f_z[0]))?;
+            h2 = h2.intersect(h_of(2, f_z[2] / f_z[0]))?;
+            offset = offset.intersect(I::point(s_cross) - theta1_s / f_z[0])?;
+            for i in 0..6 {
+                f_between[i] = f_z[i].intersect(f_between[i])?;
+            }
+        }
+        if let Some(dir) = self.param.as_ref() {
+            if let Some([s1, s2]) =
+                self.section_to_second_order(dir, set, at, &xs_hull, apriori, &between)
+            {
+                h1 = h1.intersect(s1)?;
+                h2 = h2.intersect(s2)?;
+            }
+        }
+        Some(SectionValues {
+            h: [h1, h2],
+            offset,
+            xs_hull,
+            f_between,
+        })
+    }
+
     /// `H_j = x_j(τ)` (`j` = 1, 2) over the set, to second order in `Δ = κ − κ0`, so that its
     /// enclosure shrinks like `δ³` rather than `δ²`.
     ///

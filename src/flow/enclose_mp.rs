@@ -372,6 +372,7 @@ impl<'a, D: Dynamics> MpEncloser<'a, D> {
             // The Jacobian multiplies the set's radius (~1e-29): a modest order is plenty.
             jacobian_order: settings.order.min(16),
             point_jacobian_order: settings.order.min(16),
+            split_jacobian_order: None,
             step_tolerance: settings.step_tolerance,
             max_steps: settings.max_steps,
             t_max: settings.t_max,

@@ -400,6 +400,7 @@ pub fn verify(
         point_jacobian_order: s
             .point_jacobian_order
             .unwrap_or(EncloseSettings::default().point_jacobian_order),
+        split_jacobian_order: None,
         step_tolerance: parse_f(&s.step_tolerance, "step_tolerance")?,
         wrapping: Wrapping::parse(&s.wrapping)
             .ok_or_else(|| format!("unknown wrapping `{}`", s.wrapping))?,

@@ -39,7 +39,9 @@
 //! every number of a claim is computed in outward-rounded interval arithmetic.
 
 use crate::arith::interval::Interval as I;
-use crate::flow::enclose::{EncloseSettings, FlowEncloser, LohnerSet, ParameterDirection};
+use crate::flow::enclose::{
+    EncloseSettings, FlowEncloser, LohnerSet, MapEnclosure, ParameterDirection,
+};
 use crate::flow::taylor::WalkerSeries;
 use crate::models::gomes_ruina::{self as model, Params, PARAM_NAMES};
 use crate::prove::certify::{self, Verdict};
@@ -312,6 +314,8 @@ fn segment_params(params: &Params<I>, index: usize, lo: f64, hi: f64) -> Option<
 struct TubeProof {
     krawczyk: KrawczykOutcome,
     contraction: f64,
+    /// The contraction in `Y`'s own scale (steering).
+    scaled: f64,
     conditions: Option<certify::Conditions>,
     tube: [I; 2],
 }
@@ -364,6 +368,47 @@ impl<'a> Tube<'a> {
             .map_err(|e| format!("G(0, κ) over the thin tube: {e}"))
     }
 
+    /// The C¹ run over the tube with offset box `y`; with `thin`, the thin tube `y = 0` is
+    /// carried through the same run ([`LohnerSet::inner`]), and its `H` is `G(0, κ)`.
+    fn run(&self, y: [I; 2], thin: bool) -> Result<MapEnclosure, String> {
+        let mut set = self.set(y);
+        if thin {
+            let x0 = model::symmetric_initial_state(I::point(self.root[0]), I::point(self.root[1]));
+            set = set.with_inner(&x0);
+        }
+        self.enc
+            .enclose_set(set, &EMBEDDING, true, |_| {})
+            .map_err(|e| format!("the C¹ enclosure over the tube: {e}"))
+    }
+
+    /// Krawczyk from `G(0, κ)` and the C¹ run `e` over the tube with offset box `y`, and (if
+    /// unique) the conditions.
+    fn conclude(
+        &self,
+        sp: &Params<I>,
+        g0: [I; 2],
+        y: [I; 2],
+        c: [[f64; 2]; 2],
+        e: &MapEnclosure,
+    ) -> Result<TubeProof, String> {
+        let dh = e.dh.ok_or("no DH from the C¹ run")?;
+        let k = krawczyk::krawczyk([0.0, 0.0], g0, c, dh, y);
+        let contraction = krawczyk::contraction(&c, &dh);
+        let scaled = krawczyk::scaled_contraction(&c, &dh, [y[0].mag(), y[1].mag()]);
+        let tube = [
+            I::point(self.root[0]) + I::point(self.tangent[0]) * self.offset + y[0],
+            I::point(self.root[1]) + I::point(self.tangent[1]) * self.offset + y[1],
+        ];
+        let conditions = k.is_unique().then(|| certify::conditions(sp, tube, e));
+        Ok(TubeProof {
+            krawczyk: k,
+            contraction,
+            scaled,
+            conditions,
+            tube,
+        })
+    }
+
     /// The C¹ run over the tube with offset box `y`, Krawczyk, and (if unique) the conditions.
     fn prove(
         &self,
@@ -372,24 +417,20 @@ impl<'a> Tube<'a> {
         y: [I; 2],
         c: [[f64; 2]; 2],
     ) -> Result<TubeProof, String> {
-        let e = self
-            .enc
-            .enclose_set(self.set(y), &EMBEDDING, true, |_| {})
-            .map_err(|e| format!("the C¹ enclosure over the tube: {e}"))?;
-        let dh = e.dh.ok_or("no DH from the C¹ run")?;
-        let k = krawczyk::krawczyk([0.0, 0.0], g0, c, dh, y);
-        let contraction = krawczyk::contraction(&c, &dh);
-        let tube = [
-            I::point(self.root[0]) + I::point(self.tangent[0]) * self.offset + y[0],
-            I::point(self.root[1]) + I::point(self.tangent[1]) * self.offset + y[1],
-        ];
-        let conditions = k.is_unique().then(|| certify::conditions(sp, tube, &e));
-        Ok(TubeProof {
-            krawczyk: k,
-            contraction,
-            conditions,
-            tube,
-        })
+        self.conclude(sp, g0, y, c, &self.run(y, false)?)
+    }
+
+    /// [`Self::prove`] with `G(0, κ)` from the same run (the thin tube carried beside the
+    /// tube); also returns `G(0, κ)` and the run.
+    fn prove_with_thin(
+        &self,
+        sp: &Params<I>,
+        y: [I; 2],
+        c: [[f64; 2]; 2],
+    ) -> Result<(TubeProof, [I; 2], MapEnclosure), String> {
+        let e = self.run(y, true)?;
+        let g0 = e.inner_h.ok_or("no G(0, κ) from the thin tube")?;
+        Ok((self.conclude(sp, g0, y, c, &e)?, g0, e))
     }
 }
 
@@ -404,49 +445,105 @@ pub fn certify_segment(
     bp: &BranchPoint,
     settings: &EncloseSettings,
 ) -> Segment {
+    certify_segment_near(params, index, lo, hi, bp, settings, None).0
+}
+
+/// [`certify_segment`], with a guess at the radii of `Y` (steering; for example the last
+/// segment's, scaled to this width by [`scaled_radius`]). With a guess, the first run carries
+/// the thin tube beside the tube ([`LohnerSet::inner`]), so `G(0, [κ])` and `D_yG` come from
+/// one run instead of two; if `K(Y) ⊄ int Y`, `Y` is rebuilt from that `G(0, [κ])` as without a
+/// guess. Three C¹ runs at most. Also returns what the attempt measured, to steer the next.
+pub fn certify_segment_near(
+    params: &Params<I>,
+    index: usize,
+    lo: f64,
+    hi: f64,
+    bp: &BranchPoint,
+    settings: &EncloseSettings,
+    guess: Option<[f64; 2]>,
+) -> (Segment, Steering) {
     let start = std::time::Instant::now();
+    let mut steering = Steering::default();
     let fail = |why: String| {
         let mut s = Segment::unproved(lo, hi, bp, SegmentOutcome::NotCertified, why);
         s.seconds = start.elapsed().as_secs_f64();
         s
     };
     let Some(c) = inverse2(bp.dh) else {
-        return fail("DH is singular at the f64 branch point (a fold?)".into());
+        return (
+            fail("DH is singular at the f64 branch point (a fold?)".into()),
+            steering,
+        );
     };
     let Some(sp) = segment_params(params, index, lo, hi) else {
-        return fail("empty parameter interval".into());
+        return (fail("empty parameter interval".into()), steering);
     };
     let tube = match Tube::new(&sp, index, bp.kappa, bp.root, bp.tangent, settings) {
         Ok(t) => t,
-        Err(e) => return fail(e),
+        Err(e) => return (fail(e), steering),
     };
-    let g0 = match tube.g0() {
-        Ok(g) => g,
-        Err(e) => return fail(e),
-    };
-    // Y from 2 |C·G(0, [κ])|, then inflated from K at most twice (ε-inflation).
-    let cg = |i: usize| {
-        (I::point(c[i][0].abs()) * I::point(g0[0].mag())
-            + I::point(c[i][1].abs()) * I::point(g0[1].mag()))
-        .sup()
-    };
-    let mut radius = [
-        2.0 * cg(0) + 1e-15 * (1.0 + bp.root[0].abs()),
-        2.0 * cg(1) + 1e-15 * (1.0 + bp.root[1].abs()),
+    // The rounding floor of Y's radii.
+    let floor = [
+        1e-15 * (1.0 + bp.root[0].abs()),
+        1e-15 * (1.0 + bp.root[1].abs()),
     ];
+    // Y from 2 |C·G(0, [κ])|.
+    let from_g0 = |g0: &[I; 2]| -> [f64; 2] {
+        std::array::from_fn(|i| {
+            let cg = (I::point(c[i][0].abs()) * I::point(g0[0].mag())
+                + I::point(c[i][1].abs()) * I::point(g0[1].mag()))
+            .sup();
+            2.0 * cg + floor[i]
+        })
+    };
+    let guess = guess.filter(|g| g.iter().all(|r| r.is_finite() && *r > 0.0));
+    let (mut g0, mut radius) = match guess {
+        Some(g) => (None, [g[0].max(floor[0]), g[1].max(floor[1])]),
+        None => match tube.g0() {
+            Ok(g) => (Some(g), from_g0(&g)),
+            Err(e) => return (fail(e), steering),
+        },
+    };
     let mut last = String::new();
     for _attempt in 0..3 {
         let (Some(y0), Some(y1)) = (I::new(-radius[0], radius[0]), I::new(-radius[1], radius[1]))
         else {
-            return fail("non-finite offset box".into());
+            return (
+                fail("non-finite offset box".into()),
+                Steering {
+                    needed: g0.as_ref().map(from_g0),
+                    ..steering
+                },
+            );
         };
         let y = [y0, y1];
-        let proof = match tube.prove(&sp, g0, y, c) {
-            Ok(p) => p,
-            Err(e) => return fail(e),
+        let (proof, guessed) = match g0 {
+            Some(g) => (tube.prove(&sp, g, y, c), false),
+            None => match tube.prove_with_thin(&sp, y, c) {
+                Ok((p, g, _)) => {
+                    g0 = Some(g);
+                    (Ok(p), true)
+                }
+                Err(e) => (Err(e), true),
+            },
+        };
+        let proof = match proof {
+            Ok(p) => {
+                steering.scaled_contraction = Some(p.scaled);
+                p
+            }
+            Err(e) => {
+                return (
+                    fail(e),
+                    Steering {
+                        needed: g0.as_ref().map(from_g0),
+                        ..steering
+                    },
+                )
+            }
         };
         if let (true, Some(cond)) = (proof.krawczyk.is_unique(), &proof.conditions) {
-            return Segment {
+            let segment = Segment {
                 lo,
                 hi,
                 centre: bp.kappa,
@@ -468,34 +565,75 @@ pub fn certify_segment(
                 torso_rate: Some(pair(proof.tube[1])),
                 seconds: start.elapsed().as_secs_f64(),
             };
+            return (
+                segment,
+                Steering {
+                    needed: g0.as_ref().map(from_g0),
+                    ..steering
+                },
+            );
         }
         last = match &proof.krawczyk {
             KrawczykOutcome::Inconclusive { reason, .. } => reason.clone(),
             KrawczykOutcome::NoZero { .. } => "K(Y) ∩ Y is empty: no gait in the tube".into(),
             KrawczykOutcome::Unique { .. } => "unique, but the conditions are missing".into(),
         };
-        if proof.contraction >= 1.0 {
-            break;
-        }
         let k = proof.krawczyk.k();
-        radius = [
-            radius[0].max(1.5 * k[0].mag()),
-            radius[1].max(1.5 * k[1].mag()),
-        ];
+        let grown = |r: [f64; 2]| [r[0].max(1.5 * k[0].mag()), r[1].max(1.5 * k[1].mag())];
+        radius = match (guessed, g0.as_ref()) {
+            // A guessed Y that did not contract was too wide: start again from G(0, [κ]).
+            (true, Some(g)) if proof.contraction >= 1.0 => from_g0(g),
+            (true, Some(g)) => grown(from_g0(g)),
+            _ if proof.contraction >= 1.0 => break,
+            _ => grown(radius),
+        };
     }
-    fail(last)
+    (
+        fail(last),
+        Steering {
+            needed: g0.as_ref().map(from_g0),
+            ..steering
+        },
+    )
+}
+
+/// What a segment's attempt measured, to steer the next one.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Steering {
+    /// The radii `2 |C·G(0, [κ])|` (plus rounding), when `G(0, [κ])` was enclosed.
+    pub needed: Option<[f64; 2]>,
+    /// The last C¹ run's contraction in `Y`'s own scale ([`krawczyk::scaled_contraction`]).
+    pub scaled_contraction: Option<f64>,
+}
+
+/// A guess at `Y`'s radii for a segment of width `width`, from the radii `2 |C·G(0, [κ])|`
+/// (`needed`) of a segment of width `previous`: where segments are widest `|Y|` grows like
+/// `w^2.8`, so the guess scales by the cube when growing and by `w^2.5` when shrinking (both a
+/// little generous). Only for widths from half to 1.25 times `previous` (further out, near the
+/// rounding floor `|Y|` grows more slowly and a guess would be far off): `None` otherwise.
+pub fn scaled_radius(needed: [f64; 2], previous: f64, width: f64) -> Option<[f64; 2]> {
+    let ratio = width / previous;
+    let scale = if ratio >= 1.0 {
+        ratio.powi(3)
+    } else {
+        ratio.powf(2.5)
+    };
+    (ratio.is_finite() && (0.5..=1.25).contains(&ratio)).then(|| needed.map(|r| r * scale))
 }
 
 /// The integrator's settings for continuation segments: Taylor order 14, the C¹ run's at 8, and
 /// a step tolerance of 1e-13. A segment's enclosures are about 1e-7 wide, so the single gait's
 /// 1e-18 tolerance and order 20 only cost time: measured on one segment of width 1.6e-4 at
 /// spring 1.3, these take 0.51 s against 0.67 s, with a slightly smaller `‖I − C·D_yG‖` (more,
-/// shorter steps wrap less). Recorded in every document and re-run by `verify`.
+/// shorter steps wrap less). The Jacobian's split `J0 + J1 Δ` to order 4 only (above it, the
+/// coefficients over the hull): the segment's C¹ run a fifth cheaper, its contraction 2 to 5%
+/// larger at the same width. Recorded in every document and re-run by `verify`.
 pub fn segment_settings() -> EncloseSettings {
     EncloseSettings {
         order: 14,
         jacobian_order: 8,
         point_jacobian_order: 4,
+        split_jacobian_order: Some(4),
         step_tolerance: 1e-13,
         ..EncloseSettings::default()
     }
@@ -524,25 +662,34 @@ pub struct ContinuationSettings {
     pub refine_width: f64,
 }
 
-/// The segment width, steered by the measured contraction `‖I − C·DH‖∞` (steering only: any
-/// widths give valid segments).
+/// The segment width, steered by the contraction measured in `Y`'s own scale (steering only:
+/// any widths give valid segments).
 ///
-/// Along a branch the norm grows like a power of the width (about `w^2.2` on the walker's), and a
-/// segment certifies while it stays below a threshold that moves slowly along the branch (about
-/// 3 at spring 1.3). So the next width is the one predicted to reach a target norm, with the
-/// exponent fitted from the last two certified segments. Until a width fails, widths grow by
-/// `√(1/norm)` (between 1.5 and 4). A failure sets the target to 0.95 of the last certified
-/// segment's norm (or 0.9 of the norm predicted at the failed width, if less); it drifts up by
-/// 1% per success. A failure takes 0.7 of the width.
+/// With `Y = 2 |C·G(0, [κ])|`, `K(Y) ⊂ int Y` needs the scaled contraction
+/// `s = ‖D⁻¹ |I − C·DH| D‖∞` (`D = diag(Y)`, [`krawczyk::scaled_contraction`]) below about ½, and
+/// along a branch `s` grows like a power of the width (about `w^3.3` on the walker's, above a
+/// rounding floor near 1e-3). So every next width is the one predicted to reach
+/// [`TARGET_SCALED_CONTRACTION`], with the exponent fitted from the last two measurements above
+/// the floor (certified or failed; 3 until then, and within 2 to 4), growing by 8 at most
+/// (and by 8 from below the floor).
+/// A failure with a measured `s` steps back to the width predicted from it (at most 0.9 of the
+/// failed one), and lowers the target if the failure came below it; without one, a failure
+/// takes 0.7 of the width (0.25 before any success).
 struct WidthControl {
     width: f64,
     min: f64,
     max: f64,
-    /// The target norm, once a width has failed (before that, widths grow by 1.5).
-    target: Option<f64>,
+    target: f64,
     exponent: f64,
+    /// The last certified segment's width and `s`.
     last: Option<(f64, f64)>,
 }
+
+/// The scaled contraction the width controller aims at: `K(Y)` then fills about 0.9 of `Y`.
+const TARGET_SCALED_CONTRACTION: f64 = 0.4;
+
+/// Below this, `s` is mostly rounding and says little about how it grows with the width.
+const SCALED_CONTRACTION_FLOOR: f64 = 0.02;
 
 impl WidthControl {
     fn new(width: f64, min: f64, max: f64) -> Self {
@@ -550,45 +697,62 @@ impl WidthControl {
             width: width.clamp(min, max),
             min,
             max,
-            target: None,
-            exponent: 2.0,
+            target: TARGET_SCALED_CONTRACTION,
+            exponent: 3.0,
             last: None,
         }
     }
 
-    fn certified(&mut self, width: f64, norm: Option<f64>) {
-        let Some(c) = norm.filter(|c| c.is_finite() && *c > 0.0) else {
+    /// Refit the exponent from the last certified segment and a new measurement.
+    fn fit(&mut self, width: f64, s: f64) {
+        if let Some((w0, s0)) = self.last {
+            let ratio = width / w0;
+            if (ratio - 1.0).abs() > 0.05 && s0.min(s) >= SCALED_CONTRACTION_FLOOR {
+                let e = (s / s0).ln() / ratio.ln();
+                if e.is_finite() {
+                    self.exponent = e.clamp(2.0, 4.0);
+                }
+            }
+        }
+    }
+
+    /// The width predicted to reach the target from a segment of width `w` with `s` (8 times
+    /// `w` from below the floor, where `s` grows slowly).
+    fn aim(&self, w: f64, s: f64) -> f64 {
+        if s < SCALED_CONTRACTION_FLOOR {
+            return 8.0 * w;
+        }
+        w * (self.target / s).powf(1.0 / self.exponent).clamp(0.5, 8.0)
+    }
+
+    fn certified(&mut self, width: f64, scaled: Option<f64>) {
+        let Some(s) = scaled.filter(|s| s.is_finite() && *s > 0.0) else {
             self.width = (width * 1.5).clamp(self.min, self.max);
             return;
         };
-        if let Some((w0, c0)) = self.last {
-            let ratio = width / w0;
-            if (ratio - 1.0).abs() > 0.05 {
-                self.exponent = ((c / c0).ln() / ratio.ln()).clamp(1.0, 4.0);
-            }
-        }
-        self.last = Some((width, c));
-        let grow = match &mut self.target {
-            // Exploring: fast while the norm is far below 1, where Krawczyk contracts.
-            None => (1.0 / c).sqrt().clamp(1.5, 4.0),
-            Some(target) => {
-                *target = target.max(c) * 1.01;
-                (*target / c).powf(1.0 / self.exponent).clamp(0.5, 2.0)
-            }
-        };
-        self.width = (width * grow).clamp(self.min, self.max);
+        self.fit(width, s);
+        self.last = Some((width, s));
+        self.width = self.aim(width, s).clamp(self.min, self.max);
     }
 
-    /// A segment of width `width` (at most the controller's) failed.
-    fn failed(&mut self, width: f64) {
-        if let Some((w0, c0)) = self.last {
-            let predicted = c0 * (width / w0).powf(self.exponent);
-            let t = (0.95 * c0).min(0.9 * predicted);
-            if t.is_finite() {
-                self.target = Some(self.target.map_or(t, |old| old.min(t)));
+    /// A segment of width `width` (at most the controller's) failed, with the scaled contraction
+    /// of its last attempt when its C¹ run got that far.
+    fn failed(&mut self, width: f64, scaled: Option<f64>) {
+        // Before any success the first width was a guess: step down faster.
+        let shrunk = width.min(self.width) * if self.last.is_none() { 0.25 } else { 0.7 };
+        let next = match scaled.filter(|s| s.is_finite() && *s > 0.0) {
+            Some(s) => {
+                if self.last.is_some_and(|(w0, _)| w0 < width) {
+                    self.fit(width, s);
+                }
+                if s < self.target {
+                    self.target = (0.9 * s).max(0.25 * TARGET_SCALED_CONTRACTION);
+                }
+                self.aim(width, s).min(0.9 * width)
             }
-        }
-        self.width = (width.min(self.width) * 0.7).max(self.min);
+            None => shrunk,
+        };
+        self.width = next.clamp(self.min, self.max);
     }
 }
 
@@ -613,6 +777,8 @@ pub fn run_piece(
     let mut out = Vec::new();
     let mut tried = 0usize;
     let mut failures_in_a_row = 0;
+    // The last certified segment's width and `2 |C·G(0, [κ])|` (steering the next `Y`).
+    let mut last_needed: Option<(f64, [f64; 2])> = None;
     while k != end {
         if tried >= s.max_segments {
             let (a, b) = if up { (k, end) } else { (end, k) };
@@ -627,13 +793,20 @@ pub fn run_piece(
         }
         tried += 1;
         let width = control.width;
-        // Take the rest of the piece when less than half a width would be left over.
-        let next = if (end - k).abs() <= 1.5 * width {
+        // Never wider than the controller's width, and no sliver left at the end: the rest of
+        // the piece when it fits, half of it when it fits in two.
+        let rest = (end - k).abs();
+        let step = if rest <= 2.0 * width && rest > width {
+            0.5 * rest
+        } else {
+            width
+        };
+        let next = if rest <= width {
             end
         } else if up {
-            k + width
+            k + step
         } else {
-            k - width
+            k - step
         };
         let (a, b) = if up { (k, next) } else { (next, k) };
         let centre = a + 0.5 * (b - a);
@@ -658,12 +831,15 @@ pub fn run_piece(
                 break;
             }
         };
-        let seg = certify_segment(params, s.index, a, b, &centre_bp, &s.enclose);
+        let guess = last_needed.and_then(|(w, needed)| scaled_radius(needed, w, b - a));
+        let (seg, steering) =
+            certify_segment_near(params, s.index, a, b, &centre_bp, &s.enclose, guess);
         if seg.outcome == SegmentOutcome::Certified {
             failures_in_a_row = 0;
-            control.certified(b - a, seg.contraction);
+            control.certified(b - a, steering.scaled_contraction);
+            last_needed = steering.needed.map(|n| (b - a, n));
         } else if width > s.min_width {
-            control.failed(b - a);
+            control.failed(b - a, steering.scaled_contraction);
             continue;
         } else {
             failures_in_a_row += 1;
@@ -935,7 +1111,17 @@ pub fn verify_segment(
     let c = inverse2(dh).ok_or("DH is singular at the stored root")?;
     let sp = segment_params(params, index, seg.lo, seg.hi).ok_or("empty parameter interval")?;
     let tube = Tube::new(&sp, index, bp.kappa, bp.root, bp.tangent, settings)?;
-    let proof = tube.prove(&sp, tube.g0()?, y, c)?;
+    // G(0, κ) from the thin tube carried through the C¹ run; if Krawczyk fails with it, also
+    // from a run of its own (as documents written before this were proved), intersected: both enclose it.
+    let (mut proof, g0, e) = tube.prove_with_thin(&sp, y, c)?;
+    if !proof.krawczyk.is_unique() {
+        let own = tube.g0()?;
+        let both = [g0[0].intersect(own[0]), g0[1].intersect(own[1])];
+        let [Some(a), Some(b)] = both else {
+            return Err("two enclosures of G(0, κ) are disjoint (one of them is wrong)".into());
+        };
+        proof = tube.conclude(&sp, [a, b], y, c, &e)?;
+    }
     if !proof.krawczyk.is_unique() {
         return Err(format!(
             "K(Y) ⊄ int Y on [{}, {}] (‖I − C·DH‖∞ = {:.3e})",
@@ -1003,20 +1189,21 @@ pub fn verify_segment(
 mod tests {
     use super::*;
 
-    /// A branch whose segments certify while `‖I − C·DH‖∞ = 3 (w / w*)^2.2 < 3` (as the walker's
-    /// at spring 1.3, with `w* = 1.4e-4`): the controller's attempts from a cold start.
-    fn controlled_attempts(n: usize) -> Vec<(f64, bool)> {
-        let limit = 1.4e-4;
-        let mut control = WidthControl::new(1e-5, 1e-9, 1e-3);
+    /// A branch whose segments certify while the scaled contraction
+    /// `s = 0.5 (w / w*)^3.3 + 0.001` stays below ½ (as the walker's at spring 1.3, with
+    /// `w* = 2.6e-4`): the controller's attempts from a cold start at `first`.
+    fn controlled_attempts(first: f64, n: usize) -> Vec<(f64, bool)> {
+        let limit = 2.6e-4;
+        let mut control = WidthControl::new(first, 1e-9, 1e-3);
         (0..n)
             .map(|_| {
                 let w = control.width;
-                let norm = 3.0 * (w / limit).powf(2.2);
-                let ok = norm < 3.0;
+                let s = 0.5 * (w / limit).powf(3.3) + 0.001;
+                let ok = s < 0.5;
                 if ok {
-                    control.certified(w, Some(norm));
+                    control.certified(w, Some(s));
                 } else {
-                    control.failed(w);
+                    control.failed(w, Some(s));
                 }
                 (w, ok)
             })
@@ -1025,30 +1212,51 @@ mod tests {
 
     #[test]
     fn the_width_control_settles_near_the_limit_with_few_failures() {
-        let attempts = controlled_attempts(200);
-        let failures = attempts.iter().filter(|a| !a.1).count();
-        assert!(failures <= 20, "{failures} failures in 200 attempts");
-        let late: Vec<f64> = attempts[50..].iter().filter(|a| a.1).map(|a| a.0).collect();
-        let mean = late.iter().sum::<f64>() / late.len() as f64;
-        assert!(mean > 0.85 * 1.4e-4, "mean certified width {mean:e}");
-        // From a cold start at 1e-5 the limit is reached within ten attempts.
-        assert!(attempts[..10].iter().any(|a| a.0 > 0.8 * 1.4e-4));
+        for first in [1e-5, 1e-4, 1e-3] {
+            let attempts = controlled_attempts(first, 200);
+            let failures = attempts.iter().filter(|a| !a.1).count();
+            assert!(
+                failures <= 3,
+                "from {first:e}: {failures} failures in 200 attempts"
+            );
+            let late: Vec<f64> = attempts[20..].iter().filter(|a| a.1).map(|a| a.0).collect();
+            let mean = late.iter().sum::<f64>() / late.len() as f64;
+            assert!(
+                mean > 0.9 * 2.6e-4,
+                "from {first:e}: mean certified width {mean:e}"
+            );
+            // The limit is reached within five attempts.
+            assert!(
+                attempts[..5].iter().any(|a| a.1 && a.0 > 0.8 * 2.6e-4),
+                "from {first:e}: {attempts:?}"
+            );
+        }
     }
 
     #[test]
     fn a_failure_shrinks_the_width_below_the_segment_that_failed() {
         // At a piece's end the segment taken may be wider than the controller's width: a
         // failure there must still shrink the next one, or the same remainder is retried forever.
-        // (the segment that failed, the largest next width allowed)
-        for (failed, most) in [(1.8e-4, 0.7e-4), (5e-5, 3.5e-5)] {
+        // (the segment that failed, its scaled contraction, the largest next width allowed)
+        for (failed, scaled, most) in [
+            (1.8e-4, None, 0.25 * 1.8e-4),
+            (5e-5, None, 0.25 * 5e-5),
+            (1.8e-4, Some(0.45), 0.9 * 1.8e-4),
+            (1.8e-4, Some(4.0), 0.5 * 1.8e-4),
+        ] {
             let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
-            control.failed(failed);
+            control.failed(failed, scaled);
             assert!(
                 control.width <= most * (1.0 + 1e-12),
                 "after {failed:e} failed: {}",
                 control.width
             );
         }
+        // After a success, a failure without a measurement takes 0.7 of the width.
+        let mut control = WidthControl::new(1e-4, 1e-9, 1e-3);
+        control.certified(1e-4, Some(0.39));
+        control.failed(1.8e-4, None);
+        assert!(control.width <= 0.7 * 1.8e-4 * (1.0 + 1e-12));
     }
 
     #[test]
@@ -1244,6 +1452,9 @@ pub struct SettingsRecord {
     pub order: usize,
     pub jacobian_order: usize,
     pub point_jacobian_order: usize,
+    /// Absent in documents written before it (the whole Jacobian order).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub split_jacobian_order: Option<usize>,
     pub step_tolerance: f64,
     pub max_steps: usize,
     pub t_max: f64,
@@ -1255,6 +1466,7 @@ impl SettingsRecord {
             order: s.order,
             jacobian_order: s.jacobian_order,
             point_jacobian_order: s.point_jacobian_order,
+            split_jacobian_order: s.split_jacobian_order,
             step_tolerance: s.step_tolerance,
             max_steps: s.max_steps,
             t_max: s.t_max,
@@ -1266,6 +1478,7 @@ impl SettingsRecord {
             order: self.order,
             jacobian_order: self.jacobian_order,
             point_jacobian_order: self.point_jacobian_order,
+            split_jacobian_order: self.split_jacobian_order,
             step_tolerance: self.step_tolerance,
             max_steps: self.max_steps,
             t_max: self.t_max,
@@ -1819,6 +2032,11 @@ pub const FIELDS: &[Field] = &[
     field("settings.order", Kind::Input, "re-run"),
     field("settings.jacobian_order", Kind::Input, "re-run"),
     field("settings.point_jacobian_order", Kind::Input, "re-run"),
+    field(
+        "settings.split_jacobian_order",
+        Kind::Input,
+        "re-run (absent: the whole Jacobian order)",
+    ),
     field("settings.step_tolerance", Kind::Input, "re-run"),
     field("settings.max_steps", Kind::Input, "re-run"),
     field("settings.t_max", Kind::Input, "re-run"),

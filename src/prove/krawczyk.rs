@@ -60,6 +60,15 @@ pub fn contraction(c: &[[f64; 2]; 2], dh: &[[I; 2]; 2]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// `‖D⁻¹ |I − C·DH| D‖∞` with `D = diag(radius)`: the contraction measured in the box's own
+/// scale (steering: `K(X) ⊂ int X` needs it below `1 − |C·H(m)|/radius` in each row).
+pub fn scaled_contraction(c: &[[f64; 2]; 2], dh: &[[I; 2]; 2], radius: [f64; 2]) -> f64 {
+    let m = identity_minus_c_dh(c, dh);
+    (0..2)
+        .map(|i| (0..2).map(|j| m[i][j].mag() * radius[j]).sum::<f64>() / radius[i])
+        .fold(0.0, f64::max)
+}
+
 fn identity_minus_c_dh(c: &[[f64; 2]; 2], dh: &[[I; 2]; 2]) -> [[I; 2]; 2] {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {

@@ -816,6 +816,90 @@ fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
     assert_eq!(seg.outcome, SegmentOutcome::Certified, "{:?}", seg.reason);
 }
 
+/// The thin tube carried through a segment's C¹ run ([`LohnerSet::inner`]) encloses `G(0, κ)`
+/// as its own run does: the two enclosures meet, the carried one is at most a quarter wider, it
+/// is far narrower than `H` over the whole tube, and it holds the f64 map along the thin tube.
+#[test]
+fn the_thin_tube_carried_in_the_c1_run_encloses_g0_as_its_own_run_does() {
+    use walker_prove::arith::interval::Interval as I;
+    use walker_prove::flow::enclose::{FlowEncloser, LohnerSet, ParameterDirection};
+    use walker_prove::models::gomes_ruina::{self as model, Params};
+    use walker_prove::prove::continuation::EMBEDDING;
+    use walker_prove::studies::search::{self, TaylorControl};
+    let pf = ParamFile::read(PAPER).unwrap();
+    let ws = WalkerSeries::new();
+    let p64 = pf.params_f64();
+    let index = continuation::parameter_index("spring").unwrap();
+    let start = continuation::branch_point(&ws, &p64, index, 1.5, pf.guess_f64(), 1e-13).unwrap();
+    let bp = continuation::track_branch(&ws, &p64, index, &start, 1.3, 1e-13).unwrap();
+    let settings = continuation::segment_settings();
+    let t = bp.tangent;
+    let (lo, hi) = (1.3 - 1.2e-4, 1.3 + 1.2e-4);
+    let mut a = pf.params_interval().to_array();
+    a[index] = I::new(lo, hi).unwrap();
+    let sp = Params::from_array(a);
+    let dir = ParameterDirection::new(&sp, index, 1.3).unwrap();
+    let offset = dir.offset;
+    let enc = FlowEncloser::new(&sp, settings).with_parameter(dir);
+    let bk = [t[0], -t[0], 0.0, 0.0, 0.0, t[1]];
+    let r = [2e-7, 2.5e-6];
+    let tube = model::symmetric_initial_state(
+        I::point(bp.root[0]) + I::new(-r[0], r[0]).unwrap(),
+        I::point(bp.root[1]) + I::new(-r[1], r[1]).unwrap(),
+    );
+    let thin = model::symmetric_initial_state(I::point(bp.root[0]), I::point(bp.root[1]));
+    let carried = LohnerSet::from_box_along(&tube, bk, offset).with_inner(&thin);
+    let e = enc.enclose_set(carried, &EMBEDDING, true, |_| {}).unwrap();
+    let g0 = e.inner_h.expect("H over the inner set");
+    let own = enc
+        .enclose_set(
+            LohnerSet::from_box_along(&thin, bk, offset),
+            &EMBEDDING,
+            false,
+            |_| {},
+        )
+        .unwrap()
+        .h;
+    for i in 0..2 {
+        assert!(
+            g0[i].intersect(own[i]).is_some(),
+            "G0[{i}]: {} and {}",
+            g0[i],
+            own[i]
+        );
+        assert!(
+            g0[i].wid() <= 1.25 * own[i].wid(),
+            "G0[{i}] carried {:e} against its own run's {:e}",
+            g0[i].wid(),
+            own[i].wid()
+        );
+        assert!(
+            g0[i].wid() < 0.1 * e.h[i].wid(),
+            "G0[{i}] {:e} is not narrower than H over the tube {:e}",
+            g0[i].wid(),
+            e.h[i].wid()
+        );
+    }
+    let mut pk = p64.to_array();
+    for k in 0..=16 {
+        let kappa = lo + (hi - lo) * k as f64 / 16.0;
+        pk[index] = kappa;
+        let d = kappa - 1.3;
+        let x = [bp.root[0] + t[0] * d, bp.root[1] + t[1] * d];
+        let f =
+            search::shooting_map_taylor(&ws, &Params::from_array(pk), x, &TaylorControl::default())
+                .unwrap();
+        for i in 0..2 {
+            assert!(
+                g0[i].inf() - 1e-13 <= f.h[i] && f.h[i] <= g0[i].sup() + 1e-13,
+                "H[{i}] at κ = {kappa}: {} outside {}",
+                f.h[i],
+                g0[i]
+            );
+        }
+    }
+}
+
 /// Issue 11, section 2: the whole branch in one document. It certifies spring ∈ [0.85, 3.6]
 /// throughout (a unique gait in its tube for every spring) and locates each verdict change
 /// inside 1e-6: admissibility twice (violated → holds near 1.2479456, holds → violated near
