@@ -121,6 +121,37 @@ fn enclosures(c: &mut Criterion) {
             })
         });
     }
+    // As `continue` runs a segment after the first: `Y` guessed from the last segment's
+    // `G(0, [κ])` (here the same segment's), the thin tube carried through the C¹ run.
+    let segment = continuation::segment_settings();
+    let (_, steering) = continuation::certify_segment_near(
+        &params,
+        index,
+        1.5 - 5e-5,
+        1.5 + 5e-5,
+        &bp,
+        &segment,
+        None,
+    );
+    let guess = steering.needed;
+    g.bench_function(
+        "continuation segment, width 1e-4, continue's settings, the thin tube carried",
+        |b| {
+            b.iter(|| {
+                let (s, _) = continuation::certify_segment_near(
+                    black_box(&params),
+                    index,
+                    1.5 - 5e-5,
+                    1.5 + 5e-5,
+                    &bp,
+                    &segment,
+                    guess,
+                );
+                assert_eq!(s.outcome, continuation::SegmentOutcome::Certified);
+                black_box(s)
+            })
+        },
+    );
     g.finish();
 }
 
