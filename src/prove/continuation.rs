@@ -524,7 +524,17 @@ pub fn certify_segment_near(
                     g0 = Some(g);
                     (Ok(p), true)
                 }
-                Err(e) => (Err(e), true),
+                // The guessed Y may be what failed (too wide for an a-priori enclosure): go on
+                // from the thin tube's own run, as without a guess.
+                Err(e) => match tube.g0() {
+                    Ok(g) => {
+                        g0 = Some(g);
+                        radius = from_g0(&g);
+                        last = e;
+                        continue;
+                    }
+                    Err(_) => (Err(e), true),
+                },
             },
         };
         let proof = match proof {

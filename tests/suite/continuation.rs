@@ -740,19 +740,43 @@ fn every_refined_normal_force_piece_bounds_the_force_along_an_independent_trajec
 ///   Jacobian's widths enter, segments there stopped near 1.9e-4), `DH` over the tube with an
 ///   offset box `Y` must contain the f64 `DH` at the centre and corners of `Y`, and the segment
 ///   certifies (`K(Y) ⊂ int Y`).
-#[test]
-fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
-    use walker_prove::arith::interval::Interval as I;
-    use walker_prove::flow::enclose::{FlowEncloser, LohnerSet, ParameterDirection};
-    use walker_prove::models::gomes_ruina::{self as model, Params};
-    use walker_prove::prove::continuation::EMBEDDING;
-    use walker_prove::studies::search::{self, TaylorControl};
+/// The paper's file, its f64 branch tracked from spring 1.5 to 1.3, and the spring's index.
+fn branch_at_1_3() -> (ParamFile, BranchPoint, usize) {
     let pf = ParamFile::read(PAPER).unwrap();
     let ws = WalkerSeries::new();
     let p64 = pf.params_f64();
     let index = continuation::parameter_index("spring").unwrap();
     let start = continuation::branch_point(&ws, &p64, index, 1.5, pf.guess_f64(), 1e-13).unwrap();
     let bp = continuation::track_branch(&ws, &p64, index, &start, 1.3, 1e-13).unwrap();
+    (pf, bp, index)
+}
+
+/// The interval parameters of the segment `1.3 ± half_width` and its parameter direction.
+fn segment_around_1_3(
+    pf: &ParamFile,
+    index: usize,
+    half_width: f64,
+) -> (
+    walker_prove::models::gomes_ruina::Params<walker_prove::arith::interval::Interval>,
+    walker_prove::flow::enclose::ParameterDirection,
+) {
+    use walker_prove::arith::interval::Interval as I;
+    let mut a = pf.params_interval().to_array();
+    a[index] = I::new(1.3 - half_width, 1.3 + half_width).unwrap();
+    let sp = walker_prove::models::gomes_ruina::Params::from_array(a);
+    let dir = walker_prove::flow::enclose::ParameterDirection::new(&sp, index, 1.3).unwrap();
+    (sp, dir)
+}
+
+#[test]
+fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
+    use walker_prove::arith::interval::Interval as I;
+    use walker_prove::flow::enclose::{FlowEncloser, LohnerSet};
+    use walker_prove::models::gomes_ruina::{self as model, Params};
+    use walker_prove::prove::continuation::EMBEDDING;
+    use walker_prove::studies::search::{self, TaylorControl};
+    let (pf, bp, index) = branch_at_1_3();
+    let (ws, p64) = (WalkerSeries::new(), pf.params_f64());
     let settings = continuation::segment_settings();
     let t = bp.tangent;
     let ctl = TaylorControl::default();
@@ -764,10 +788,7 @@ fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
     };
     for (half_width, r) in [(2e-5, [0.0, 0.0]), (1.2e-4, [2e-7, 2.5e-6])] {
         let (lo, hi) = (1.3 - half_width, 1.3 + half_width);
-        let mut a = pf.params_interval().to_array();
-        a[index] = I::new(lo, hi).unwrap();
-        let sp = Params::from_array(a);
-        let dir = ParameterDirection::new(&sp, index, 1.3).unwrap();
+        let (sp, dir) = segment_around_1_3(&pf, index, half_width);
         let offset = dir.offset;
         let enc = FlowEncloser::new(&sp, settings.clone()).with_parameter(dir);
         let y = [I::new(-r[0], r[0]).unwrap(), I::new(-r[1], r[1]).unwrap()];
@@ -822,23 +843,16 @@ fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
 #[test]
 fn the_thin_tube_carried_in_the_c1_run_encloses_g0_as_its_own_run_does() {
     use walker_prove::arith::interval::Interval as I;
-    use walker_prove::flow::enclose::{FlowEncloser, LohnerSet, ParameterDirection};
+    use walker_prove::flow::enclose::{FlowEncloser, LohnerSet};
     use walker_prove::models::gomes_ruina::{self as model, Params};
     use walker_prove::prove::continuation::EMBEDDING;
     use walker_prove::studies::search::{self, TaylorControl};
-    let pf = ParamFile::read(PAPER).unwrap();
-    let ws = WalkerSeries::new();
-    let p64 = pf.params_f64();
-    let index = continuation::parameter_index("spring").unwrap();
-    let start = continuation::branch_point(&ws, &p64, index, 1.5, pf.guess_f64(), 1e-13).unwrap();
-    let bp = continuation::track_branch(&ws, &p64, index, &start, 1.3, 1e-13).unwrap();
+    let (pf, bp, index) = branch_at_1_3();
+    let (ws, p64) = (WalkerSeries::new(), pf.params_f64());
     let settings = continuation::segment_settings();
     let t = bp.tangent;
     let (lo, hi) = (1.3 - 1.2e-4, 1.3 + 1.2e-4);
-    let mut a = pf.params_interval().to_array();
-    a[index] = I::new(lo, hi).unwrap();
-    let sp = Params::from_array(a);
-    let dir = ParameterDirection::new(&sp, index, 1.3).unwrap();
+    let (sp, dir) = segment_around_1_3(&pf, index, 1.2e-4);
     let offset = dir.offset;
     let enc = FlowEncloser::new(&sp, settings).with_parameter(dir);
     let bk = [t[0], -t[0], 0.0, 0.0, 0.0, t[1]];
@@ -895,6 +909,44 @@ fn the_thin_tube_carried_in_the_c1_run_encloses_g0_as_its_own_run_does() {
                 "H[{i}] at κ = {kappa}: {} outside {}",
                 f.h[i],
                 g0[i]
+            );
+        }
+    }
+}
+
+/// `Y` guessed for a segment only steers: a guess far too small is rebuilt from the run's own
+/// `G(0, κ)`, and one far too wide (no a-priori enclosure, or no contraction) falls back to
+/// the thin tube's own run; the segment certifies either way, with the same `Y` as without a
+/// guess when the guess was unusable.
+#[test]
+fn a_wrong_guess_at_y_only_costs_runs() {
+    let (pf, bp, index) = branch_at_1_3();
+    let settings = continuation::segment_settings();
+    let params = pf.params_interval();
+    let (lo, hi) = (1.3 - 5e-5, 1.3 + 5e-5);
+    let (plain, steering) =
+        continuation::certify_segment_near(&params, index, lo, hi, &bp, &settings, None);
+    assert_eq!(
+        plain.outcome,
+        SegmentOutcome::Certified,
+        "{:?}",
+        plain.reason
+    );
+    let needed = steering.needed.expect("G(0, κ) was enclosed");
+    for guess in [[1e-15, 1e-15], [0.05, 0.5], [1e-4, 1e-3]] {
+        let (seg, again) =
+            continuation::certify_segment_near(&params, index, lo, hi, &bp, &settings, Some(guess));
+        assert_eq!(
+            seg.outcome,
+            SegmentOutcome::Certified,
+            "guess {guess:?}: {:?}",
+            seg.reason
+        );
+        let rebuilt = again.needed.expect("G(0, κ) was enclosed");
+        for i in 0..2 {
+            assert!(
+                (rebuilt[i] - needed[i]).abs() <= 0.25 * needed[i],
+                "guess {guess:?}: 2|C·G0| {rebuilt:?} against {needed:?}"
             );
         }
     }
