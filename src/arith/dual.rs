@@ -189,10 +189,18 @@ impl<S: Scalar> DualVec<S> {
         self.d.get(i).cloned().unwrap_or_else(S::zero)
     }
 
-    fn zip(a: &[S], b: &[S], f: impl Fn(S, S) -> S) -> Vec<S> {
-        let n = a.len().max(b.len());
-        let at = |v: &[S], i: usize| v.get(i).cloned().unwrap_or_else(S::zero);
-        (0..n).map(|i| f(at(a, i), at(b, i))).collect()
+    /// `f` applied to the partials pairwise (a missing partial is zero), written into `a`'s own
+    /// storage when it is long enough (the operators take their operands by value, so this saves
+    /// an allocation per operation).
+    fn zip(mut a: Vec<S>, b: &[S], f: impl Fn(S, S) -> S) -> Vec<S> {
+        if a.len() < b.len() {
+            a.resize(b.len(), S::zero());
+        }
+        for (i, x) in a.iter_mut().enumerate() {
+            let y = b.get(i).cloned().unwrap_or_else(S::zero);
+            *x = f(std::mem::replace(x, S::zero()), y);
+        }
+        a
     }
 }
 
@@ -200,7 +208,7 @@ impl<S: Scalar> Add for DualVec<S> {
     type Output = Self;
     fn add(self, o: Self) -> Self {
         DualVec {
-            d: Self::zip(&self.d, &o.d, |a, b| a + b),
+            d: Self::zip(self.d, &o.d, |a, b| a + b),
             v: self.v + o.v,
         }
     }
@@ -210,7 +218,7 @@ impl<S: Scalar> Sub for DualVec<S> {
     type Output = Self;
     fn sub(self, o: Self) -> Self {
         DualVec {
-            d: Self::zip(&self.d, &o.d, |a, b| a - b),
+            d: Self::zip(self.d, &o.d, |a, b| a - b),
             v: self.v - o.v,
         }
     }
@@ -221,11 +229,20 @@ impl<S: Scalar> Mul for DualVec<S> {
     #[allow(clippy::suspicious_arithmetic_impl)]
     fn mul(self, o: Self) -> Self {
         let d = if o.d.is_empty() {
-            self.d.iter().map(|a| a.clone() * o.v.clone()).collect()
+            let mut d = self.d;
+            for a in d.iter_mut() {
+                *a = std::mem::replace(a, S::zero()) * o.v.clone();
+            }
+            d
         } else if self.d.is_empty() {
-            o.d.iter().map(|b| self.v.clone() * b.clone()).collect()
+            let mut d = o.d;
+            for b in d.iter_mut() {
+                *b = self.v.clone() * std::mem::replace(b, S::zero());
+            }
+            d
         } else {
-            Self::zip(&self.d, &o.d, |a, b| a * o.v.clone() + self.v.clone() * b)
+            let (sv, ov) = (self.v.clone(), o.v.clone());
+            Self::zip(self.d, &o.d, |a, b| a * ov.clone() + sv.clone() * b)
         };
         DualVec { v: self.v * o.v, d }
     }
@@ -237,9 +254,13 @@ impl<S: Scalar> Div for DualVec<S> {
     fn div(self, o: Self) -> Self {
         let q = self.v.clone() / o.v.clone();
         let d = if o.d.is_empty() {
-            self.d.iter().map(|a| a.clone() / o.v.clone()).collect()
+            let mut d = self.d;
+            for a in d.iter_mut() {
+                *a = std::mem::replace(a, S::zero()) / o.v.clone();
+            }
+            d
         } else {
-            Self::zip(&self.d, &o.d, |a, b| (a - q.clone() * b) / o.v.clone())
+            Self::zip(self.d, &o.d, |a, b| (a - q.clone() * b) / o.v.clone())
         };
         DualVec { v: q, d }
     }
@@ -297,6 +318,25 @@ impl<S: Scalar> Scalar for DualVec<S> {
     }
     fn mag(&self) -> f64 {
         self.v.mag()
+    }
+    /// The partials `self'_i + (a'_i b + a b'_i)` in place (a constant's partials are zero, as
+    /// in `*`), so the Taylor convolutions allocate nothing.
+    fn add_product(mut self, a: &Self, b: &Self) -> Self {
+        let n = a.d.len().max(b.d.len());
+        if self.d.len() < n {
+            self.d.resize(n, S::zero());
+        }
+        for (i, x) in self.d.iter_mut().enumerate().take(n) {
+            let term = match (a.d.get(i), b.d.get(i)) {
+                (Some(da), Some(db)) => da.clone() * b.v.clone() + a.v.clone() * db.clone(),
+                (Some(da), None) => da.clone() * b.v.clone(),
+                (None, Some(db)) => a.v.clone() * db.clone(),
+                (None, None) => continue,
+            };
+            *x = std::mem::replace(x, S::zero()) + term;
+        }
+        self.v = self.v + a.v.clone() * b.v.clone();
+        self
     }
 }
 

@@ -48,6 +48,12 @@ pub trait Scalar:
 
     /// An approximate magnitude, for step control and diagnostics only, never for a proof.
     fn mag(&self) -> f64;
+
+    /// `self + a·b`, grouped so (the same operations as `self + a.clone() * b.clone()`). Types
+    /// that allocate override it to work in `self`'s storage.
+    fn add_product(self, a: &Self, b: &Self) -> Self {
+        self + a.clone() * b.clone()
+    }
 }
 
 impl Scalar for f64 {

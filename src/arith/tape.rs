@@ -169,7 +169,7 @@ impl Tape {
 pub fn product_coefficient<C: Scalar>(a: &[C], b: &[C], k: usize) -> C {
     let mut s = a[0].clone() * b[k].clone();
     for j in 1..=k {
-        s = s + a[j].clone() * b[k - j].clone();
+        s = s.add_product(&a[j], &b[k - j]);
     }
     s
 }
@@ -182,7 +182,7 @@ pub fn square_coefficient<C: Scalar>(a: &[C], k: usize) -> C {
     }
     let mut s = C::zero();
     for j in 0..k.div_ceil(2) {
-        s = s + a[j].clone() * a[k - j].clone();
+        s = s.add_product(&a[j], &a[k - j]);
     }
     s = s.clone() + s;
     if k.is_multiple_of(2) {
@@ -207,7 +207,7 @@ pub fn quotient_coefficient<C: Scalar>(a: &[C], b: &[C], q: &[C], k: usize) -> C
 pub fn sqrt_coefficient<C: Scalar>(a: &[C], r: &[C], k: usize) -> C {
     let mut s = C::zero();
     for j in 1..k.div_ceil(2) {
-        s = s + r[j].clone() * r[k - j].clone();
+        s = s.add_product(&r[j], &r[k - j]);
     }
     s = s.clone() + s;
     if k.is_multiple_of(2) && k > 0 {
@@ -224,8 +224,8 @@ pub fn sin_cos_coefficient<C: Scalar>(a: &[C], s: &[C], c: &[C], k: usize) -> (C
     let mut cc = C::zero();
     for j in 1..=k {
         let ja = C::from_exact(j as f64) * a[j].clone();
-        ss = ss + ja.clone() * c[k - j].clone();
-        cc = cc + ja * s[k - j].clone();
+        ss = ss.add_product(&ja, &c[k - j]);
+        cc = cc.add_product(&ja, &s[k - j]);
     }
     let kk = C::from_exact(k as f64);
     (ss / kk.clone(), -(cc / kk))

@@ -730,16 +730,6 @@ fn every_refined_normal_force_piece_bounds_the_force_along_an_independent_trajec
     assert!(sampled > 400, "{sampled} samples");
 }
 
-/// The tube's enclosures against independent f64 evaluations at spring 1.3.
-/// - On a thin tube of width 4e-5, where `G(0, κ)` is a parabola in `κ − κ0` (the tube
-///   follows the branch's tangent) and its enclosure is within a few times the parabola's
-///   height, `G(0, κ)` and `DH(0, κ)` must contain the f64 `H` and `DH` on the tube's centre
-///   line.
-/// - On a segment of width 2.4e-4 (about the widths continuation now takes there; before the
-///   crossing was enclosed to second order in the parameter and DH projected before the
-///   Jacobian's widths enter, segments there stopped near 1.9e-4), `DH` over the tube with an
-///   offset box `Y` must contain the f64 `DH` at the centre and corners of `Y`, and the segment
-///   certifies (`K(Y) ⊂ int Y`).
 /// The paper's file, its f64 branch tracked from spring 1.5 to 1.3, and the spring's index.
 fn branch_at_1_3() -> (ParamFile, BranchPoint, usize) {
     let pf = ParamFile::read(PAPER).unwrap();
@@ -768,6 +758,16 @@ fn segment_around_1_3(
     (sp, dir)
 }
 
+/// The tube's enclosures against independent f64 evaluations at spring 1.3.
+/// - On a thin tube of width 4e-5, where `G(0, κ)` is a parabola in `κ − κ0` (the tube
+///   follows the branch's tangent) and its enclosure is within a few times the parabola's
+///   height, `G(0, κ)` and `DH(0, κ)` must contain the f64 `H` and `DH` on the tube's centre
+///   line.
+/// - On a segment of width 2.4e-4 (about the widths continuation now takes there; before the
+///   crossing was enclosed to second order in the parameter and DH projected before the
+///   Jacobian's widths enter, segments there stopped near 1.9e-4), `DH` over the tube with an
+///   offset box `Y` must contain the f64 `DH` at the centre and corners of `Y`, and the segment
+///   certifies (`K(Y) ⊂ int Y`).
 #[test]
 fn wide_tubes_hold_the_f64_map_and_jacobian_and_certify() {
     use walker_prove::arith::interval::Interval as I;
@@ -903,12 +903,10 @@ fn the_thin_tube_carried_in_the_c1_run_encloses_g0_as_its_own_run_does() {
         let f =
             search::shooting_map_taylor(&ws, &Params::from_array(pk), x, &TaylorControl::default())
                 .unwrap();
-        for i in 0..2 {
+        for (i, (g, h)) in g0.iter().zip(f.h).enumerate() {
             assert!(
-                g0[i].inf() - 1e-13 <= f.h[i] && f.h[i] <= g0[i].sup() + 1e-13,
-                "H[{i}] at κ = {kappa}: {} outside {}",
-                f.h[i],
-                g0[i]
+                g.inf() - 1e-13 <= h && h <= g.sup() + 1e-13,
+                "H[{i}] at κ = {kappa}: {h} outside {g}"
             );
         }
     }
