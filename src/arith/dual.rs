@@ -401,4 +401,34 @@ mod tests {
         let q = DualVec::constant(1.0) / DualVec::variable(2.0, 0, 1);
         assert_eq!((q.v, q.partial(0)), (0.5, -0.25));
     }
+
+    #[test]
+    fn add_product_in_place_is_the_sum_of_the_product() {
+        // Intervals with rounding in every operation: the in-place form must give the same
+        // bounds as `s + a·b`, for variables and constants in every position.
+        let iv = |lo: f64, hi: f64| Interval::new(lo, hi).unwrap();
+        let var = |v: Interval, d: [Interval; 2]| DualVec { v, d: d.to_vec() };
+        let values = [
+            var(iv(0.1, 0.3), [iv(1.0, 1.1), iv(-0.7, 0.2)]),
+            var(iv(-2.0, -1.9), [iv(0.3, 0.3), iv(1e-17, 3e-17)]),
+            DualVec::constant(iv(1.0 / 3.0, 0.5)),
+            DualVec::constant(iv(-0.1, 0.1)),
+        ];
+        let same = |x: &Interval, y: &Interval| x.inf() == y.inf() && x.sup() == y.sup();
+        for s in &values {
+            for a in &values {
+                for b in &values {
+                    let want = s.clone() + a.clone() * b.clone();
+                    let got = s.clone().add_product(a, b);
+                    assert!(same(&got.v, &want.v), "value {got:?} against {want:?}");
+                    for i in 0..2 {
+                        assert!(
+                            same(&got.partial(i), &want.partial(i)),
+                            "partial {i}: {got:?} against {want:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
