@@ -496,6 +496,11 @@ pub fn certify_segment_near(
             2.0 * cg + floor[i]
         })
     };
+    // What this attempt measured, with `2 |C·G(0, [κ])|` once `G(0, [κ])` is known.
+    let measured = |g0: &Option<[I; 2]>, s: Steering| Steering {
+        needed: g0.as_ref().map(from_g0),
+        ..s
+    };
     let guess = guess.filter(|g| g.iter().all(|r| r.is_finite() && *r > 0.0));
     let (mut g0, mut radius) = match guess {
         Some(g) => (None, [g[0].max(floor[0]), g[1].max(floor[1])]),
@@ -510,10 +515,7 @@ pub fn certify_segment_near(
         else {
             return (
                 fail("non-finite offset box".into()),
-                Steering {
-                    needed: g0.as_ref().map(from_g0),
-                    ..steering
-                },
+                measured(&g0, steering),
             );
         };
         let y = [y0, y1];
@@ -542,15 +544,7 @@ pub fn certify_segment_near(
                 steering.scaled_contraction = Some(p.scaled);
                 p
             }
-            Err(e) => {
-                return (
-                    fail(e),
-                    Steering {
-                        needed: g0.as_ref().map(from_g0),
-                        ..steering
-                    },
-                )
-            }
+            Err(e) => return (fail(e), measured(&g0, steering)),
         };
         if let (true, Some(cond)) = (proof.krawczyk.is_unique(), &proof.conditions) {
             let segment = Segment {
@@ -575,13 +569,7 @@ pub fn certify_segment_near(
                 torso_rate: Some(pair(proof.tube[1])),
                 seconds: start.elapsed().as_secs_f64(),
             };
-            return (
-                segment,
-                Steering {
-                    needed: g0.as_ref().map(from_g0),
-                    ..steering
-                },
-            );
+            return (segment, measured(&g0, steering));
         }
         last = match &proof.krawczyk {
             KrawczykOutcome::Inconclusive { reason, .. } => reason.clone(),
@@ -598,13 +586,7 @@ pub fn certify_segment_near(
             _ => grown(radius),
         };
     }
-    (
-        fail(last),
-        Steering {
-            needed: g0.as_ref().map(from_g0),
-            ..steering
-        },
-    )
+    (fail(last), measured(&g0, steering))
 }
 
 /// What a segment's attempt measured, to steer the next one.
@@ -1554,6 +1536,15 @@ impl ContinuationDoc {
                 doc.format_version
             ));
         }
+        // An input is re-run as written, never clamped into range.
+        if let Some(q1) = doc.settings.split_jacobian_order {
+            if !(1..=doc.settings.jacobian_order).contains(&q1) {
+                return Err(format!(
+                    "`settings.split_jacobian_order` {q1} is not in 1..={}",
+                    doc.settings.jacobian_order
+                ));
+            }
+        }
         Ok(doc)
     }
 
@@ -2045,7 +2036,7 @@ pub const FIELDS: &[Field] = &[
     field(
         "settings.split_jacobian_order",
         Kind::Input,
-        "re-run (absent: the whole Jacobian order)",
+        "re-run, 1 to `jacobian_order` (absent: the whole order)",
     ),
     field("settings.step_tolerance", Kind::Input, "re-run"),
     field("settings.max_steps", Kind::Input, "re-run"),

@@ -138,6 +138,14 @@ fn a_short_range_is_certified_verified_and_tampering_is_refused() {
         t["certified_fraction"] = Value::from(1.0);
     });
     assert_eq!(inflated, 1, "a claimed fraction beyond the segments");
+    // The split order is an input re-run as written: out of range it is refused, not clamped.
+    assert_eq!(doc["settings"]["split_jacobian_order"].as_u64(), Some(4));
+    for bad in [0, 9, 100] {
+        let refused = tamper(&format!("split{bad}"), &|t| {
+            t["settings"]["split_jacobian_order"] = Value::from(bad);
+        });
+        assert_eq!(refused, 2, "split_jacobian_order = {bad}");
+    }
     // A gap of one double between two segments: the reals in it are unproved, so the claimed
     // coverage (one part, fraction 1) no longer follows from the segments.
     let gap = tamper("gap", &|t| {
