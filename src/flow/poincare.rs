@@ -22,13 +22,14 @@
 //! Steering (step sizes, where the crossing is expected, the QR basis) comes from doubles and is
 //! never part of a claim.
 
-use crate::arith::dual::DualVec;
+use crate::arith::dual::{Dual, DualVec};
 use crate::arith::interval::Interval as I;
 use crate::arith::scalar::Scalar;
 use crate::arith::tape::{Tape, TapeEval};
 use crate::flow::step::Wrapping;
 use crate::models::model::ModelTapes;
 use nalgebra::DMatrix;
+use std::cell::RefCell;
 
 /// An interval matrix, row-major.
 pub type IMat = Vec<Vec<I>>;
@@ -55,6 +56,45 @@ pub struct MapSettings {
     pub point_jacobian_order: Option<usize>,
     /// The Jacobian order of C¹ steps (steering; `None`: the Taylor order).
     pub c1_jacobian_order: Option<usize>,
+    /// How steps are chosen (steering; documents record it, so that `verify` replays the
+    /// computation they were proved with).
+    pub stepping: Stepping,
+}
+
+/// How the validated integrator chooses its steps. Both revisions are sound (every step is
+/// validated the same way); they differ in the step sizes, and so in the enclosures' last
+/// digits, which is why a document records the one it was proved with (`integrator`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stepping {
+    /// Revision 1 (documents without `integrator`): the step from the series' radius of
+    /// convergence, shrunk by validated retries until the remainder is at the rounding level
+    /// (most steps ran twice); the a-priori box inflated from the Taylor polynomial; steps
+    /// without C¹ take the Jacobian to half the Taylor order.
+    Retried,
+    /// Revision 2: the step predicted from the centre's remainder term, scaled by how much
+    /// the last step's remainder over its a-priori box exceeded the centre's (a retry is now
+    /// rare); the a-priori box inflated from the remainder estimated over the hull; steps
+    /// without C¹ take the Jacobian to 3/10 of the Taylor order, as the walker's engine.
+    Predicted,
+}
+
+impl Stepping {
+    /// The revision number documents record.
+    pub fn revision(self) -> u64 {
+        match self {
+            Stepping::Retried => 1,
+            Stepping::Predicted => 2,
+        }
+    }
+
+    /// The stepping of a revision number, `None` for an unknown one.
+    pub fn from_revision(revision: u64) -> Option<Stepping> {
+        match revision {
+            1 => Some(Stepping::Retried),
+            2 => Some(Stepping::Predicted),
+            _ => None,
+        }
+    }
 }
 
 impl Default for MapSettings {
@@ -68,6 +108,7 @@ impl Default for MapSettings {
             wrapping: Wrapping::Qr,
             point_jacobian_order: None,
             c1_jacobian_order: None,
+            stepping: Stepping::Predicted,
         }
     }
 }
@@ -285,6 +326,130 @@ pub fn eval_jacobian_with(
     (values, jac)
 }
 
+/// Taylor coefficients with their first derivatives in `na` directions: the state's
+/// `x.len()`, then (when `na` is one more) the parameter `param`'s.
+#[derive(Clone, Debug)]
+pub(crate) struct DerivativeSeries {
+    /// `values[k][i]`: the `k`-th coefficient of component `i`.
+    pub(crate) values: Vec<Vec<I>>,
+    /// `partials[k][i][j]`: its derivative in direction `j`.
+    pub(crate) partials: Vec<IMat>,
+}
+
+impl DerivativeSeries {
+    /// Orders `0..upto` only.
+    fn truncated(mut self, upto: usize) -> Self {
+        self.values.truncate(upto);
+        self.partials.truncate(upto);
+        self
+    }
+
+    /// `Σ_{k<q} ∂x_k τ^k` by Horner's rule, `q` the number of orders kept.
+    fn jacobian_at(&self, tau: I) -> IMat {
+        let mut acc = self.partials[self.partials.len() - 1].clone();
+        for coef in self.partials.iter().rev().skip(1) {
+            for (row, c_row) in acc.iter_mut().zip(coef) {
+                for (a, &c) in row.iter_mut().zip(c_row) {
+                    *a = *a * tau + c;
+                }
+            }
+        }
+        acc
+    }
+}
+
+/// [`series`] over duals of intervals, with the state `x` as directions `0..x.len()` of `na`
+/// and the parameter `param` as direction `na − 1` when `na > x.len()`. Fixed-size duals (no
+/// allocation per operation) up to 8 directions, run-time ones above; the same rules, so the
+/// same enclosures.
+pub(crate) fn derivative_series(
+    tapes: &ModelTapes,
+    params: &[I],
+    param: Option<usize>,
+    x: &[I],
+    na: usize,
+    order: usize,
+) -> DerivativeSeries {
+    let param = param.filter(|_| na > x.len());
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match na {
+                $($n => return fixed_derivative_series::<$n>(tapes, params, param, x, order),)*
+                _ => {}
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8);
+    runtime_derivative_series(tapes, params, param, x, na, order)
+}
+
+/// [`derivative_series`] with run-time duals, for any number of directions.
+fn runtime_derivative_series(
+    tapes: &ModelTapes,
+    params: &[I],
+    param: Option<usize>,
+    x: &[I],
+    na: usize,
+    order: usize,
+) -> DerivativeSeries {
+    let s = series(
+        tapes,
+        &dual_params(params, param, na),
+        &dual_vars(x, na),
+        order,
+    );
+    DerivativeSeries {
+        values: s
+            .iter()
+            .map(|row| row.iter().map(|d| d.v).collect())
+            .collect(),
+        partials: s
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|d| (0..na).map(|j| d.partial(j)).collect())
+                    .collect()
+            })
+            .collect(),
+    }
+}
+
+fn fixed_derivative_series<const N: usize>(
+    tapes: &ModelTapes,
+    params: &[I],
+    param: Option<usize>,
+    x: &[I],
+    order: usize,
+) -> DerivativeSeries {
+    let pd: Vec<Dual<I, N>> = params
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            if Some(i) == param {
+                Dual::variable(v, N - 1)
+            } else {
+                Dual::constant(v)
+            }
+        })
+        .collect();
+    let xd: Vec<Dual<I, N>> = x
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| Dual::variable(v, i))
+        .collect();
+    let s = series(tapes, &pd, &xd, order);
+    DerivativeSeries {
+        values: s
+            .iter()
+            .map(|row| row.iter().map(|d| d.v).collect())
+            .collect(),
+        partials: s
+            .iter()
+            .map(|row| row.iter().map(|d| d.d.to_vec()).collect())
+            .collect(),
+    }
+}
+
 /// Parameters as duals: constants, except `param`, which is direction `na − 1`.
 fn dual_params(params: &[I], param: Option<usize>, na: usize) -> Vec<DualVec<I>> {
     params
@@ -408,6 +573,31 @@ fn validate(start: &[I], image: impl Fn(&[I]) -> Vec<I>) -> Option<Vec<I>> {
         }
         if subset(&next, &u) {
             return Some(next);
+        }
+        u = next
+            .iter()
+            .zip(&u)
+            .map(|(&a, &b)| {
+                let w = a.hull(b);
+                w.inflate(1e-300 + 0.1 * w.rad() + 1e-15 * w.mag(), 0.0)
+            })
+            .collect();
+    }
+    None
+}
+
+/// A box `U` with `image(U) ⊆ U`, by inflation from `start`, with the remainder coefficient
+/// computed over the `U` that passed (it contains the returned image, so it holds the Lagrange
+/// remainder of every solution that stays there); `None` after 30 tries.
+fn apriori_box(start: &[I], image: impl Fn(&[I]) -> (Vec<I>, Vec<I>)) -> Option<(Vec<I>, Vec<I>)> {
+    let mut u = start.to_vec();
+    for _ in 0..30 {
+        let (next, remainder) = image(&u);
+        if next.iter().any(|v| v.is_empty() || !v.wid().is_finite()) {
+            return None;
+        }
+        if subset(&next, &u) {
+            return Some((next, remainder));
         }
         u = next
             .iter()
@@ -609,7 +799,7 @@ impl StateBasisJacobian {
 
 /// The remainder coefficient `x_p(U)` over the a-priori box `U`, and (where `W_U` is needed)
 /// the derivatives' remainder coefficient over `U`.
-type APriori = (Vec<I>, Option<Vec<DualVec<I>>>);
+type APriori = (Vec<I>, Option<IMat>);
 
 /// The state of one validated step: the a-priori box, the series it needs, and the set.
 pub(crate) struct Step {
@@ -617,7 +807,7 @@ pub(crate) struct Step {
     /// Point-centre series (orders `0..p`), over the thin centre.
     pub(crate) centre: Vec<Vec<I>>,
     /// Series over the hull with derivatives, orders `0..q` (`q` the Jacobian order).
-    hull: Vec<Vec<DualVec<I>>>,
+    hull: DerivativeSeries,
     /// Whether `q` is the Taylor order `p`.
     full_order: bool,
     /// The remainder coefficient `x_p(U)` over the a-priori box.
@@ -631,18 +821,13 @@ pub(crate) struct Step {
 impl Step {
     /// `Σ_{k<q} Dx_k(H) τ^k`: the Jacobian of the Taylor polynomial over the set's hull.
     fn polynomial_jacobian(&self, tau: I) -> IMat {
-        let q = self.hull.len();
-        let na = self.remainder_jacobian.first().map_or(0, Vec::len);
-        horner(&self.hull, q, &DualVec::constant(tau))
-            .iter()
-            .map(|row| (0..na).map(|k| row.partial(k)).collect())
-            .collect()
+        self.hull.jacobian_at(tau)
     }
 
     /// The flow Jacobian `Σ_{k<q} Dx_k(H) τ^k + Dx_q(U) W_U τ^q` over the set, for
     /// `τ ⊆ [0, h]` (rows: the state; columns: the set's coordinates).
     pub(crate) fn flow_jacobian(&self, tau: I) -> IMat {
-        let q = self.hull.len();
+        let q = self.hull.partials.len();
         let tauq = (0..q).fold(I::point(1.0), |a, _| a * tau);
         let mut jac = self.polynomial_jacobian(tau);
         for (row, rem) in jac.iter_mut().zip(&self.remainder_jacobian) {
@@ -749,10 +934,35 @@ impl<'a> PoincareMap<'a> {
         self.params.iter().map(|p| p.mid()).collect()
     }
 
-    /// Step size from the double series at the centre (Jorba & Zou 2005): steering only.
-    pub(crate) fn step_size(&self, centre: &[f64]) -> f64 {
+    /// [`Self::step_size`] from the centre's double series `c` (orders `0..=p`), shortened so
+    /// that its remainder term `|x_p| h^p`, scaled by `overestimate` (how much the last step's
+    /// remainder over its a-priori box exceeded the centre's), is below `0.8^p tol`; with the
+    /// centre's `max |x_p|`. Steering only: the
+    /// validated step is still shrunk while its own remainder exceeds `tol`.
+    pub(crate) fn step_size_within(
+        &self,
+        c: &[Vec<f64>],
+        tol: f64,
+        overestimate: f64,
+    ) -> (f64, f64) {
         let p = self.settings.order;
-        let c = series(self.tapes, &self.params_f64(), centre, p);
+        let np = c[p].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let within = if np > 0.0 {
+            0.8 * (tol / (np * overestimate)).powf(1.0 / p as f64)
+        } else {
+            f64::INFINITY
+        };
+        (
+            Self::radius_step(c, p)
+                .min(within)
+                .min(self.settings.max_step),
+            np,
+        )
+    }
+
+    /// `ρ / e²`, with `ρ` the radius of convergence estimated from the coefficients `p − 1`
+    /// and `p` (Jorba and Zou 2005).
+    fn radius_step(c: &[Vec<f64>], p: usize) -> f64 {
         let norm = |k: usize| c[k].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut rho = f64::INFINITY;
         for k in [p - 1, p] {
@@ -761,21 +971,40 @@ impl<'a> PoincareMap<'a> {
                 rho = rho.min((1.0 / nk).powf(1.0 / k as f64));
             }
         }
-        (rho / std::f64::consts::E.powi(2)).min(self.settings.max_step)
+        rho / std::f64::consts::E.powi(2)
+    }
+
+    /// Step size from the double series at the centre (Jorba & Zou 2005): steering only.
+    pub(crate) fn step_size(&self, centre: &[f64]) -> f64 {
+        let p = self.settings.order;
+        let c = series(self.tapes, &self.params_f64(), centre, p);
+        self.step_size_from(&c)
+    }
+
+    /// [`Self::step_size`] from the centre's double series (orders `0..=p`).
+    fn step_size_from(&self, c: &[Vec<f64>]) -> f64 {
+        Self::radius_step(c, self.settings.order).min(self.settings.max_step)
     }
 
     /// Where the double Taylor polynomial from `centre` first crosses the section in a way that
     /// counts, within `(0, h]`: steering only.
-    fn predicted_crossing(&self, centre: &[f64], h: f64, t0: f64) -> Option<f64> {
+    fn predicted_crossing(&self, c: &[Vec<f64>], h: f64, t0: f64) -> Option<f64> {
         let p = self.settings.order;
         let pf = self.params_f64();
-        let c = series(self.tapes, &pf, centre, p);
-        let g = |t: f64| eval(&self.tapes.section, &pf, &horner(&c, p + 1, &t))[0];
-        let counts = |t: f64| {
-            eval(&self.tapes.rule, &pf, &horner(&c, p + 1, &t))
-                .iter()
-                .all(|&v| v > 0.0)
+        // One evaluator per tape, replayed at each time (the same arithmetic as a fresh one).
+        let section = RefCell::new(TapeEval::with_params(&self.tapes.section, &pf, 0));
+        let rule = RefCell::new(TapeEval::with_params(&self.tapes.rule, &pf, 0));
+        let at = |ev: &RefCell<TapeEval<f64>>, t: f64, out: usize| -> Vec<f64> {
+            let mut ev = ev.borrow_mut();
+            for (i, v) in horner(c, p + 1, &t).into_iter().enumerate() {
+                ev.set_var(i, 0, v);
+            }
+            ev.eval_order(0);
+            (0..out).map(|i| ev.output(i)[0]).collect()
         };
+        let n_rule = self.tapes.rule.outputs.len();
+        let g = |t: f64| at(&section, t, 1)[0];
+        let counts = |t: f64| at(&rule, t, n_rule).iter().all(|&v| v > 0.0);
         let samples = 64;
         let mut prev = g(0.0);
         for j in 1..=samples {
@@ -823,9 +1052,13 @@ impl<'a> PoincareMap<'a> {
                 .unwrap_or(p)
                 .clamp(4.min(p), p);
         }
+        let default = match self.settings.stepping {
+            Stepping::Retried => p / 2,
+            Stepping::Predicted => 3 * p / 10,
+        };
         self.settings
             .point_jacobian_order
-            .unwrap_or(p / 2)
+            .unwrap_or(default)
             .clamp(4.min(p), p)
     }
 
@@ -847,8 +1080,9 @@ impl<'a> PoincareMap<'a> {
         };
         let span = I::new(0.0, h).expect("h ≥ 0");
         let power = |k: usize| (0..k).fold(I::point(1.0), |a, _| a * span);
-        let pd = dual_params(&p_hull, self.continued.filter(|_| na > n), na);
-        let dual = |x: &[I]| dual_vars(&x[..n], na);
+        let with_partials = |x: &[I], order: usize| {
+            derivative_series(tapes, &p_hull, self.continued, &x[..n], na, order)
+        };
         let p_centre = if na > n {
             self.params_at(c[n])
         } else {
@@ -860,7 +1094,7 @@ impl<'a> PoincareMap<'a> {
         // coefficient over it.
         let with_derivatives = || {
             (
-                series(tapes, &pd, &dual(hull), q),
+                with_partials(hull, q),
                 series(tapes, &p_centre, &c[..n], p - 1),
             )
         };
@@ -870,15 +1104,38 @@ impl<'a> PoincareMap<'a> {
             let base = horner(&hull_values[..p], p, &span);
             // A-priori box by inflation: U ⊇ base + x_p(U)[0,h]^p.
             let spanp = power(p);
-            let u = validate(&base, |u| {
-                let rem = series(tapes, &p_hull, u, p).swap_remove(p);
-                base.iter()
-                    .zip(&rem)
-                    .map(|(&b, &r)| b + r * spanp)
-                    .collect()
-            })?;
-            let remainder = series(tapes, &p_hull, &u, p).swap_remove(p);
-            let at_u = needs_w.then(|| series(tapes, &pd, &dual(&u), q).swap_remove(q));
+            let (u, remainder) = match self.settings.stepping {
+                Stepping::Retried => {
+                    let u = validate(&base, |u| {
+                        let rem = series(tapes, &p_hull, u, p).swap_remove(p);
+                        base.iter()
+                            .zip(&rem)
+                            .map(|(&b, &r)| b + r * spanp)
+                            .collect()
+                    })?;
+                    let remainder = series(tapes, &p_hull, &u, p).swap_remove(p);
+                    (u, remainder)
+                }
+                Stepping::Predicted => {
+                    // From a first guess that adds the remainder estimated over the hull with
+                    // a generous slack (tiny next to the box itself), so that the first
+                    // inclusion test succeeds in most steps.
+                    let start: Vec<I> = base
+                        .iter()
+                        .zip(&hull_values[p])
+                        .map(|(&b, &r)| {
+                            let slack = 1e3 * (r * spanp).mag() + 1e-9 * b.wid() + 1e-14 * b.mag();
+                            b.inflate(slack + 1e-300, 0.0)
+                        })
+                        .collect();
+                    apriori_box(&start, |u| {
+                        let rem = series(tapes, &p_hull, u, p).swap_remove(p);
+                        let image = base.iter().zip(&rem).map(|(&b, &r)| b + r * spanp);
+                        (image.collect(), rem)
+                    })?
+                }
+            };
+            let at_u = needs_w.then(|| with_partials(&u, q).partials.swap_remove(q));
             Some((remainder, at_u))
         };
         // For states of dimension 4 and more the halves run on two threads (rayon's pool);
@@ -888,13 +1145,7 @@ impl<'a> PoincareMap<'a> {
             rayon::join(with_derivatives, || apriori(None))
         } else {
             let first = with_derivatives();
-            let values = (q == p).then(|| {
-                first
-                    .0
-                    .iter()
-                    .map(|row| row.iter().map(|d| d.v).collect())
-                    .collect()
-            });
+            let values = (q == p).then(|| first.0.values.clone());
             (first, apriori(values))
         };
         let Some((remainder, at_u)) = apriori else {
@@ -908,16 +1159,15 @@ impl<'a> PoincareMap<'a> {
             return Ok(Step {
                 h,
                 centre,
-                hull: hull_series[..q].to_vec(),
+                hull: hull_series.truncated(q),
                 full_order: true,
                 remainder,
                 remainder_jacobian: vec![vec![I::entire(); na]; n],
             });
         };
-        let dxq: IMat = (0..n)
-            .map(|i| (0..na).map(|k| at_u[i].partial(k)).collect())
-            .collect();
-        let base_dual: Vec<DualVec<I>> = horner(&hull_series[..q], q, &DualVec::constant(span));
+        let dxq: IMat = at_u;
+        let hull_series = hull_series.truncated(q);
+        let base_jacobian = hull_series.jacobian_at(span);
         let identity_row = |i: usize| -> Vec<I> {
             (0..na)
                 .map(|k| I::point(if i == k { 1.0 } else { 0.0 }))
@@ -926,7 +1176,7 @@ impl<'a> PoincareMap<'a> {
         let base_w: Vec<I> = (0..na)
             .flat_map(|i| {
                 if i < n {
-                    (0..na).map(|k| base_dual[i].partial(k)).collect()
+                    base_jacobian[i].clone()
                 } else {
                     identity_row(i)
                 }
@@ -956,7 +1206,7 @@ impl<'a> PoincareMap<'a> {
         Ok(Step {
             h,
             centre,
-            hull: hull_series[..q].to_vec(),
+            hull: hull_series,
             full_order: q == p,
             remainder,
             remainder_jacobian,
@@ -1096,9 +1346,9 @@ impl<'a> PoincareMap<'a> {
             if time > self.settings.max_time || x.iter().any(|v| !v.is_finite()) {
                 break;
             }
-            let h = self.step_size(&x);
             let c = series(t, &pf, &x, p);
-            let crossing = self.predicted_crossing(&x, h, time);
+            let h = self.step_size_from(&c);
+            let crossing = self.predicted_crossing(&c, h, time);
             let end = crossing.unwrap_or(h);
             for j in 0..per_step {
                 let s = end * j as f64 / per_step as f64;
@@ -1234,6 +1484,8 @@ impl<'a> PoincareMap<'a> {
         // A cap on the next step after one that could not exclude a crossing, and how often.
         let mut h_cap: Option<f64> = None;
         let mut shortened = 0;
+        // How much the last step's remainder over its a-priori box exceeded the centre's.
+        let mut overestimate = 1.0f64;
         loop {
             if steps >= self.settings.max_steps || time.inf() > self.settings.max_time {
                 return fail(format!(
@@ -1250,11 +1502,17 @@ impl<'a> PoincareMap<'a> {
             if centre_f.iter().any(|x| !x.is_finite()) {
                 return fail("the state left the range of doubles");
             }
-            let mut h = self.step_size(&centre_f);
+            let scale = 1.0 + centre_f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let tol = 1e-16 * scale;
+            let centre_series = series(t, &self.params_f64(), &centre_f, self.settings.order);
+            let (mut h, centre_remainder) = match self.settings.stepping {
+                Stepping::Retried => (self.step_size_from(&centre_series), 0.0),
+                Stepping::Predicted => self.step_size_within(&centre_series, tol, overestimate),
+            };
             if let Some(cap) = h_cap {
                 h = h.min(cap);
             }
-            let predicted = self.predicted_crossing(&centre_f, h, time.mid());
+            let predicted = self.predicted_crossing(&centre_series, h, time.mid());
             if let Some(tc) = predicted {
                 if tc > 0.8 * h {
                     h = 0.5 * tc; // let the crossing fall inside the next step
@@ -1262,8 +1520,6 @@ impl<'a> PoincareMap<'a> {
             }
             let final_step = matches!(predicted, Some(tc) if tc <= 0.8 * h);
             // Steering: halve on failure, and shrink until the remainder is at the rounding level.
-            let scale = 1.0 + centre_f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            let tol = 1e-16 * scale;
             let mut st = self.step(&c, &hull, h, c1);
             let mut tries = 0;
             while tries < 12 {
@@ -1284,6 +1540,10 @@ impl<'a> PoincareMap<'a> {
             }
             let st = st?;
             let h = st.h;
+            let remainder = st.remainder.iter().fold(0.0f64, |a, r| a.max(r.mag()));
+            if centre_remainder > 0.0 && remainder.is_finite() {
+                overestimate = (remainder / centre_remainder).max(1.0);
+            }
             let final_step = final_step && predicted.is_some_and(|tc| tc < h);
             steps += 1;
             if final_step {
@@ -1632,5 +1892,38 @@ mod tests {
         let e = meet(a, c, "the return time").unwrap_err();
         assert!(e.0.contains("the return time"), "{e}");
         assert!(e.0.contains("disjoint"), "{e}");
+    }
+
+    /// The fixed-size duals give the run-time duals' enclosures to the bit (the same rules), for
+    /// the state's directions alone and with a parameter's; a planted change to either would
+    /// show here.
+    #[test]
+    fn fixed_size_duals_give_the_runtime_duals_bounds_to_the_bit() {
+        use crate::models::gomes_ruina::model::GomesRuina;
+        let walker = ModelTapes::record(&GomesRuina);
+        let params: Vec<I> = [1.0, 1.0, 1.0, 0.5, 0.09, 0.7, 0.6, 0.3, 0.0196, 1.5]
+            .iter()
+            .map(|&v| I::new(v, v + 1e-9).unwrap())
+            .collect();
+        let x: Vec<I> = [0.7, -0.4, 0.1, -2.0, 1.5, -7.4]
+            .iter()
+            .map(|&v| I::new(v - 1e-6, v + 1e-6).unwrap())
+            .collect();
+        let bits = |s: &DerivativeSeries| -> Vec<u64> {
+            let values = s.values.iter().flatten();
+            let partials = s.partials.iter().flatten().flatten();
+            values
+                .chain(partials)
+                .flat_map(|v| [v.inf().to_bits(), v.sup().to_bits()])
+                .collect()
+        };
+        for (param, na) in [(None, 6), (Some(9), 7)] {
+            let fixed = derivative_series(&walker, &params, param, &x, na, 8);
+            let runtime = runtime_derivative_series(&walker, &params, param, &x, na, 8);
+            assert_eq!(fixed.partials[8].len(), 6);
+            assert_eq!(fixed.partials[8][0].len(), na);
+            assert!(fixed.partials[3][0].iter().all(|d| d.wid().is_finite()));
+            assert_eq!(bits(&fixed), bits(&runtime), "{na} directions");
+        }
     }
 }

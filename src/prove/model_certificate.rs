@@ -3,7 +3,7 @@
 //! parameter text.
 
 use crate::arith::interval::Interval as I;
-use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
+use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap, Stepping};
 use crate::flow::step::Wrapping;
 use crate::models::model::ModelTapes;
 use crate::models::model_file::{jacobian_orders, tapes_of, ModelFile, ORDERS};
@@ -31,6 +31,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("jacobian_order", Kind::Input, "the Taylor order of the C¹ runs' Jacobian series (absent: order), re-run"),
         field("precision", Kind::Input, "bits of the extended-precision enclosures of F(m) and of the return time (absent: 53, double), re-run"),
         field("wrapping", Kind::Input, "the Lohner sets' basis, qr or parallelepiped (absent: qr), re-run"),
+        field("integrator", Kind::Input, "the validated integrator's stepping revision, 1 (absent) or 2 (flow::poincare::Stepping), re-run with it"),
         field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
         field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
         field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
@@ -115,6 +116,9 @@ pub struct ModelCertificate {
     pub precision: u32,
     #[serde(default = "qr", skip_serializing_if = "is_qr")]
     pub wrapping: String,
+    /// The stepping revision ([`Stepping::revision`]; absent: 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integrator: Option<u64>,
     #[serde(default = "one")]
     pub period: usize,
     #[serde(default)]
@@ -129,6 +133,17 @@ pub struct ModelCertificate {
     pub tool_version: String,
     pub seconds: f64,
     pub contraction: f64,
+}
+
+/// The stepping a document's `integrator` names (absent: revision 1, the documents written
+/// before the field existed).
+///
+/// # Errors
+/// An unknown revision.
+pub fn stepping_of(integrator: Option<u64>) -> Result<Stepping, String> {
+    let revision = integrator.unwrap_or(1);
+    Stepping::from_revision(revision)
+        .ok_or_else(|| format!("`integrator` = {revision}: this tool knows revisions 1 and 2"))
 }
 
 fn one() -> usize {
@@ -534,6 +549,7 @@ pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure>
         ),
         parameters,
         order: file.order,
+        integrator: Some(map.settings().stepping.revision()),
         jacobian_order: map
             .settings()
             .c1_jacobian_order
@@ -666,11 +682,13 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             cert.wrapping
         )
     })?;
+    let stepping = stepping_of(cert.integrator)?;
     let settings = MapSettings {
         order: cert.order,
         min_time: cert.min_time,
         wrapping,
         c1_jacobian_order: Some(jacobian_order),
+        stepping,
         ..MapSettings::default()
     };
     let map = map_for(&tapes, params, &texts, settings, cert.period);

@@ -14,12 +14,13 @@
 //! doubles; every claim is recomputed by `verify`.
 
 use crate::arith::interval::Interval as I;
-use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap};
+use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap, Stepping};
 use crate::models::model::ModelTapes;
 use crate::models::model_file::{second_order_tapes_of, ModelFile, ORDERS};
 use crate::prove::continuation::{select_by, Selection};
 use crate::prove::document::{check_fields, Check};
 use crate::prove::fixed_point::{self, Stability};
+use crate::prove::model_certificate::stepping_of;
 use crate::prove::tube::{TubeMaps, TubeProof};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -44,6 +45,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("to", Kind::Input, "the range's end (decimal): the last segment must end at or above it"),
         field("order", Kind::Input, "the Taylor order, re-run"),
         field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
+        field("integrator", Kind::Input, "the validated integrator's stepping revision, 1 (absent) or 2 (flow::poincare::Stepping), re-run with it"),
         field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
         field("segments", Kind::Claim, "each segment re-proved"),
         field("segments[].lo", Kind::Claim, "the segment's start (exact double); must equal the previous segment's end"),
@@ -116,6 +118,9 @@ pub struct ModelContinuation {
     pub to: String,
     pub order: usize,
     pub min_time: f64,
+    /// The stepping revision ([`Stepping::revision`]; absent: 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integrator: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formulas: Option<crate::models::formula::Formulas>,
     pub segments: Vec<Segment>,
@@ -126,11 +131,12 @@ pub struct ModelContinuation {
     pub seconds: f64,
 }
 
-fn settings(order: usize, min_time: f64) -> MapSettings {
+fn settings(order: usize, min_time: f64, stepping: Stepping) -> MapSettings {
     MapSettings {
         order,
         min_time,
         point_jacobian_order: Some(order),
+        stepping,
         ..MapSettings::default()
     }
 }
@@ -330,7 +336,7 @@ pub fn run(
     }
     let base = file.params_interval();
     let min_time = crate::prove::model_certificate::min_time_for(file, &tapes)?;
-    let s = settings(file.order, min_time);
+    let s = settings(file.order, min_time, MapSettings::default().stepping);
     let second = second_order(&file.kind, formula_model.as_ref(), index).ok_or_else(|| {
         MapFailure(format!(
             "--param: {} has no first-derivative model",
@@ -400,6 +406,7 @@ pub fn run(
         to: to.into(),
         order: file.order,
         min_time,
+        integrator: Some(s.stepping.revision()),
         formulas: file.formulas.clone(),
         boundaries: boundaries(&segments),
         segments,
@@ -516,7 +523,7 @@ pub fn verify(
     }
     let second = second_order(&d.kind, formula_model.as_ref(), index)
         .ok_or_else(|| format!("`kind` {} has no first-derivative model", d.kind))?;
-    let s = settings(d.order, d.min_time);
+    let s = settings(d.order, d.min_time, stepping_of(d.integrator)?);
     let maps = TubeMaps {
         base: &tapes,
         second: &second,
@@ -646,6 +653,7 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
             || d.param != first.param
             || d.order != first.order
             || d.min_time != first.min_time
+            || d.integrator != first.integrator
             || d.formulas != first.formulas
             || others(d) != others(&first)
         {
@@ -653,7 +661,7 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
         }
     }
     let (tapes, _, base, index) = recorded(&first)?;
-    let s = settings(first.order, first.min_time);
+    let s = settings(first.order, first.min_time, stepping_of(first.integrator)?);
     let mut segments: Vec<Segment> = Vec::new();
     let mut junctions = true;
     for d in &docs {

@@ -302,6 +302,9 @@ fn forged_model_certificates_are_refused() {
         ("unknown-kind", |v| v["kind"] = "spring-mass".into()),
         ("order", |v| v["order"] = 99.into()),
         ("wrapping", |v| v["wrapping"] = "lohner".into()),
+        ("integrator-unknown", |v| v["integrator"] = 3.into()),
+        ("integrator-zero", |v| v["integrator"] = 0.into()),
+        ("integrator-text", |v| v["integrator"] = "2".into()),
         ("bad-decimal", |v| v["parameters"]["slope"] = "0.0.9".into()),
         ("extra-parameter", |v| {
             v["parameters"]["gravity"] = "1".into()
@@ -459,6 +462,7 @@ fn a_short_continuation_in_the_slope_verifies_and_forgeries_of_it_are_refused() 
         .iter()
         .all(|s| s["stability"] == "asymptotically stable"));
     assert_eq!(doc["junctions_proved"], true);
+    assert_eq!(doc["integrator"], 2, "a new document records its stepping");
     assert_eq!(code(&run(&["verify", &doc_path])), 0);
     type Edit = fn(&mut Value);
     let gap: Edit = |v| {
@@ -493,6 +497,16 @@ fn a_short_continuation_in_the_slope_verifies_and_forgeries_of_it_are_refused() 
     let mut v = doc.clone();
     v["segments"][0]["extra"] = 1.into();
     assert_eq!(verify_code(&v, "cont-unknown").0, 2);
+    for bad in [0, 3] {
+        let mut v = doc.clone();
+        v["integrator"] = bad.into();
+        let (c, out) = verify_code(&v, &format!("cont-integrator-{bad}"));
+        assert_eq!(c, 2, "integrator = {bad}: {out}");
+        assert!(
+            out.contains("integrator"),
+            "the error names the field: {out}"
+        );
+    }
 }
 
 #[test]
@@ -615,7 +629,8 @@ fn extended_precision_tightens_a_model_proof_around_its_closed_form() {
     assert!(b[1].wid() < 8.0 * f64::EPSILON, "box {b:?}");
     // The double run's box is about 19 ulps wide since its steps take the increment form, so
     // the 128-bit box (about 4.5 ulps, limited by the doubles of m) is 4 times narrower, and
-    // its period (4.4e-15 against 4.0e-14) 9 times.
+    // its period (4.4e-15 against 3.2e-14 with the predicted steps of integrator revision 2)
+    // 7 times.
     assert!(b[1].wid() * 3.5 < b53[1].wid(), "{b:?} against {b53:?}");
     let period = interval(&fine["return_time"]);
     let period53 = interval(&double["return_time"]);
@@ -624,7 +639,7 @@ fn extended_precision_tightens_a_model_proof_around_its_closed_form() {
         "{period}"
     );
     assert!(
-        period.wid() * 8.0 < period53.wid(),
+        period.wid() * 6.0 < period53.wid(),
         "{period} against {period53}"
     );
     let o = run(&["verify", cert.to_str().unwrap()]);
