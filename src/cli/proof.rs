@@ -251,8 +251,11 @@ fn cmd_enclose(
         settings.order = o;
     }
     if let Some(q) = jacobian_order {
-        if !(1..=60).contains(&q) {
-            eprintln!("error: --jacobian-order must be in 1..=60");
+        if !(1..=settings.order).contains(&q) {
+            eprintln!(
+                "error: --jacobian-order must be in 1..={} (the Taylor order)",
+                settings.order
+            );
             return ExitCode::from(BAD_INPUT);
         }
         settings.jacobian_order = q;

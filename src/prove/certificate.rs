@@ -408,6 +408,27 @@ pub fn verify(
         max_steps: s.max_steps,
         t_max: parse_f(&s.t_max, "t_max")?,
     };
+    // Inputs are re-run as written, never clamped into range by the integrator.
+    for (name, q) in [
+        ("jacobian_order", settings.jacobian_order),
+        ("point_jacobian_order", settings.point_jacobian_order),
+    ] {
+        if !(1..=settings.order).contains(&q) {
+            return Err(format!(
+                "`settings.{name}` {q} is not in 1..={} (the Taylor order)",
+                settings.order
+            ));
+        }
+    }
+    if !(settings.step_tolerance > 0.0 && settings.step_tolerance < 1.0) {
+        return Err("`settings.step_tolerance` must be in (0, 1)".into());
+    }
+    if !(settings.t_max > 0.0 && settings.t_max.is_finite()) {
+        return Err("`settings.t_max` must be positive and finite".into());
+    }
+    if settings.max_condition.is_nan() || settings.max_condition <= 0.0 {
+        return Err("`settings.max_condition` must be positive".into());
+    }
     let m = [parse_f(&cert.m[0], "m")?, parse_f(&cert.m[1], "m")?];
     let c = [
         [parse_f(&cert.c[0][0], "C")?, parse_f(&cert.c[0][1], "C")?],
@@ -739,14 +760,14 @@ pub const FIELDS: &[Field] = &[
     field("statement", Kind::Claim, "must be the one generated from the claims"),
     field("params_text", Kind::Input, "the parameter file, re-parsed and re-run"),
     field("settings", Kind::Input, "the integrator's settings, re-run"),
-    field("settings.order", Kind::Input, "re-run"),
-    field("settings.jacobian_order", Kind::Input, "re-run"),
-    field("settings.point_jacobian_order", Kind::Input, "re-run"),
-    field("settings.step_tolerance", Kind::Input, "re-run"),
+    field("settings.order", Kind::Input, "re-run, 4 to 60"),
+    field("settings.jacobian_order", Kind::Input, "re-run, 1 to `order`"),
+    field("settings.point_jacobian_order", Kind::Input, "re-run, 1 to `order`"),
+    field("settings.step_tolerance", Kind::Input, "re-run, in (0, 1)"),
     field("settings.wrapping", Kind::Input, "re-run"),
-    field("settings.max_condition", Kind::Input, "re-run"),
-    field("settings.max_steps", Kind::Input, "re-run"),
-    field("settings.t_max", Kind::Input, "re-run"),
+    field("settings.max_condition", Kind::Input, "re-run, positive"),
+    field("settings.max_steps", Kind::Input, "re-run, at least 1"),
+    field("settings.t_max", Kind::Input, "re-run, positive and finite"),
     field("settings.precision", Kind::Input, "re-run"),
     field("settings.precision_order", Kind::Input, "re-run"),
     field("settings.precision_step_tolerance", Kind::Input, "re-run"),

@@ -1537,6 +1537,36 @@ impl ContinuationDoc {
             ));
         }
         // An input is re-run as written, never clamped into range.
+        let s = &doc.settings;
+        if !(4..=60).contains(&s.order) {
+            return Err(format!("`settings.order` {} is not in 4..=60", s.order));
+        }
+        for (name, q) in [
+            ("jacobian_order", s.jacobian_order),
+            ("point_jacobian_order", s.point_jacobian_order),
+        ] {
+            if !(1..=s.order).contains(&q) {
+                return Err(format!(
+                    "`settings.{name}` {q} is not in 1..={} (the Taylor order)",
+                    s.order
+                ));
+            }
+        }
+        if !(s.step_tolerance > 0.0 && s.step_tolerance < 1.0) {
+            return Err(format!(
+                "`settings.step_tolerance` {:e} is not in (0, 1)",
+                s.step_tolerance
+            ));
+        }
+        if s.max_steps == 0 {
+            return Err("`settings.max_steps` must be at least 1".into());
+        }
+        if !(s.t_max > 0.0 && s.t_max.is_finite()) {
+            return Err(format!(
+                "`settings.t_max` {:e} must be positive and finite",
+                s.t_max
+            ));
+        }
         if let Some(q1) = doc.settings.split_jacobian_order {
             if !(1..=doc.settings.jacobian_order).contains(&q1) {
                 return Err(format!(
@@ -2030,17 +2060,17 @@ pub const FIELDS: &[Field] = &[
     field("survey", Kind::Record, "kept (a survey certifies spots by design)"),
     field("params_toml", Kind::Input, "the parameter file, re-parsed and re-run"),
     field("settings", Kind::Input, "the integrator's settings, re-run"),
-    field("settings.order", Kind::Input, "re-run"),
-    field("settings.jacobian_order", Kind::Input, "re-run"),
-    field("settings.point_jacobian_order", Kind::Input, "re-run"),
+    field("settings.order", Kind::Input, "re-run, 4 to 60"),
+    field("settings.jacobian_order", Kind::Input, "re-run, 1 to `order`"),
+    field("settings.point_jacobian_order", Kind::Input, "re-run, 1 to `order`"),
     field(
         "settings.split_jacobian_order",
         Kind::Input,
         "re-run, 1 to `jacobian_order` (absent: the whole order)",
     ),
-    field("settings.step_tolerance", Kind::Input, "re-run"),
-    field("settings.max_steps", Kind::Input, "re-run"),
-    field("settings.t_max", Kind::Input, "re-run"),
+    field("settings.step_tolerance", Kind::Input, "re-run, in (0, 1)"),
+    field("settings.max_steps", Kind::Input, "re-run, at least 1"),
+    field("settings.t_max", Kind::Input, "re-run, positive and finite"),
     field("threads", Kind::Record, "kept"),
     field("seconds", Kind::Record, "kept"),
     field("coverage", Kind::Claim, "exact unions, recomputed from the re-proved segments"),

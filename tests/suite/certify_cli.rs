@@ -339,6 +339,16 @@ fn bad_input_exits_2() {
         vec!["enclose", &missing],
         vec!["enclose", PAPER_PATH, "--radius", "-1"],
         vec!["enclose", PAPER_PATH, "--order", "100"],
+        // Above the Taylor order a Jacobian order is refused, not clamped to it.
+        vec!["enclose", PAPER_PATH, "--jacobian-order", "21"],
+        vec![
+            "enclose",
+            PAPER_PATH,
+            "--order",
+            "12",
+            "--jacobian-order",
+            "13",
+        ],
         vec!["verify", &missing],
         vec!["verify", &malformed],
     ];

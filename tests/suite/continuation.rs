@@ -146,6 +146,25 @@ fn a_short_range_is_certified_verified_and_tampering_is_refused() {
         });
         assert_eq!(refused, 2, "split_jacobian_order = {bad}");
     }
+    // So is every other setting: never clamped into range by the integrator.
+    let bad_settings: [(&str, Value); 10] = [
+        ("order", Value::from(2)),
+        ("order", Value::from(99)),
+        ("jacobian_order", Value::from(0)),
+        ("jacobian_order", Value::from(21)),
+        ("point_jacobian_order", Value::from(0)),
+        ("point_jacobian_order", Value::from(40)),
+        ("step_tolerance", Value::from(0.0)),
+        ("step_tolerance", Value::from(2.0)),
+        ("max_steps", Value::from(0)),
+        ("t_max", Value::from(-1.0)),
+    ];
+    for (name, bad) in bad_settings {
+        let refused = tamper(&format!("{name}-{bad}"), &|t| {
+            t["settings"][name] = bad.clone();
+        });
+        assert_eq!(refused, 2, "settings.{name} = {bad}");
+    }
     // A gap of one double between two segments: the reals in it are unproved, so the claimed
     // coverage (one part, fraction 1) no longer follows from the segments.
     let gap = tamper("gap", &|t| {

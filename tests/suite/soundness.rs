@@ -521,6 +521,31 @@ fn malformed_certificates_exit_2() {
             "wrapping.json",
             Some(edit(&|v| v["settings"]["wrapping"] = "spiral".into())),
         ),
+        // Orders beyond the Taylor order and other settings out of range: refused, not clamped.
+        (
+            "jacobian-order.json",
+            Some(edit(&|v| v["settings"]["jacobian_order"] = 21.into())),
+        ),
+        (
+            "jacobian-order-zero.json",
+            Some(edit(&|v| v["settings"]["jacobian_order"] = 0.into())),
+        ),
+        (
+            "point-jacobian-order.json",
+            Some(edit(&|v| v["settings"]["point_jacobian_order"] = 40.into())),
+        ),
+        (
+            "step-tolerance.json",
+            Some(edit(&|v| v["settings"]["step_tolerance"] = "2".into())),
+        ),
+        (
+            "t-max.json",
+            Some(edit(&|v| v["settings"]["t_max"] = "-1".into())),
+        ),
+        (
+            "max-condition.json",
+            Some(edit(&|v| v["settings"]["max_condition"] = "-1".into())),
+        ),
         (
             "isolating.json",
             Some(edit(&|v| {
