@@ -140,6 +140,9 @@ pub struct MapEnclosure {
     pub steps: usize,
     /// Steps whose counting check needed sub-intervals of time.
     pub split_steps: usize,
+    /// Validated steps computed, the taken ones and those shrunk and computed again (steering
+    /// cost: [`Stepping::Predicted`] makes it close to `steps`).
+    pub step_tries: usize,
 }
 
 /// Why a map enclosure failed: an outcome with a reason, never a panic.
@@ -1416,6 +1419,7 @@ impl<'a> PoincareMap<'a> {
                     .hull(I::point(lo.sup().max(hi.sup()))),
                 steps: e.steps + next.steps,
                 split_steps: e.split_steps + next.split_steps,
+                step_tries: e.step_tries + next.step_tries,
                 rule: e
                     .rule
                     .iter()
@@ -1481,6 +1485,7 @@ impl<'a> PoincareMap<'a> {
         let mut time = I::point(0.0);
         let mut steps = 0;
         let mut split_steps = 0;
+        let mut step_tries = 0;
         // A cap on the next step after one that could not exclude a crossing, and how often.
         let mut h_cap: Option<f64> = None;
         let mut shortened = 0;
@@ -1538,6 +1543,7 @@ impl<'a> PoincareMap<'a> {
                 tries += 1;
                 st = self.step(&c, &hull, h, c1);
             }
+            step_tries += 1 + tries;
             let st = st?;
             let h = st.h;
             let remainder = st.remainder.iter().fold(0.0f64, |a, r| a.max(r.mag()));
@@ -1548,8 +1554,17 @@ impl<'a> PoincareMap<'a> {
             steps += 1;
             if final_step {
                 let tc = predicted.expect("final step");
-                let mut e =
-                    self.resolve(&st, tc, &basis, &r, &v, time, c1, (steps, split_steps), m)?;
+                let mut e = self.resolve(
+                    &st,
+                    tc,
+                    &basis,
+                    &r,
+                    &v,
+                    time,
+                    c1,
+                    (steps, split_steps, step_tries),
+                    m,
+                )?;
                 if t.symmetric {
                     // A symmetric model's unchart is the residual H; the map is G(u) = u + H(…),
                     // and DG = I + DH.
@@ -1681,7 +1696,7 @@ impl<'a> PoincareMap<'a> {
         v: &JacobianSet,
         time: I,
         c1: bool,
-        (steps, split_steps): (usize, usize),
+        (steps, split_steps, step_tries): (usize, usize, usize),
         m: usize,
     ) -> Result<MapEnclosure, MapFailure> {
         let t = self.tapes;
@@ -1873,6 +1888,7 @@ impl<'a> PoincareMap<'a> {
             time_gradient,
             steps,
             split_steps,
+            step_tries,
         })
     }
 }

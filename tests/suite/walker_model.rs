@@ -277,3 +277,58 @@ fn the_walker_models_jacobian_order_is_an_input_that_verify_re_runs() {
         );
     }
 }
+
+/// Integrator revision 2 predicts its steps: over the walker's half step it computes hardly a
+/// step twice (revision 1 shrank and recomputed most of them), and its enclosures of the map at
+/// the certified point and over a box around it are no wider than revision 1's and meet them
+/// (one map, two steppings).
+#[test]
+fn predicted_steps_are_rarely_recomputed_and_no_wider_for_the_walker() {
+    use walker_prove::flow::poincare::{PoincareMap, Stepping};
+    let file = ModelFile::read(&project(MODEL_FILE)).unwrap();
+    let tapes = file.tapes();
+    let base = mc::map_of(&file, &tapes).unwrap().settings();
+    assert_eq!(base.stepping, Stepping::Predicted, "certify's default");
+    let map = |stepping: Stepping| {
+        PoincareMap::new(
+            &tapes,
+            file.params_interval(),
+            walker_prove::flow::poincare::MapSettings { stepping, ..base },
+        )
+    };
+    let (new, old) = (map(Stepping::Predicted), map(Stepping::Retried));
+    let m = file.guess_f64();
+    let point: Vec<I> = m.iter().map(|&v| I::point(v)).collect();
+    let around: Vec<I> = m
+        .iter()
+        .map(|&v| I::new(v - 1e-10, v + 1e-10).unwrap())
+        .collect();
+    for (what, u, c1) in [("point", &point, false), ("box", &around, true)] {
+        let (a, b) = (new.enclose(u, c1).unwrap(), old.enclose(u, c1).unwrap());
+        assert!(
+            a.step_tries * 10 <= a.steps * 11,
+            "{what}: {} steps computed for {} taken",
+            a.step_tries,
+            a.steps
+        );
+        assert!(
+            b.step_tries > a.step_tries,
+            "{what}: revision 1 computed {} steps",
+            b.step_tries
+        );
+        for i in 0..2 {
+            let (x, y) = (a.unknowns[i], b.unknowns[i]);
+            assert!(
+                x.intersect(y).is_some(),
+                "{what} {i}: {x} and {y} are disjoint"
+            );
+            assert!(x.wid() <= y.wid(), "{what} {i}: {x} wider than {y}");
+        }
+        assert!(
+            a.time.wid() <= b.time.wid(),
+            "{what}: time {} against {}",
+            a.time,
+            b.time
+        );
+    }
+}
