@@ -38,7 +38,7 @@ use crate::arith::mp_interval::MpInterval;
 use crate::arith::scalar::Scalar;
 use crate::flow::poincare::{
     eval, eval_jacobian, fail, horner, hull_of, mat_mul, mat_vec, point_mat, series, MapFailure,
-    MapSettings, PoincareMap,
+    MapSettings, PoincareMap, Stepping,
 };
 use nalgebra::DMatrix;
 
@@ -168,6 +168,8 @@ fn flow_once(
     let window_mp = from_interval(window);
     let mut t0 = MpInterval::from_f64_interval(0.0, 0.0);
     let tol = 2f64.powi(-(bits.min(1000) as i32));
+    // Revision 2 (Stepping::Predicted): how much the last step's remainder exceeded the centre's.
+    let mut overestimate = 1.0f64;
     for steps in 1..=map.settings().max_steps {
         let c_f: Vec<I> = c.iter().map(to_interval).collect();
         let hull: Vec<I> = hull_of(&c_f, &basis, &r)
@@ -185,7 +187,13 @@ fn flow_once(
             return fail("a step ended inside the crossing window");
         }
         let scale = 1.0 + centre_f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let mut h = map.step_size(&centre_f);
+        let (mut h, centre_remainder) = match map.settings().stepping {
+            Stepping::Retried => (map.step_size(&centre_f), 0.0),
+            Stepping::Predicted => {
+                let c64 = series(t, &map.params_f64(), &centre_f, p);
+                map.step_size_within(&c64, tol * scale, overestimate)
+            }
+        };
         // Steering: a step either ends well before the window or covers it with a margin.
         let margin = 1e-6 * left.sup();
         if h > 0.5 * left.inf() && h < left.sup() + margin {
@@ -212,6 +220,10 @@ fn flow_once(
             st = map.step(&c_f, &hull, h, false);
         }
         let st = st?;
+        let remainder = st.remainder.iter().fold(0.0f64, |a, v| a.max(v.mag()));
+        if centre_remainder > 0.0 && remainder.is_finite() {
+            overestimate = (remainder / centre_remainder).max(1.0);
+        }
         let centre_series = series(t, params, &c, p - 1);
         let covers = st.h >= left.sup();
         if covers {
