@@ -120,6 +120,54 @@ impl Default for EncloseSettings {
     }
 }
 
+impl EncloseSettings {
+    /// Whether every setting is in the range the integrator runs as written (a document's
+    /// settings are inputs, re-run, never clamped into range).
+    ///
+    /// # Errors
+    /// The first setting out of range, named as a document field `settings.NAME`.
+    pub fn check(&self) -> Result<(), String> {
+        if !(4..=60).contains(&self.order) {
+            return Err(format!("`settings.order` {} is not in 4..=60", self.order));
+        }
+        for (name, q) in [
+            ("jacobian_order", self.jacobian_order),
+            ("point_jacobian_order", self.point_jacobian_order),
+        ] {
+            if !(1..=self.order).contains(&q) {
+                return Err(format!(
+                    "`settings.{name}` {q} is not in 1..={} (the Taylor order)",
+                    self.order
+                ));
+            }
+        }
+        if let Some(q1) = self.split_jacobian_order {
+            if !(1..=self.jacobian_order).contains(&q1) {
+                return Err(format!(
+                    "`settings.split_jacobian_order` {q1} is not in 1..={}",
+                    self.jacobian_order
+                ));
+            }
+        }
+        if !(self.step_tolerance > 0.0 && self.step_tolerance < 1.0) {
+            return Err(format!(
+                "`settings.step_tolerance` {:e} is not in (0, 1)",
+                self.step_tolerance
+            ));
+        }
+        if self.max_steps == 0 {
+            return Err("`settings.max_steps` must be at least 1".into());
+        }
+        if !(self.t_max > 0.0 && self.t_max.is_finite()) {
+            return Err("`settings.t_max` must be positive and finite".into());
+        }
+        if self.max_condition.is_nan() || self.max_condition <= 0.0 {
+            return Err("`settings.max_condition` must be positive".into());
+        }
+        Ok(())
+    }
+}
+
 /// The set `c + B r + b_κ Δ + b_κκ Δ²` of Lohner's method.
 ///
 /// `Δ` is the exact enclosure of `κ − κ0` for the parameter direction of a

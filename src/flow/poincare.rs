@@ -377,17 +377,59 @@ pub(crate) fn derivative_series(
     macro_rules! fixed {
         ($($n:literal)*) => {
             match na {
-                $($n => return fixed_derivative_series::<$n>(tapes, params, param, x, order),)*
+                $($n => return derivative_series_in::<Dual<I, $n>>(tapes, params, param, x, na, order),)*
                 _ => {}
             }
         };
     }
     fixed!(1 2 3 4 5 6 7 8);
-    runtime_derivative_series(tapes, params, param, x, na, order)
+    derivative_series_in::<DualVec<I>>(tapes, params, param, x, na, order)
 }
 
-/// [`derivative_series`] with run-time duals, for any number of directions.
-fn runtime_derivative_series(
+/// A dual number over intervals, seeded and read by [`derivative_series_in`].
+trait Directions: Scalar {
+    /// Direction `i` of `na`, with value `v`.
+    fn variable_of(v: I, i: usize, na: usize) -> Self;
+    /// A constant (no derivative).
+    fn constant_of(v: I) -> Self;
+    /// The value.
+    fn value(&self) -> I;
+    /// The derivative in direction `j`.
+    fn partial_of(&self, j: usize) -> I;
+}
+
+impl<const N: usize> Directions for Dual<I, N> {
+    fn variable_of(v: I, i: usize, _na: usize) -> Self {
+        Dual::variable(v, i)
+    }
+    fn constant_of(v: I) -> Self {
+        Dual::constant(v)
+    }
+    fn value(&self) -> I {
+        self.v
+    }
+    fn partial_of(&self, j: usize) -> I {
+        self.d[j]
+    }
+}
+
+impl Directions for DualVec<I> {
+    fn variable_of(v: I, i: usize, na: usize) -> Self {
+        DualVec::variable(v, i, na)
+    }
+    fn constant_of(v: I) -> Self {
+        DualVec::constant(v)
+    }
+    fn value(&self) -> I {
+        self.v
+    }
+    fn partial_of(&self, j: usize) -> I {
+        self.partial(j)
+    }
+}
+
+/// [`derivative_series`] over the dual type `C`.
+fn derivative_series_in<C: Directions>(
     tapes: &ModelTapes,
     params: &[I],
     param: Option<usize>,
@@ -395,60 +437,31 @@ fn runtime_derivative_series(
     na: usize,
     order: usize,
 ) -> DerivativeSeries {
-    let s = series(
-        tapes,
-        &dual_params(params, param, na),
-        &dual_vars(x, na),
-        order,
-    );
+    let pd: Vec<C> = params
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            if Some(i) == param {
+                C::variable_of(v, na - 1, na)
+            } else {
+                C::constant_of(v)
+            }
+        })
+        .collect();
+    let xd: Vec<C> = (0..x.len()).map(|i| C::variable_of(x[i], i, na)).collect();
+    let s = series(tapes, &pd, &xd, order);
     DerivativeSeries {
         values: s
             .iter()
-            .map(|row| row.iter().map(|d| d.v).collect())
+            .map(|row| row.iter().map(C::value).collect())
             .collect(),
         partials: s
             .iter()
             .map(|row| {
                 row.iter()
-                    .map(|d| (0..na).map(|j| d.partial(j)).collect())
+                    .map(|d| (0..na).map(|j| d.partial_of(j)).collect())
                     .collect()
             })
-            .collect(),
-    }
-}
-
-fn fixed_derivative_series<const N: usize>(
-    tapes: &ModelTapes,
-    params: &[I],
-    param: Option<usize>,
-    x: &[I],
-    order: usize,
-) -> DerivativeSeries {
-    let pd: Vec<Dual<I, N>> = params
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| {
-            if Some(i) == param {
-                Dual::variable(v, N - 1)
-            } else {
-                Dual::constant(v)
-            }
-        })
-        .collect();
-    let xd: Vec<Dual<I, N>> = x
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| Dual::variable(v, i))
-        .collect();
-    let s = series(tapes, &pd, &xd, order);
-    DerivativeSeries {
-        values: s
-            .iter()
-            .map(|row| row.iter().map(|d| d.v).collect())
-            .collect(),
-        partials: s
-            .iter()
-            .map(|row| row.iter().map(|d| d.d.to_vec()).collect())
             .collect(),
     }
 }
@@ -568,30 +581,12 @@ fn subset(a: &[I], b: &[I]) -> bool {
 
 /// A box `U` with `image(U) ⊆ U`, by inflation from `start`, or `None` after 30 tries.
 fn validate(start: &[I], image: impl Fn(&[I]) -> Vec<I>) -> Option<Vec<I>> {
-    let mut u = start.to_vec();
-    for _ in 0..30 {
-        let next = image(&u);
-        if next.iter().any(|v| v.is_empty() || !v.wid().is_finite()) {
-            return None;
-        }
-        if subset(&next, &u) {
-            return Some(next);
-        }
-        u = next
-            .iter()
-            .zip(&u)
-            .map(|(&a, &b)| {
-                let w = a.hull(b);
-                w.inflate(1e-300 + 0.1 * w.rad() + 1e-15 * w.mag(), 0.0)
-            })
-            .collect();
-    }
-    None
+    apriori_box(start, |u| (image(u), Vec::new())).map(|(u, _)| u)
 }
 
-/// A box `U` with `image(U) ⊆ U`, by inflation from `start`, with the remainder coefficient
-/// computed over the `U` that passed (it contains the returned image, so it holds the Lagrange
-/// remainder of every solution that stays there); `None` after 30 tries.
+/// [`validate`], with a second output of `image`: the remainder coefficient, computed over the
+/// `U` that passed (it contains the returned image, so it holds the Lagrange remainder of every
+/// solution that stays there).
 fn apriori_box(start: &[I], image: impl Fn(&[I]) -> (Vec<I>, Vec<I>)) -> Option<(Vec<I>, Vec<I>)> {
     let mut u = start.to_vec();
     for _ in 0..30 {
@@ -1935,7 +1930,7 @@ mod tests {
         };
         for (param, na) in [(None, 6), (Some(9), 7)] {
             let fixed = derivative_series(&walker, &params, param, &x, na, 8);
-            let runtime = runtime_derivative_series(&walker, &params, param, &x, na, 8);
+            let runtime = derivative_series_in::<DualVec<I>>(&walker, &params, param, &x, na, 8);
             assert_eq!(fixed.partials[8].len(), 6);
             assert_eq!(fixed.partials[8][0].len(), na);
             assert!(fixed.partials[3][0].iter().all(|d| d.wid().is_finite()));

@@ -389,9 +389,6 @@ pub fn verify(
             Some(mps)
         }
     };
-    if !(4..=60).contains(&s.order) || s.max_steps == 0 {
-        return Err("settings out of range".into());
-    }
     let settings = EncloseSettings {
         order: s.order,
         jacobian_order: s
@@ -408,27 +405,7 @@ pub fn verify(
         max_steps: s.max_steps,
         t_max: parse_f(&s.t_max, "t_max")?,
     };
-    // Inputs are re-run as written, never clamped into range by the integrator.
-    for (name, q) in [
-        ("jacobian_order", settings.jacobian_order),
-        ("point_jacobian_order", settings.point_jacobian_order),
-    ] {
-        if !(1..=settings.order).contains(&q) {
-            return Err(format!(
-                "`settings.{name}` {q} is not in 1..={} (the Taylor order)",
-                settings.order
-            ));
-        }
-    }
-    if !(settings.step_tolerance > 0.0 && settings.step_tolerance < 1.0) {
-        return Err("`settings.step_tolerance` must be in (0, 1)".into());
-    }
-    if !(settings.t_max > 0.0 && settings.t_max.is_finite()) {
-        return Err("`settings.t_max` must be positive and finite".into());
-    }
-    if settings.max_condition.is_nan() || settings.max_condition <= 0.0 {
-        return Err("`settings.max_condition` must be positive".into());
-    }
+    settings.check()?;
     let m = [parse_f(&cert.m[0], "m")?, parse_f(&cert.m[1], "m")?];
     let c = [
         [parse_f(&cert.c[0][0], "C")?, parse_f(&cert.c[0][1], "C")?],

@@ -1537,44 +1537,7 @@ impl ContinuationDoc {
             ));
         }
         // An input is re-run as written, never clamped into range.
-        let s = &doc.settings;
-        if !(4..=60).contains(&s.order) {
-            return Err(format!("`settings.order` {} is not in 4..=60", s.order));
-        }
-        for (name, q) in [
-            ("jacobian_order", s.jacobian_order),
-            ("point_jacobian_order", s.point_jacobian_order),
-        ] {
-            if !(1..=s.order).contains(&q) {
-                return Err(format!(
-                    "`settings.{name}` {q} is not in 1..={} (the Taylor order)",
-                    s.order
-                ));
-            }
-        }
-        if !(s.step_tolerance > 0.0 && s.step_tolerance < 1.0) {
-            return Err(format!(
-                "`settings.step_tolerance` {:e} is not in (0, 1)",
-                s.step_tolerance
-            ));
-        }
-        if s.max_steps == 0 {
-            return Err("`settings.max_steps` must be at least 1".into());
-        }
-        if !(s.t_max > 0.0 && s.t_max.is_finite()) {
-            return Err(format!(
-                "`settings.t_max` {:e} must be positive and finite",
-                s.t_max
-            ));
-        }
-        if let Some(q1) = doc.settings.split_jacobian_order {
-            if !(1..=doc.settings.jacobian_order).contains(&q1) {
-                return Err(format!(
-                    "`settings.split_jacobian_order` {q1} is not in 1..={}",
-                    doc.settings.jacobian_order
-                ));
-            }
-        }
+        doc.settings.settings().check()?;
         Ok(doc)
     }
 
