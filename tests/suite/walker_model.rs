@@ -332,3 +332,35 @@ fn predicted_steps_are_rarely_recomputed_and_no_wider_for_the_walker() {
         );
     }
 }
+
+/// The stepping revision is an input `verify` re-runs: the shipped walker-model certificate
+/// (revision 2) verifies, and replayed with revision 1's stepping (`integrator` 1, or absent as
+/// in documents written before the field) its claims are not those of that computation.
+#[test]
+fn the_integrator_revision_is_an_input_that_verify_re_runs() {
+    let d = scratch("walker-model-integrator");
+    let honest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(project("proofs/gomes-ruina-2005/certificate-model.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        honest["integrator"], 2,
+        "the shipped certificate is revision 2"
+    );
+    let o = run(&["verify", &write(&d, "honest.json", &honest.to_string())]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stdout));
+    let mut one = honest.clone();
+    one["integrator"] = 1.into();
+    let mut absent = honest.clone();
+    absent.as_object_mut().unwrap().remove("integrator");
+    for (name, doc) in [("one", one), ("absent", absent)] {
+        let o = run(&[
+            "verify",
+            &write(&d, &format!("{name}.json"), &doc.to_string()),
+        ]);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(code(&o), 1, "{name}: {out}");
+        assert!(out.contains("FAILS"), "{name}: {out}");
+    }
+}
