@@ -29,7 +29,6 @@ use crate::arith::tape::{Tape, TapeEval};
 use crate::flow::step::Wrapping;
 use crate::models::model::ModelTapes;
 use nalgebra::DMatrix;
-use std::cell::RefCell;
 
 /// An interval matrix, row-major.
 pub type IMat = Vec<Vec<I>>;
@@ -85,6 +84,17 @@ impl Stepping {
             Stepping::Retried => 1,
             Stepping::Predicted => 2,
         }
+    }
+
+    /// The stepping a document's `integrator` names (absent: revision 1, the documents written
+    /// before the field existed).
+    ///
+    /// # Errors
+    /// An unknown revision.
+    pub fn recorded(integrator: Option<u64>) -> Result<Stepping, String> {
+        let revision = integrator.unwrap_or(1);
+        Stepping::from_revision(revision)
+            .ok_or_else(|| format!("`integrator` = {revision}: this tool knows revisions 1 and 2"))
     }
 
     /// The stepping of a revision number, `None` for an unknown one.
@@ -318,13 +328,12 @@ pub fn eval_jacobian_with(
 ) -> (Vec<I>, IMat) {
     let n = x.len();
     let na = n + usize::from(param.is_some());
-    let p = dual_params(params, param, na);
-    let xd = dual_vars(x, na);
+    let (p, xd) = seeded::<DualVec<I>>(params, param, x, na);
     let out = eval(tape, &p, &xd);
-    let values = out.iter().map(|d| d.v).collect();
+    let values = out.iter().map(Directions::value).collect();
     let jac = out
         .iter()
-        .map(|d| (0..na).map(|j| d.partial(j)).collect())
+        .map(|d| (0..na).map(|j| d.partial_of(j)).collect())
         .collect();
     (values, jac)
 }
@@ -428,16 +437,16 @@ impl Directions for DualVec<I> {
     }
 }
 
-/// [`derivative_series`] over the dual type `C`.
-fn derivative_series_in<C: Directions>(
-    tapes: &ModelTapes,
+/// Parameters and state as duals of `na` directions: the state `x` as directions
+/// `0..x.len()`, the parameter `param` (if any) as direction `na − 1`, the other parameters
+/// constants.
+fn seeded<C: Directions>(
     params: &[I],
     param: Option<usize>,
     x: &[I],
     na: usize,
-    order: usize,
-) -> DerivativeSeries {
-    let pd: Vec<C> = params
+) -> (Vec<C>, Vec<C>) {
+    let pd = params
         .iter()
         .enumerate()
         .map(|(i, &v)| {
@@ -448,7 +457,24 @@ fn derivative_series_in<C: Directions>(
             }
         })
         .collect();
-    let xd: Vec<C> = (0..x.len()).map(|i| C::variable_of(x[i], i, na)).collect();
+    let xd = x
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| C::variable_of(v, i, na))
+        .collect();
+    (pd, xd)
+}
+
+/// [`derivative_series`] over the dual type `C`.
+fn derivative_series_in<C: Directions>(
+    tapes: &ModelTapes,
+    params: &[I],
+    param: Option<usize>,
+    x: &[I],
+    na: usize,
+    order: usize,
+) -> DerivativeSeries {
+    let (pd, xd) = seeded::<C>(params, param, x, na);
     let s = series(tapes, &pd, &xd, order);
     DerivativeSeries {
         values: s
@@ -464,29 +490,6 @@ fn derivative_series_in<C: Directions>(
             })
             .collect(),
     }
-}
-
-/// Parameters as duals: constants, except `param`, which is direction `na − 1`.
-fn dual_params(params: &[I], param: Option<usize>, na: usize) -> Vec<DualVec<I>> {
-    params
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| {
-            if Some(i) == param {
-                DualVec::variable(v, na - 1, na)
-            } else {
-                DualVec::constant(v)
-            }
-        })
-        .collect()
-}
-
-/// State variables as duals, directions `0..x.len()` of `na`.
-fn dual_vars(x: &[I], na: usize) -> Vec<DualVec<I>> {
-    x.iter()
-        .enumerate()
-        .map(|(i, &v)| DualVec::variable(v, i, na))
-        .collect()
 }
 
 /// `Σ_k c_k t^k` by Horner's rule, componentwise.
@@ -935,8 +938,8 @@ impl<'a> PoincareMap<'a> {
     /// [`Self::step_size`] from the centre's double series `c` (orders `0..=p`), shortened so
     /// that its remainder term `|x_p| h^p`, scaled by `overestimate` (how much the last step's
     /// remainder over its a-priori box exceeded the centre's), is below `0.8^p tol`; with the
-    /// centre's `max |x_p|`. Steering only: the
-    /// validated step is still shrunk while its own remainder exceeds `tol`.
+    /// centre's `max |x_p|`. Steering only: the validated step is still shrunk while its own
+    /// remainder exceeds `tol`.
     pub(crate) fn step_size_within(
         &self,
         c: &[Vec<f64>],
@@ -990,19 +993,23 @@ impl<'a> PoincareMap<'a> {
         let p = self.settings.order;
         let pf = self.params_f64();
         // One evaluator per tape, replayed at each time (the same arithmetic as a fresh one).
-        let section = RefCell::new(TapeEval::with_params(&self.tapes.section, &pf, 0));
-        let rule = RefCell::new(TapeEval::with_params(&self.tapes.rule, &pf, 0));
-        let at = |ev: &RefCell<TapeEval<f64>>, t: f64, out: usize| -> Vec<f64> {
-            let mut ev = ev.borrow_mut();
+        let at = |ev: &mut TapeEval<f64>, t: f64| {
             for (i, v) in horner(c, p + 1, &t).into_iter().enumerate() {
                 ev.set_var(i, 0, v);
             }
             ev.eval_order(0);
-            (0..out).map(|i| ev.output(i)[0]).collect()
         };
+        let mut section = TapeEval::with_params(&self.tapes.section, &pf, 0);
+        let mut g = |t: f64| {
+            at(&mut section, t);
+            section.output(0)[0]
+        };
+        let mut rule = TapeEval::with_params(&self.tapes.rule, &pf, 0);
         let n_rule = self.tapes.rule.outputs.len();
-        let g = |t: f64| at(&section, t, 1)[0];
-        let counts = |t: f64| at(&rule, t, n_rule).iter().all(|&v| v > 0.0);
+        let mut counts = |t: f64| {
+            at(&mut rule, t);
+            (0..n_rule).all(|i| rule.output(i)[0] > 0.0)
+        };
         let samples = 64;
         let mut prev = g(0.0);
         for j in 1..=samples {

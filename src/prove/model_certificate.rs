@@ -135,17 +135,6 @@ pub struct ModelCertificate {
     pub contraction: f64,
 }
 
-/// The stepping a document's `integrator` names (absent: revision 1, the documents written
-/// before the field existed).
-///
-/// # Errors
-/// An unknown revision.
-pub fn stepping_of(integrator: Option<u64>) -> Result<Stepping, String> {
-    let revision = integrator.unwrap_or(1);
-    Stepping::from_revision(revision)
-        .ok_or_else(|| format!("`integrator` = {revision}: this tool knows revisions 1 and 2"))
-}
-
 fn one() -> usize {
     1
 }
@@ -682,7 +671,7 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
             cert.wrapping
         )
     })?;
-    let stepping = stepping_of(cert.integrator)?;
+    let stepping = Stepping::recorded(cert.integrator)?;
     let settings = MapSettings {
         order: cert.order,
         min_time: cert.min_time,

@@ -20,7 +20,6 @@ use crate::models::model_file::{second_order_tapes_of, ModelFile, ORDERS};
 use crate::prove::continuation::{select_by, Selection};
 use crate::prove::document::{check_fields, Check};
 use crate::prove::fixed_point::{self, Stability};
-use crate::prove::model_certificate::stepping_of;
 use crate::prove::tube::{TubeMaps, TubeProof};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -523,7 +522,7 @@ pub fn verify(
     }
     let second = second_order(&d.kind, formula_model.as_ref(), index)
         .ok_or_else(|| format!("`kind` {} has no first-derivative model", d.kind))?;
-    let s = settings(d.order, d.min_time, stepping_of(d.integrator)?);
+    let s = settings(d.order, d.min_time, Stepping::recorded(d.integrator)?);
     let maps = TubeMaps {
         base: &tapes,
         second: &second,
@@ -653,7 +652,7 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
             || d.param != first.param
             || d.order != first.order
             || d.min_time != first.min_time
-            || d.integrator != first.integrator
+            || Stepping::recorded(d.integrator) != Stepping::recorded(first.integrator)
             || d.formulas != first.formulas
             || others(d) != others(&first)
         {
@@ -661,7 +660,11 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
         }
     }
     let (tapes, _, base, index) = recorded(&first)?;
-    let s = settings(first.order, first.min_time, stepping_of(first.integrator)?);
+    let s = settings(
+        first.order,
+        first.min_time,
+        Stepping::recorded(first.integrator)?,
+    );
     let mut segments: Vec<Segment> = Vec::new();
     let mut junctions = true;
     for d in &docs {

@@ -243,14 +243,16 @@ fn the_scalar_inverse_encloses_the_inverse_of_every_matrix_in_the_box() {
 /// The symmetric model's C¹ runs use half the Taylor order (recorded as `jacobian_order`, an
 /// input): the shipped certificate says so, a certificate re-run at a lower order than the one
 /// its claims came from fails, and an order above the Taylor order is malformed.
+/// The shipped certificate of the walker through the generic pipeline.
+fn shipped_model_certificate() -> serde_json::Value {
+    let path = project("proofs/gomes-ruina-2005/certificate-model.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 #[test]
 fn the_walker_models_jacobian_order_is_an_input_that_verify_re_runs() {
     let d = scratch("walker-model-jacobian-order");
-    let honest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(project("proofs/gomes-ruina-2005/certificate-model.json"))
-            .unwrap(),
-    )
-    .unwrap();
+    let honest = shipped_model_certificate();
     let order = honest["order"].as_u64().unwrap();
     assert_eq!(
         honest["jacobian_order"].as_u64(),
@@ -339,11 +341,7 @@ fn predicted_steps_are_rarely_recomputed_and_no_wider_for_the_walker() {
 #[test]
 fn the_integrator_revision_is_an_input_that_verify_re_runs() {
     let d = scratch("walker-model-integrator");
-    let honest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(project("proofs/gomes-ruina-2005/certificate-model.json"))
-            .unwrap(),
-    )
-    .unwrap();
+    let honest = shipped_model_certificate();
     assert_eq!(
         honest["integrator"], 2,
         "the shipped certificate is revision 2"
