@@ -6,8 +6,10 @@ use serde_json::{json, Value};
 use std::process::ExitCode;
 use walker_prove::arith::interval::Interval as I;
 use walker_prove::models::model_file::{peek_kind, ModelFile, ORDERS};
+use walker_prove::prove::certify::Verdict;
 use walker_prove::prove::fixed_point::{self, Stability};
 use walker_prove::prove::model_certificate::{self as mc, ModelCertificate};
+use walker_prove::prove::model_conditions;
 use walker_prove::prove::model_continuation as mcont;
 
 fn ij(x: I) -> Value {
@@ -130,11 +132,30 @@ pub fn certify_if_model(
     out: Option<&str>,
     precision: Option<u32>,
     order: Option<usize>,
+    require: &[String],
 ) -> Option<ExitCode> {
     let mut file = match model_file(path)? {
         Ok(f) => f,
         Err(c) => return Some(c),
     };
+    let names: Vec<String> = file
+        .tapes()
+        .conditions
+        .iter()
+        .map(|c| c.name.clone())
+        .collect();
+    if let Some(unknown) = require.iter().find(|r| !names.contains(r)) {
+        eprintln!(
+            "error: --require `{unknown}`: the {} model's conditions are: {}",
+            file.kind,
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        );
+        return Some(ExitCode::from(BAD_INPUT));
+    }
     let bits = precision.unwrap_or(file.precision);
     if let Err(e) = mc::precise_of(&file, bits) {
         eprintln!("error: --precision: {e}");
@@ -165,8 +186,13 @@ pub fn certify_if_model(
         }
     }
     let p = &run.proof;
+    let tapes = file.tapes();
+    let admissible = model_conditions::admissible(&tapes, &cert.claims.conditions);
+    let unmet: Vec<&str> = (cert.claims.conditions.iter())
+        .filter(|k| require.contains(&k.name) && k.verdict != Verdict::Holds)
+        .map(|k| k.name.as_str())
+        .collect();
     if json_out {
-        let tapes = file.tapes();
         let c = &cert.claims;
         println!(
             "{}",
@@ -187,6 +213,8 @@ pub fn certify_if_model(
                 "determinant": c.determinant,
                 "multipliers": c.multipliers,
                 "stability": c.stability,
+                "conditions": c.conditions,
+                "admissible": p.unique && admissible,
                 "steps": p.over_box.steps,
                 "order": file.order,
                 "jacobian_order": cert.jacobian_order.unwrap_or(file.order),
@@ -196,16 +224,39 @@ pub fn certify_if_model(
     } else {
         println!("THEOREM ({}): {}", path, cert.statement);
         println!("  multipliers: {}", cert.claims.multipliers);
+        for k in &cert.claims.conditions {
+            let witness = k
+                .witness
+                .as_ref()
+                .map(|w| format!(", below zero at t ∈ [{:e}, {:e}]", w.time[0], w.time[1]))
+                .unwrap_or_default();
+            let what = if k.at == "start" { "value" } else { "minimum" };
+            println!(
+                "  condition {} ({}): {what} ∈ [{:e}, {:e}]: {}{witness}",
+                k.name, k.at, k.bound[0], k.bound[1], k.verdict
+            );
+        }
         println!(
             "  (search: {} Newton iterations; Krawczyk contraction {:.2e}; {} steps; {:.2} s)",
             run.search.iterations, p.contraction, p.over_box.steps, cert.seconds
         );
     }
-    Some(if p.unique {
-        ExitCode::SUCCESS
-    } else {
+    Some(if !p.unique {
         eprintln!("certify: NOT certified");
         ExitCode::from(NEGATIVE)
+    } else if !admissible {
+        eprintln!(
+            "certify: proved, but a required condition is not proved to hold: not admissible"
+        );
+        ExitCode::from(NEGATIVE)
+    } else if !unmet.is_empty() {
+        eprintln!(
+            "certify: proved and admissible, but not proved to hold (required by --require): {}",
+            unmet.join(", ")
+        );
+        ExitCode::from(NEGATIVE)
+    } else {
+        ExitCode::SUCCESS
     })
 }
 

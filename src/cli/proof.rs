@@ -18,12 +18,6 @@ const NEGATIVE: u8 = 1;
 const BAD_INPUT: u8 = 2;
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Requirement {
-    /// Also require unilateral contact (a positive stance normal force).
-    Unilateral,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum WrappingArg {
     /// B' = mid(J B), falling back to QR when ill-conditioned.
     Parallelepiped,
@@ -51,9 +45,11 @@ pub enum ProofCommand {
         /// Grow the isolating box to the largest radius Krawczyk still proves (more C¹ runs).
         #[arg(long)]
         maximise_isolating: bool,
-        /// Conditions that must also hold for exit code 0.
-        #[arg(long, value_enum)]
-        require: Vec<Requirement>,
+        /// Conditions that must also hold for exit code 0: for the walker's engine
+        /// `unilateral` (a positive stance normal force); for a model, the names of its
+        /// conditions (`certify --json` lists them).
+        #[arg(long, value_name = "CONDITION")]
+        require: Vec<String>,
     },
     /// Re-prove a document (gait certificate, continuation document or theorem certificate):
     /// re-run its inputs, recompute its claims, and refuse unknown fields.
@@ -495,12 +491,19 @@ fn cmd_certify(
     out: Option<&str>,
     precision: Option<u32>,
     order: Option<usize>,
-    require: &[Requirement],
+    require: &[String],
     policy: &walker_prove::prove::certify::BoxPolicy,
 ) -> ExitCode {
-    if let Some(code) = crate::cli::models::certify_if_model(file, json_out, out, precision, order)
+    if let Some(code) =
+        crate::cli::models::certify_if_model(file, json_out, out, precision, order, require)
     {
         return code;
+    }
+    if let Some(unknown) = require.iter().find(|r| r.as_str() != "unilateral") {
+        eprintln!(
+            "error: --require `{unknown}`: the walker's engine knows one condition to require, `unilateral`"
+        );
+        return ExitCode::from(BAD_INPUT);
     }
     let start = Instant::now();
     let pf = match read_params(file) {
@@ -582,7 +585,7 @@ fn cmd_certify(
     };
     let k = run.tight.k();
     let unilateral_ok = cond.unilateral == Verdict::Holds;
-    let required_ok = !require.contains(&Requirement::Unilateral) || unilateral_ok;
+    let required_ok = require.is_empty() || unilateral_ok;
     if json_out {
         let mut o = json!({
             "certified": certified,

@@ -15,7 +15,7 @@
 
 use crate::arith::interval::Interval;
 use crate::arith::scalar::Scalar;
-use crate::models::model::Model;
+use crate::models::model::{Condition, Model, Where};
 
 /// A parsed expression.
 #[derive(Clone, Debug, PartialEq)]
@@ -344,6 +344,8 @@ pub struct FormulaModel {
     pub section: Expr,
     /// `true` if the section is crossed with `g` decreasing (then `−g` is used).
     pub decreasing: bool,
+    /// The conditions, with their quantities.
+    pub conditions: Vec<(Condition, Expr)>,
 }
 
 /// The formulas as written, which a certificate stores.
@@ -353,6 +355,22 @@ pub struct Formulas {
     pub field: Vec<String>,
     pub section: String,
     pub direction: String,
+    /// The file's `[conditions]`, in the file's order (absent: none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditions: Vec<FormulaCondition>,
+}
+
+/// A condition as written: a formula that must be positive at the start or along the orbit
+/// ([`crate::models::model::Condition`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FormulaCondition {
+    pub name: String,
+    /// `start` or `along`.
+    pub at: String,
+    pub function: String,
+    /// Whether the orbit is admissible only when it holds.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub required: bool,
 }
 
 impl FormulaModel {
@@ -419,6 +437,48 @@ impl FormulaModel {
                 e.message
             )
         })?;
+        let mut conditions: Vec<(Condition, Expr)> = Vec::new();
+        for c in &formulas.conditions {
+            let name_ok = c
+                .name
+                .chars()
+                .next()
+                .is_some_and(|ch| ch.is_ascii_lowercase())
+                && c.name
+                    .chars()
+                    .all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '_');
+            if !name_ok || conditions.iter().any(|(k, _)| k.name == c.name) {
+                return Err(format!(
+                    "condition `{}`: a new name of lowercase letters, digits and _",
+                    c.name
+                ));
+            }
+            let at = match c.at.as_str() {
+                "start" => Where::Start,
+                "along" => Where::Along,
+                other => {
+                    return Err(format!(
+                        "condition `{}`: `start` or `along`, not `{other}`",
+                        c.name
+                    ))
+                }
+            };
+            let e = parse(&c.function, vars, parameters, &mut decimals).map_err(|e| {
+                format!(
+                    "conditions.{}, at character {}: {}",
+                    c.name,
+                    e.position + 1,
+                    e.message
+                )
+            })?;
+            let condition = Condition {
+                name: c.name.clone(),
+                at,
+                required: c.required,
+                meaning: format!("`{}`", c.function),
+            };
+            conditions.push((condition, e));
+        }
         Ok(FormulaModel {
             variables: vars.clone(),
             parameters: parameters.to_vec(),
@@ -426,6 +486,7 @@ impl FormulaModel {
             field,
             section,
             decreasing,
+            conditions,
         })
     }
 }
@@ -466,6 +527,12 @@ impl Model for FormulaModel {
     }
     fn unchart<S: Scalar>(&self, _p: &[S], x: &[S]) -> Vec<S> {
         x.to_vec()
+    }
+    fn conditions(&self) -> Vec<Condition> {
+        self.conditions.iter().map(|(c, _)| c.clone()).collect()
+    }
+    fn condition_values<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S> {
+        self.conditions.iter().map(|(_, e)| e.eval(p, x)).collect()
     }
 }
 

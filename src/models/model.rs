@@ -89,6 +89,55 @@ pub trait Model: Sync {
     fn symmetric(&self) -> bool {
         false
     }
+
+    /// The physical conditions the model asks to be certified, each a quantity that must be
+    /// positive ([`Condition`]); empty by default. Their values are [`Model::condition_values`],
+    /// in the same order.
+    fn conditions(&self) -> Vec<Condition> {
+        Vec::new()
+    }
+
+    /// The conditions' quantities at the state `x`, one per [`Model::conditions`] entry.
+    fn condition_values<S: Scalar>(&self, _p: &[S], _x: &[S]) -> Vec<S> {
+        Vec::new()
+    }
+}
+
+/// Where a condition's quantity must be positive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Where {
+    /// At the initial state `chart(u)`, for every `u` of the box.
+    Start,
+    /// Along the whole segment of the orbit from the initial state to the counted crossing
+    /// (before the reset), for every initial state of the box.
+    Along,
+}
+
+impl Where {
+    /// The word documents use: `start` or `along`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Where::Start => "start",
+            Where::Along => "along",
+        }
+    }
+}
+
+/// A physical condition of a model: a quantity of the state that must be positive, at the start
+/// or along the orbit. A certificate proves it holds (a positive lower bound), proves it fails
+/// (the quantity certainly not positive at the start, or over a time interval certainly on the
+/// orbit), or says neither.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Condition {
+    /// A name for documents: lowercase words joined by `_`.
+    pub name: String,
+    /// Where the quantity must be positive.
+    pub at: Where,
+    /// Whether the orbit is admissible only when it holds (else it is reported, as the walker's
+    /// unilateral contact, which the paper does not ask for).
+    pub required: bool,
+    /// What the quantity is, for statements (a noun phrase).
+    pub meaning: String,
 }
 
 /// A model method as the recorder calls it: parameters and inputs to outputs.
@@ -122,6 +171,10 @@ pub struct ModelTapes {
     pub has_reset: bool,
     /// Whether `unchart` is a symmetry residual ([`Model::symmetric`]).
     pub symmetric: bool,
+    /// The conditions' quantities ([`Model::condition_values`]): one output per condition.
+    pub condition_values: Tape,
+    /// The conditions ([`Model::conditions`]).
+    pub conditions: Vec<Condition>,
 }
 
 impl ModelTapes {
@@ -162,7 +215,11 @@ impl ModelTapes {
             .iter()
             .enumerate()
             .any(|(i, &node)| node != np + i);
+        let conditions = model.conditions();
+        let condition_values = tape(n, conditions.len(), &|p, x| model.condition_values(p, x));
         ModelTapes {
+            condition_values,
+            conditions,
             has_reset,
             symmetric: model.symmetric(),
             field: tape(n, n, &|p, x| model.field(p, x)),

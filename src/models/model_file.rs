@@ -15,7 +15,7 @@
 //! ```
 
 use crate::arith::interval::Interval;
-use crate::models::formula::{FormulaModel, Formulas};
+use crate::models::formula::{FormulaCondition, FormulaModel, Formulas};
 use crate::models::gomes_ruina::model::GomesRuina;
 use crate::models::gomes_ruina::params::validate_model;
 use crate::models::gomes_ruina::params::{
@@ -344,6 +344,55 @@ fn string_key(
         .ok_or_else(|| err(format!("`{section}.{key}` (line {line}) must be a string")))
 }
 
+/// The optional `[conditions]` table: `name = { along = "formula" }` or `{ start = "formula" }`,
+/// with `required = true` for a condition the orbit must satisfy to be admissible.
+fn conditions_of(
+    root: &toml_edit::Table,
+    source: &str,
+    err: &dyn Fn(String) -> InputError,
+) -> Result<Vec<FormulaCondition>, InputError> {
+    let Some(item) = root.get("conditions") else {
+        return Ok(Vec::new());
+    };
+    let Item::Table(t) = item else {
+        return Err(err("`conditions` must be a table [conditions]".into()));
+    };
+    let line = table_line(t, source);
+    let mut out = Vec::new();
+    for (name, item) in t.iter() {
+        let shape = || {
+            err(format!(
+                "`conditions.{name}` (line {line}) must be {{ along = \"formula\" }} or \
+                 {{ start = \"formula\" }}, optionally with required = true"
+            ))
+        };
+        let Some(c) = item.as_inline_table() else {
+            return Err(shape());
+        };
+        let mut at = None;
+        let mut required = false;
+        for (k, v) in c.iter() {
+            match (k, v.as_str(), v.as_bool()) {
+                ("start" | "along", Some(f), _) if at.is_none() => {
+                    at = Some((k.to_string(), f.to_string()))
+                }
+                ("required", _, Some(b)) => required = b,
+                _ => return Err(shape()),
+            }
+        }
+        let Some((at, function)) = at else {
+            return Err(shape());
+        };
+        out.push(FormulaCondition {
+            name: name.to_string(),
+            at,
+            function,
+            required,
+        });
+    }
+    Ok(out)
+}
+
 /// `kind = "ode"`: variables, parameters (an inline table of decimals), field formulas, the
 /// section and the guess point.
 fn parse_ode(
@@ -354,10 +403,10 @@ fn parse_ode(
     err: &dyn Fn(String) -> InputError,
 ) -> Result<ModelFile, InputError> {
     for (key, item) in root.iter() {
-        if !["model", "section", "guess", "certify"].contains(&key) {
+        if !["model", "section", "conditions", "guess", "certify"].contains(&key) {
             let line = item.span().map(|s| line_of(source, s.start)).unwrap_or(0);
             return Err(err(format!(
-                "unknown section or key `{key}` (line {line}); expected [model], [section], [guess], [certify]"
+                "unknown section or key `{key}` (line {line}); expected [model], [section], [conditions], [guess], [certify]"
             )));
         }
     }
@@ -403,6 +452,7 @@ fn parse_ode(
         field,
         section: string_key(section_t, "function", "section", source, err)?,
         direction: string_key(section_t, "direction", "section", source, err)?,
+        conditions: conditions_of(root, source, err)?,
     };
     let names: Vec<String> = parameters.iter().map(|(k, _)| k.clone()).collect();
     FormulaModel::parse(&formulas, &names).map_err(err)?;

@@ -8,6 +8,7 @@ pub mod document;
 pub mod fixed_point;
 pub mod krawczyk;
 pub mod model_certificate;
+pub mod model_conditions;
 pub mod model_continuation;
 pub mod stability;
 pub mod theorem;

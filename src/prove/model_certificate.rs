@@ -9,6 +9,7 @@ use crate::models::model::ModelTapes;
 use crate::models::model_file::{jacobian_orders, tapes_of, ModelFile, ORDERS};
 use crate::prove::document::{check_fields, Check};
 use crate::prove::fixed_point::{self, FixedPointProof, Multipliers, Search, Stability};
+use crate::prove::model_conditions::{self, ConditionClaim};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -35,6 +36,15 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("period", Kind::Input, "the period: fixed points of the period-fold map, re-run"),
         field("min_time", Kind::Input, "crossings before this time do not count (part of the map's definition), re-run"),
         field("formulas", Kind::Input, "kind ode: the variables, field, section and direction as written, re-parsed"),
+        field("formulas.variables", Kind::Input, "the state variables' names, re-parsed"),
+        field("formulas.field", Kind::Input, "one formula per variable, re-parsed"),
+        field("formulas.section", Kind::Input, "the section function, re-parsed"),
+        field("formulas.direction", Kind::Input, "increasing or decreasing, re-read"),
+        field("formulas.conditions", Kind::Input, "the file's [conditions] (absent: none), re-parsed"),
+        field("formulas.conditions[].name", Kind::Input, "the condition's name"),
+        field("formulas.conditions[].at", Kind::Input, "start or along"),
+        field("formulas.conditions[].function", Kind::Input, "the quantity that must be positive, re-parsed"),
+        field("formulas.conditions[].required", Kind::Input, "whether the orbit is admissible only when it holds (absent: false)"),
         field("m", Kind::Steering, "the Krawczyk centre, used (it must lie in the box), never trusted"),
         field("derivative_box", Kind::Steering, "the box over which DP is enclosed (absent: the box itself), used (it must contain the box), never trusted"),
         field("claims", Kind::Claim, "the claims below"),
@@ -50,6 +60,14 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("claims.stability", Kind::Claim, "must equal the recomputed verdict"),
         field("claims.first_image", Kind::Claim, "period 2: must contain the recomputed image of the box under one step"),
         field("claims.excludes_period_one", Kind::Claim, "period 2: must equal the recomputed verdict that the box and its one-step image are disjoint (no period-one orbit in the box)"),
+        field("claims.conditions", Kind::Claim, "the model's conditions (absent: it has none), each recomputed; they must be the model's, in its order"),
+        field("claims.conditions[].name", Kind::Claim, "must be the model's name of the condition"),
+        field("claims.conditions[].at", Kind::Claim, "must be the model's: start (at the initial states of the box) or along (over the segment from the start to the crossing)"),
+        field("claims.conditions[].bound", Kind::Claim, "start: must contain the recomputed quantity over the box; along: must contain the recomputed enclosure of its minimum over the segment"),
+        field("claims.conditions[].verdict", Kind::Claim, "must equal the recomputed holds, violated or undecided, and follow from the stored bound or witness"),
+        field("claims.conditions[].witness", Kind::Claim, "along, when violated (and only then): where the quantity is certainly negative"),
+        field("claims.conditions[].witness.time", Kind::Claim, "must contain the recomputed time interval"),
+        field("claims.conditions[].witness.value", Kind::Claim, "must contain the recomputed value there (and be certainly negative)"),
         field("statement", Kind::Claim, "must be the statement generated from the verified claims"),
         field("tool_version", Kind::Record, "kept"),
         field("seconds", Kind::Record, "kept"),
@@ -99,6 +117,9 @@ pub struct Claims {
     /// Period 2: whether the box and its one-step image are disjoint.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub excludes_period_one: Option<bool>,
+    /// The model's conditions ([`crate::models::model::Model::conditions`]), in its order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditions: Vec<ConditionClaim>,
 }
 
 /// A model certificate.
@@ -296,13 +317,14 @@ pub fn statement(
         ""
     };
     let (bx, time) = (bx.join(", "), show(&c.return_time));
+    let conditions = model_conditions::sentence(tapes, &c.conditions);
     if tapes.symmetric {
         return format!(
             "For {model}{params}, the symmetric-shooting residual H (read at the first counting \
              crossing of the section{after}{reset}) has exactly one zero in the box {bx}: half of \
              a symmetric periodic orbit, fixed by the reversor at both ends; the half period lies \
              in {time}; the crossing is transversal and satisfies the counting rule; {stab} \
-             (symmetric shooting does not give the orbit's multipliers)."
+             (symmetric shooting does not give the orbit's multipliers).{conditions}"
         );
     }
     let what = match c.excludes_period_one {
@@ -314,7 +336,7 @@ pub fn statement(
         "For {model}{params}, {what} from the unknowns to the first counting \
          crossing of the section{after}{reset} has exactly one fixed point in the box {bx}; its \
          return time lies in {time}; the crossing is transversal and satisfies the counting rule; \
-         {stab}."
+         {stab}.{conditions}"
     )
 }
 
@@ -325,8 +347,14 @@ pub struct ModelRun {
     pub certificate: ModelCertificate,
 }
 
-fn claims_of(p: &FixedPointProof, lower: Option<&(Vec<I>, bool)>) -> Claims {
-    Claims {
+fn claims_of(
+    map: &PoincareMap,
+    p: &FixedPointProof,
+    lower: Option<&(Vec<I>, bool)>,
+) -> Result<Claims, MapFailure> {
+    Ok(Claims {
+        conditions: model_conditions::claims(map.tapes(), map.params(), &p.x, &p.over_box)
+            .map_err(MapFailure)?,
         first_image: lower.map(|(img, _)| img.iter().map(|&v| st(v)).collect()),
         excludes_period_one: lower.map(|&(_, d)| d),
         unique: p.unique,
@@ -343,7 +371,7 @@ fn claims_of(p: &FixedPointProof, lower: Option<&(Vec<I>, bool)>) -> Claims {
         determinant: st(p.stability.determinant),
         multipliers: multipliers_json(&p.stability.multipliers),
         stability: p.stability.verdict,
-    }
+    })
 }
 
 /// The map, with the widest parameter given as a range (`texts[k]` starting with `[`), if any,
@@ -523,7 +551,7 @@ pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure>
         .iter()
         .map(|(k, n)| (k.clone(), n.text()))
         .collect();
-    let claims = claims_of(&proof, lower.as_ref());
+    let claims = claims_of(&map, &proof, lower.as_ref())?;
     let certificate = ModelCertificate {
         format: FORMAT.into(),
         format_version: FORMAT_VERSION,
@@ -709,7 +737,20 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
     } else {
         None
     };
-    let re = claims_of(&proof, lower.as_ref());
+    let re = match claims_of(&map, &proof, lower.as_ref()) {
+        Ok(re) => re,
+        Err(e) => {
+            checks.push(Check::new(
+                "conditions",
+                false,
+                format!("re-run failed: {e}"),
+            ));
+            return Ok(ModelVerification {
+                checks,
+                claims_a_theorem: true,
+            });
+        }
+    };
     if let (Some(stored), Some((image, disjoint))) = (&c.first_image, &lower) {
         checks.push(Check::new(
             "first_image",
@@ -798,6 +839,7 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         c.stability == re.stability,
         format!("recomputed: {}", re.stability),
     ));
+    checks.extend(model_conditions::checks(&c.conditions, &re.conditions));
     let expected_statement = statement(
         &cert.kind,
         &tapes,

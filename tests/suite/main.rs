@@ -9,6 +9,7 @@ mod certificates;
 mod certify_cli;
 mod cli;
 mod common;
+mod conditions;
 mod containment;
 mod continuation;
 mod energy;

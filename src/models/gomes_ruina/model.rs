@@ -12,13 +12,22 @@
 //!   zero exactly when the state there is fixed by the walker's reversor (time reversal with the
 //!   legs swapped), so that a zero is half of a symmetric gait.
 //!
-//! The paper's conditions (lift-off, contact, clearance), the stability of the full step, the
-//! theorems and the continuation are the walker engine's; through this model the library proves
-//! the gait's existence, its uniqueness in the box and its half period.
+//! - Conditions ([`Model::conditions`]): the paper's lift-off (the new swing foot's vertical
+//!   acceleration positive at the start: required), and two it never checked, reported: the
+//!   stance foot's normal force along the half step (a push-only floor needs it positive) and
+//!   the swing foot's height (zero at lift-off, so it is never proved positive; a certainly
+//!   negative value proves scuffing).
+//!
+//! The stability of the full step, the theorems and the continuation are the walker engine's;
+//! through this model the library proves the gait's existence, its uniqueness in the box, its
+//! half period and the conditions above.
 
-use super::{mass_matrix_and_rhs, symmetric_initial_state, vector_field, Params, PARAM_NAMES};
+use super::{
+    accelerations, ground_reaction_with, mass_matrix_and_rhs, swing_foot_acceleration_with,
+    swing_foot_height, symmetric_initial_state, vector_field, Params, PARAM_NAMES,
+};
 use crate::arith::scalar::Scalar;
-use crate::models::model::Model;
+use crate::models::model::{Condition, Model, Where};
 
 /// The Gomes–Ruina walker in single stance, shot from the symmetric state to the section.
 #[derive(Clone, Copy, Debug, Default)]
@@ -77,5 +86,40 @@ impl Model for GomesRuina {
     }
     fn symmetric(&self) -> bool {
         true
+    }
+    fn conditions(&self) -> Vec<Condition> {
+        let condition = |name: &str, at, required, meaning: &str| Condition {
+            name: name.into(),
+            at,
+            required,
+            meaning: meaning.into(),
+        };
+        vec![
+            condition(
+                "lift_off_acceleration",
+                Where::Start,
+                true,
+                "the new swing foot's vertical acceleration at lift-off",
+            ),
+            condition(
+                "stance_normal_force",
+                Where::Along,
+                false,
+                "the normal force on the stance foot",
+            ),
+            condition(
+                "swing_foot_height",
+                Where::Along,
+                false,
+                "the swing foot's height above the ground",
+            ),
+        ]
+    }
+    fn condition_values<S: Scalar>(&self, p: &[S], x: &[S]) -> Vec<S> {
+        let p = params(p);
+        let acc = accelerations(&p, x);
+        let [_, vertical] = swing_foot_acceleration_with(&p, x, &acc);
+        let [_, normal] = ground_reaction_with(&p, x, &acc);
+        vec![vertical, normal, swing_foot_height(&p, x)]
     }
 }

@@ -1,0 +1,395 @@
+//! A model's physical conditions (`Model::conditions`, a formula file's `[conditions]`): their
+//! enclosures against closed forms, the walker model's against the walker engine's, the exit
+//! codes, and forged condition claims, which `verify` must refuse.
+
+use crate::common::{code, json, project, run, scratch, stderr, write};
+use serde_json::Value;
+use walker_prove::arith::interval::Interval as I;
+use walker_prove::prove::model_certificate::{self as mc, ModelCertificate};
+
+/// The unit circle, an attracting cycle `x = sin t, y = −cos t` from `(0, −1)` with period 2π,
+/// with conditions whose extrema over the cycle are known: `min (x + 2) = 1`,
+/// `min (1.5 − x² − y²) = 0.5`, `min (x + 0.5) = −0.5` (at `t = 3π/2`), and `−y = 1` at the
+/// start.
+const CIRCLE: &str = r#"
+[model]
+kind = "ode"
+variables = ["x", "y"]
+field = ["x*(1 - x^2 - y^2) - y", "y*(1 - x^2 - y^2) + x"]
+[section]
+function = "x"
+direction = "increasing"
+[conditions]
+x_above = { along = "x + 2" }
+radius = { along = "1.5 - x^2 - y^2", required = true }
+x_above_half = { along = "x + 0.5" }
+below = { start = "-y", required = true }
+[guess]
+point = [0, -1.01]
+"#;
+
+const WALKER_MODEL: &str = "proofs/gomes-ruina-2005/params-model.toml";
+const WALKER_MODEL_CERT: &str = "proofs/gomes-ruina-2005/certificate-model.json";
+const PAPER: &str = "proofs/gomes-ruina-2005/params.toml";
+
+fn interval(v: &Value) -> I {
+    I::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap()).unwrap()
+}
+
+fn condition<'a>(j: &'a Value, name: &str) -> &'a Value {
+    j["conditions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no condition {name} in {j}"))
+}
+
+#[test]
+fn formula_conditions_enclose_their_closed_form_extrema() {
+    let dir = scratch("conditions-circle");
+    let file = write(&dir, "circle.toml", CIRCLE);
+    let o = run(&["certify", &file, "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["admissible"], true);
+    for (name, extremum, verdict) in [
+        ("x_above", 1.0, "holds"),
+        ("radius", 0.5, "holds"),
+        ("x_above_half", -0.5, "violated"),
+        ("below", 1.0, "holds"),
+    ] {
+        let c = condition(&j, name);
+        let b = interval(&c["bound"]);
+        assert!(b.contains(extremum), "{name}: {b} misses {extremum}");
+        assert!(b.wid() < 1e-2, "{name}: {b} is wide");
+        assert_eq!(c["verdict"], verdict, "{name}");
+    }
+    // The witness: x + 0.5 = sin t + 0.5 < 0 there, and the enclosure holds the closed form.
+    let w = &condition(&j, "x_above_half")["witness"];
+    let (t, v) = (interval(&w["time"]), interval(&w["value"]));
+    assert!(v.sup() < 0.0, "{v}");
+    assert!(
+        t.inf() > std::f64::consts::PI && t.sup() < std::f64::consts::TAU,
+        "{t}"
+    );
+    let exact = t.mid().sin() + 0.5;
+    assert!(
+        v.inf() - 1e-9 <= exact && exact <= v.sup() + 1e-9,
+        "{v} vs sin({}) + 0.5 = {exact}",
+        t.mid()
+    );
+    // The certificate verifies, its statement names each condition, and without conditions the
+    // same file proves the same box.
+    let cert = dir.join("circle.json");
+    let cert = cert.to_str().unwrap();
+    assert_eq!(code(&run(&["certify", &file, "-o", cert])), 0);
+    let o = run(&["verify", cert]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stdout));
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(cert).unwrap()).unwrap();
+    let statement = doc["statement"].as_str().unwrap();
+    for name in ["x_above", "radius", "x_above_half", "below"] {
+        assert!(statement.contains(&format!("(`{name}`)")), "{statement}");
+    }
+    assert!(statement.contains("the orbit is admissible"), "{statement}");
+    let plain =
+        CIRCLE.split("[conditions]").next().unwrap().to_string() + "[guess]\npoint = [0, -1.01]\n";
+    let bare = write(&dir, "bare.toml", &plain);
+    let o = run(&["certify", &bare, "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(json(&o)["box"], j["box"]);
+    assert!(json(&o)["conditions"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn a_required_condition_that_fails_exits_1_and_require_names_conditions() {
+    let dir = scratch("conditions-required");
+    let strict = CIRCLE.replace(
+        r#"x_above_half = { along = "x + 0.5" }"#,
+        r#"x_above_half = { along = "x + 0.5", required = true }"#,
+    );
+    let file = write(&dir, "strict.toml", &strict);
+    let o = run(&["certify", &file, "--json"]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["certified"], true);
+    assert_eq!(j["admissible"], false);
+    assert!(stderr(&o).contains("not admissible"), "{}", stderr(&o));
+    // The walker model: `--require` takes its conditions' names.
+    let walker = project(WALKER_MODEL);
+    for (require, expected) in [
+        ("lift_off_acceleration", 0),
+        ("stance_normal_force", 1),
+        ("swing_foot_height", 1),
+        ("unilateral", 2),
+    ] {
+        let o = run(&["certify", &walker, "--require", require]);
+        assert_eq!(code(&o), expected, "--require {require}: {}", stderr(&o));
+    }
+    let o = run(&[
+        "certify",
+        &project(PAPER),
+        "--require",
+        "stance_normal_force",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+}
+
+/// The walker model's conditions, through the generic pipeline, against the walker engine's
+/// (two integrators of the same equations): the same verdicts, enclosures that meet, and the
+/// generic minima inside the engine's bounds of them.
+#[test]
+fn the_walker_model_proves_the_papers_conditions_as_the_engine_does() {
+    let o = run(&["certify", &project(WALKER_MODEL), "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let generic = json(&o);
+    let o = run(&["certify", &project(PAPER), "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let engine = json(&o);
+    let lift = condition(&generic, "lift_off_acceleration");
+    assert_eq!(lift["verdict"], "holds");
+    let (g, e) = (
+        interval(&lift["bound"]),
+        interval(&engine["lift_off_acceleration"]),
+    );
+    assert!(g.intersect(e).is_some() && g.inf() > 0.0, "{g} vs {e}");
+    for (name, verdict, minimum) in [
+        (
+            "stance_normal_force",
+            "unilateral",
+            "stance_normal_force_min",
+        ),
+        ("swing_foot_height", "clearance", "swing_foot_height_min"),
+    ] {
+        let c = condition(&generic, name);
+        assert_eq!(c["verdict"], engine[verdict], "{name}");
+        assert_eq!(c["verdict"], "violated", "{name}");
+        let b = interval(&c["bound"]);
+        assert!(b.sup() < 0.0, "{name}: {b}");
+        if let Some(m) = engine.get(minimum).filter(|m| m.is_array()) {
+            let m = interval(m);
+            assert!(
+                b.intersect(m).is_some(),
+                "{name}: {b} misses the engine's {m}"
+            );
+            assert!(b.inf() >= m.inf(), "{name}: {b} below the engine's {m}");
+        }
+        let w = &c["witness"];
+        assert!(interval(&w["value"]).sup() < 0.0, "{name}: {w}");
+        // At times on the half step: the witness starts before its end.
+        let half = interval(&generic["half_period"]);
+        let t = interval(&w["time"]);
+        assert!(t.inf() >= 0.0 && t.inf() <= half.sup(), "{name}: {w}");
+    }
+}
+
+/// Write `doc` with its statement generated anew from its (edited) claims, as a forger would,
+/// and verify it: the exit code and the output.
+fn verify_restated(mut doc: Value, name: &str) -> (i32, String) {
+    if let Ok(cert) = serde_json::from_value::<ModelCertificate>(doc.clone()) {
+        if let Ok((tapes, _, _)) =
+            mc::recorded_model(&cert.kind, cert.formulas.as_ref(), &cert.parameters)
+        {
+            doc["statement"] = mc::statement(
+                &cert.kind,
+                &tapes,
+                &cert.parameters,
+                cert.min_time,
+                cert.formulas.as_ref(),
+                &cert.claims,
+            )
+            .into();
+        }
+    }
+    let d = scratch(&format!("conditions-forgery-{name}"));
+    let p = write(&d, "cert.json", &serde_json::to_string(&doc).unwrap());
+    let o = run(&["verify", &p]);
+    (
+        code(&o),
+        format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o)),
+    )
+}
+
+#[test]
+fn forged_condition_claims_are_refused() {
+    let text = std::fs::read_to_string(project(WALKER_MODEL_CERT)).unwrap();
+    let honest: Value = serde_json::from_str(&text).unwrap();
+    let (c, out) = verify_restated(honest.clone(), "honest");
+    assert_eq!(c, 0, "{out}");
+    type Edit = fn(&mut Value);
+    let cases: Vec<(&str, Edit, i32, &str)> = vec![
+        (
+            "pull proved to hold",
+            |v| v["claims"]["conditions"][1]["verdict"] = "holds".into(),
+            1,
+            "conditions.stance_normal_force.verdict",
+        ),
+        (
+            "pull held, its bound moved to match",
+            |v| {
+                let c = &mut v["claims"]["conditions"][1];
+                c["verdict"] = "holds".into();
+                c["bound"] = serde_json::json!([0.1, 30.0]);
+                c.as_object_mut().unwrap().remove("witness");
+            },
+            1,
+            "conditions.stance_normal_force.bound",
+        ),
+        (
+            "scuffing undecided",
+            |v| {
+                let c = &mut v["claims"]["conditions"][2];
+                c["verdict"] = "undecided".into();
+                c.as_object_mut().unwrap().remove("witness");
+            },
+            1,
+            "conditions.swing_foot_height.verdict",
+        ),
+        (
+            "lift-off bound narrowed",
+            |v| {
+                let b = &mut v["claims"]["conditions"][0]["bound"];
+                let (lo, hi) = (b[0].as_f64().unwrap(), b[1].as_f64().unwrap());
+                *b = serde_json::json!([lo + 0.3 * (hi - lo), hi]);
+            },
+            1,
+            "conditions.lift_off_acceleration.bound",
+        ),
+        (
+            "witness moved in time",
+            |v| {
+                let t = &mut v["claims"]["conditions"][1]["witness"]["time"];
+                *t = serde_json::json!([0.5, 0.6]);
+            },
+            1,
+            "conditions.stance_normal_force.witness",
+        ),
+        (
+            "witness made positive",
+            |v| {
+                v["claims"]["conditions"][2]["witness"]["value"] = serde_json::json!([-1.0, 1.0]);
+            },
+            1,
+            "conditions.swing_foot_height.verdict",
+        ),
+        (
+            "a condition dropped",
+            |v| {
+                v["claims"]["conditions"].as_array_mut().unwrap().remove(1);
+            },
+            1,
+            "conditions",
+        ),
+        (
+            "two conditions swapped",
+            |v| v["claims"]["conditions"].as_array_mut().unwrap().swap(1, 2),
+            1,
+            "conditions",
+        ),
+        (
+            "all conditions dropped",
+            |v| {
+                v["claims"].as_object_mut().unwrap().remove("conditions");
+            },
+            1,
+            "conditions",
+        ),
+        (
+            "an unknown field in a condition",
+            |v| v["claims"]["conditions"][0]["margin"] = 1.0.into(),
+            2,
+            "claims.conditions[].margin",
+        ),
+        (
+            "an unknown field in a witness",
+            |v| v["claims"]["conditions"][1]["witness"]["step"] = 3.into(),
+            2,
+            "claims.conditions[].witness.step",
+        ),
+    ];
+    for (what, edit, expected, named) in cases {
+        let mut doc = honest.clone();
+        edit(&mut doc);
+        let (c, out) = verify_restated(doc, what);
+        assert_eq!(c, expected, "{what}: {out}");
+        if expected == 1 {
+            assert!(
+                out.contains(&format!("[FAILS] {named} ")),
+                "{what}: {named} should fail: {out}"
+            );
+            assert!(
+                out.contains("[ok] statement"),
+                "{what}: only the claim should fail: {out}"
+            );
+        } else {
+            assert!(out.contains(named), "{what}: {out}");
+        }
+    }
+}
+
+#[test]
+fn formula_conditions_are_inputs_that_verify_re_runs() {
+    let dir = scratch("conditions-inputs");
+    let file = write(&dir, "circle.toml", CIRCLE);
+    let cert = dir.join("circle.json");
+    let cert = cert.to_str().unwrap();
+    assert_eq!(code(&run(&["certify", &file, "-o", cert])), 0);
+    let honest: Value = serde_json::from_str(&std::fs::read_to_string(cert).unwrap()).unwrap();
+    type Edit = fn(&mut Value);
+    let cases: Vec<(&str, Edit, i32)> = vec![
+        // A different quantity: its claims no longer hold.
+        (
+            "function changed",
+            |v| v["formulas"]["conditions"][0]["function"] = "x + 1.9".into(),
+            1,
+        ),
+        // A condition made required changes the statement's verdict on admissibility only.
+        (
+            "required flipped",
+            |v| v["formulas"]["conditions"][2]["required"] = true.into(),
+            0,
+        ),
+        (
+            "unknown field",
+            |v| v["formulas"]["conditions"][0]["weight"] = 1.into(),
+            2,
+        ),
+        (
+            "bad place",
+            |v| v["formulas"]["conditions"][0]["at"] = "end".into(),
+            2,
+        ),
+        (
+            "bad formula",
+            |v| v["formulas"]["conditions"][0]["function"] = "x +".into(),
+            2,
+        ),
+    ];
+    for (what, edit, expected) in cases {
+        let mut doc = honest.clone();
+        edit(&mut doc);
+        let (c, out) = verify_restated(doc, what);
+        assert_eq!(c, expected, "{what}: {out}");
+    }
+}
+
+#[test]
+fn bad_condition_tables_exit_2_naming_the_condition() {
+    let dir = scratch("conditions-bad");
+    for (line, named) in [
+        (r#"c = { along = 3 }"#, "conditions.c"),
+        (r#"c = { at = "x" }"#, "conditions.c"),
+        (r#"c = { along = "x", start = "y" }"#, "conditions.c"),
+        (r#"c = { along = "x", required = "yes" }"#, "conditions.c"),
+        (r#"c = "x""#, "conditions.c"),
+        (r#"Big = { along = "x" }"#, "condition `Big`"),
+        (r#"c = { along = "x +" }"#, "conditions.c, at character 4"),
+        (r#"c = { along = "z" }"#, "conditions.c"),
+    ] {
+        let text = CIRCLE.replace(r#"x_above = { along = "x + 2" }"#, line);
+        let file = write(&dir, "bad.toml", &text);
+        let o = run(&["certify", &file]);
+        assert_eq!(code(&o), 2, "{line}: {}", stderr(&o));
+        assert!(stderr(&o).contains(named), "{line}: {}", stderr(&o));
+    }
+}
