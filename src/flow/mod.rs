@@ -1,6 +1,7 @@
 //! The validated flow: Taylor coefficients from the model's own code, a-priori enclosures,
 //! Lohner sets, the C¹ flow and the section crossing, in double and in multiprecision.
 
+pub mod along;
 pub mod dynamics;
 pub mod enclose;
 pub mod enclose_mp;

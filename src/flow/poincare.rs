@@ -26,6 +26,8 @@ use crate::arith::dual::{Dual, DualVec};
 use crate::arith::interval::Interval as I;
 use crate::arith::scalar::Scalar;
 use crate::arith::tape::{Tape, TapeEval};
+pub use crate::flow::along::AlongBounds;
+use crate::flow::along::{Along, Quantities};
 use crate::flow::step::Wrapping;
 use crate::models::model::ModelTapes;
 use nalgebra::DMatrix;
@@ -156,86 +158,6 @@ pub struct MapEnclosure {
     /// The model's condition quantities ([`crate::models::model::Model::conditions`]) along the
     /// segment from the start to the counted crossing, one entry per condition.
     pub along: Vec<AlongBounds>,
-}
-
-/// How many pieces of a step the condition quantities are enclosed over.
-const ALONG_PIECES: usize = 8;
-
-/// The condition quantities met along one application of the map: at thin times (step starts,
-/// the crossing), and over pieces of steps ([`PoincareMap::note_along`]).
-#[derive(Clone, Debug, Default)]
-struct AlongPieces {
-    /// `(time, values)` at step starts and at the crossing.
-    points: Vec<(I, Vec<I>)>,
-    pieces: Vec<AlongPiece>,
-}
-
-/// One piece of a step: its times, the set over them and at their midpoint, and the condition
-/// quantities enclosed directly over it.
-#[derive(Clone, Debug)]
-struct AlongPiece {
-    time: I,
-    /// `τ − τ_m` over the piece (local).
-    offset: I,
-    on_segment: bool,
-    over: Vec<I>,
-    at_mid: Vec<I>,
-    direct: Vec<I>,
-}
-
-/// Bounds of one quantity `q(x(t))` along the segment `t ∈ [0, τ]` of the orbit from every
-/// initial state of the set to its counted crossing at `τ`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AlongBounds {
-    /// A lower bound of `min q` over the segment: the least lower bound over enclosures that
-    /// cover it (every step, the last one up to the crossing time's upper end, and the crossing).
-    pub lo: f64,
-    /// An upper bound of `min q`: the least upper bound over enclosures at times certainly on
-    /// the segment (step starts, whole steps before the last, the crossing point).
-    pub hi: f64,
-    /// The enclosure with the least upper bound among those certainly negative at times
-    /// certainly on the segment, as `(time, value)`: a proof that the quantity is negative
-    /// somewhere on the segment, for every initial state of the set.
-    pub negative: Option<(I, I)>,
-}
-
-impl AlongBounds {
-    fn new() -> Self {
-        AlongBounds {
-            lo: f64::INFINITY,
-            hi: f64::INFINITY,
-            negative: None,
-        }
-    }
-
-    /// Take in an enclosure `value` of `q` over the times `time`: one that covers part of the
-    /// segment (`on_segment = false`: it may also hold times past the crossing) or one at times
-    /// certainly on it.
-    fn note(&mut self, time: I, value: I, on_segment: bool) {
-        self.lo = self.lo.min(value.inf());
-        if on_segment {
-            self.hi = self.hi.min(value.sup());
-            let deeper = self
-                .negative
-                .as_ref()
-                .is_none_or(|(_, v)| value.sup() < v.sup());
-            if value.sup() < 0.0 && value.inf().is_finite() && deeper {
-                self.negative = Some((time, value));
-            }
-        }
-    }
-
-    /// Both segments' bounds: the first followed by the second, which starts at `offset` (an
-    /// iterated map).
-    fn then(&self, next: &AlongBounds, offset: I) -> AlongBounds {
-        let mut b = self.clone();
-        b.lo = b.lo.min(next.lo);
-        b.hi = b.hi.min(next.hi);
-        if let Some((t, v)) = next.negative {
-            b.note(t + offset, v, true);
-        }
-        b
-    }
 }
 
 /// Why a map enclosure failed: an outcome with a reason, never a panic.
@@ -1579,7 +1501,7 @@ impl<'a> PoincareMap<'a> {
         let mut shortened = 0;
         // The conditions along the segment, in the C¹ runs (the ones a proof's claims over its
         // box come from).
-        let mut along = (c1 && !t.conditions.is_empty()).then(AlongPieces::default);
+        let mut along = (c1 && !t.conditions.is_empty()).then(Along::default);
         // How much the last step's remainder over its a-priori box exceeded the centre's.
         let mut overestimate = 1.0f64;
         loop {
@@ -1597,7 +1519,7 @@ impl<'a> PoincareMap<'a> {
             if let Some(along) = along.as_mut() {
                 // The set at the step's start, a time certainly on the segment.
                 let values = eval(&t.condition_values, &self.params, &hull[..n]);
-                along.points.push((time, values));
+                along.point(time, values);
             }
             let centre_f: Vec<f64> = c[..n].iter().map(|x| x.mid()).collect();
             if centre_f.iter().any(|x| !x.is_finite()) {
@@ -1762,14 +1684,12 @@ impl<'a> PoincareMap<'a> {
     }
 
     /// Take in the step's times `span = [from, to]` (local), at times certainly on the segment
-    /// (`on_segment`) or only covering it, as [`ALONG_PIECES`] pieces `τ`, each with the set
-    /// over it enclosed as `T(c, τ) + x_p(U) τ^p + J(span) B r` (the set's spread over the whole
-    /// span holds its spread over every piece), the set at `τ`'s midpoint, and the condition
-    /// quantities over it.
+    /// (`on_segment`) or only covering it, with the set's Taylor form over them
+    /// ([`crate::flow::along`]).
     #[allow(clippy::too_many_arguments)]
     fn note_along(
         &self,
-        along: &mut AlongPieces,
+        along: &mut Along,
         st: &Step,
         (from, to): (f64, f64),
         time: I,
@@ -1777,126 +1697,28 @@ impl<'a> PoincareMap<'a> {
         basis: &DMatrix<f64>,
         r: &[I],
     ) {
-        if I::new(from, to).is_none() {
+        let Some(whole) = I::new(from, to) else {
             return;
-        }
-        let p = self.settings.order;
-        let whole = I::new(from, to).expect("from ≤ to");
-        let spread = mat_vec(&mat_mul(&st.set_jacobian(whole), &point_mat(basis)), r);
-        let state_at = |tau: I| -> Vec<I> {
-            let taup = (0..p).fold(I::point(1.0), |a, _| a * tau);
-            let centre = horner(&st.centre, p, &tau);
-            (0..self.tapes.dim())
-                .map(|i| centre[i] + st.remainder[i] * taup + spread[i])
-                .collect()
         };
-        let width = (to - from) / ALONG_PIECES as f64;
-        for k in 0..ALONG_PIECES {
-            let lo = from + k as f64 * width;
-            let hi = if k + 1 == ALONG_PIECES {
-                to
-            } else {
-                from + (k + 1) as f64 * width
-            };
-            let Some(span) = I::new(lo.min(hi), hi) else {
-                continue;
-            };
-            let over = state_at(span);
-            let mid = I::point(span.mid());
-            along.pieces.push(AlongPiece {
-                time: time + span,
-                offset: span - mid,
-                on_segment,
-                direct: eval(&self.tapes.condition_values, &self.params, &over),
-                at_mid: state_at(mid),
-                over,
-            });
-        }
+        let spread = mat_vec(&mat_mul(&st.set_jacobian(whole), &point_mat(basis)), r);
+        along.span(
+            &self.quantities(),
+            time,
+            (from, to),
+            on_segment,
+            &st.centre,
+            &st.remainder,
+            spread,
+        );
     }
 
-    /// The bounds of each condition quantity along the segment from its pieces and points.
-    ///
-    /// Each piece's direct enclosure may be narrowed by the mean value form in time,
-    /// `q(x(τ_m)) + (∇q · f)(x(τ)) (τ − τ_m)` (tight where `q` varies slowly along the flow),
-    /// which costs a derivative evaluation; it is spent where it can matter (steering: every
-    /// enclosure used is sound either way): branch and bound on the lower bound, pieces in
-    /// ascending order of their direct lower bounds until the next cannot lower the bound, and
-    /// pieces whose sign is open until one proves the quantity negative.
-    fn along_bounds(&self, along: &AlongPieces) -> Vec<AlongBounds> {
-        let t = self.tapes;
-        let pieces = &along.pieces;
-        let mut refined: Vec<Option<Vec<I>>> = vec![None; pieces.len()];
-        let refine = |piece: &AlongPiece| -> Vec<I> {
-            let at_mid = eval(&t.condition_values, &self.params, &piece.at_mid);
-            let (_, grad) = eval_jacobian(&t.condition_values, &self.params, &piece.over);
-            let f = eval(&t.field, &self.params, &piece.over);
-            (0..piece.direct.len())
-                .map(|k| {
-                    let rate =
-                        (grad[k].iter().zip(&f)).fold(I::point(0.0), |s, (&g, &v)| s + g * v);
-                    piece.direct[k]
-                        .intersect(at_mid[k] + rate * piece.offset)
-                        .unwrap_or(piece.direct[k])
-                })
-                .collect()
-        };
-        let count = t.conditions.len();
-        (0..count)
-            .map(|k| {
-                let mut order: Vec<usize> = (0..pieces.len()).collect();
-                order.sort_by(|&a, &b| {
-                    pieces[a].direct[k]
-                        .inf()
-                        .total_cmp(&pieces[b].direct[k].inf())
-                });
-                let mut lo = along
-                    .points
-                    .iter()
-                    .fold(f64::INFINITY, |m, (_, v)| m.min(v[k].inf()));
-                for &i in &order {
-                    if pieces[i].direct[k].inf() >= lo {
-                        break;
-                    }
-                    let q = refined[i].get_or_insert_with(|| refine(&pieces[i]))[k];
-                    lo = lo.min(q.inf());
-                }
-                let negative = |v: &I| v.sup() < 0.0;
-                let found = (along.points.iter().map(|(_, v)| &v[k]))
-                    .chain(
-                        pieces
-                            .iter()
-                            .zip(&refined)
-                            .filter(|(p, _)| p.on_segment)
-                            .map(|(p, r)| r.as_ref().map_or(&p.direct[k], |r| &r[k])),
-                    )
-                    .any(negative);
-                if !found {
-                    for &i in &order {
-                        let direct = pieces[i].direct[k];
-                        if direct.inf() >= 0.0 {
-                            break;
-                        }
-                        if pieces[i].on_segment
-                            && negative(&refined[i].get_or_insert_with(|| refine(&pieces[i]))[k])
-                        {
-                            break;
-                        }
-                    }
-                }
-                let mut b = AlongBounds::new();
-                for (time, v) in &along.points {
-                    b.note(*time, v[k], true);
-                }
-                for (p, r) in pieces.iter().zip(&refined) {
-                    b.note(
-                        p.time,
-                        r.as_ref().map_or(p.direct[k], |r| r[k]),
-                        p.on_segment,
-                    );
-                }
-                b
-            })
-            .collect()
+    /// The condition quantities' evaluation context.
+    fn quantities(&self) -> Quantities<'_> {
+        Quantities {
+            tapes: self.tapes,
+            params: &self.params,
+            order: self.settings.order,
+        }
     }
 
     /// A new Lohner set for `e + M r`: `B` from `mid(M)` by the map's [`Wrapping`] (its `Q`, or
@@ -1937,7 +1759,7 @@ impl<'a> PoincareMap<'a> {
         c1: bool,
         (steps, split_steps, step_tries): (usize, usize, usize),
         m: usize,
-        mut along: Option<AlongPieces>,
+        mut along: Option<Along>,
     ) -> Result<MapEnclosure, MapFailure> {
         let t = self.tapes;
         let n = t.dim();
@@ -2122,10 +1944,12 @@ impl<'a> PoincareMap<'a> {
             self.note_along(along, st, (0.0, tt.inf()), time, true, basis, r);
             self.note_along(along, st, (tt.inf(), tt.sup()), time, false, basis, r);
             let values = eval(&t.condition_values, &self.params, &crossing);
-            along.points.push((time + tt, values));
+            along.point(time + tt, values);
         }
         Ok(MapEnclosure {
-            along: along.map(|a| self.along_bounds(&a)).unwrap_or_default(),
+            along: along
+                .map(|a| a.bounds(&self.quantities()))
+                .unwrap_or_default(),
             time: time + tt,
             crossing,
             after_reset,
