@@ -13,7 +13,7 @@
 //! negative.
 
 use crate::arith::interval::Interval as I;
-use crate::flow::poincare::{eval, eval_jacobian, horner};
+use crate::flow::series::{eval, eval_jacobian, horner};
 use crate::models::model::{ModelTapes, Where};
 
 /// How many pieces a span is split into when refined.

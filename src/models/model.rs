@@ -29,6 +29,9 @@
 //!   values (a branch would be recorded for the recording point only), no state, no `mag()` in a
 //!   formula.
 //! - Constants are exact (`S::from_exact` of a double, or a parameter enclosed from its decimal).
+//! - A condition's quantity ([`Model::condition_values`]) is, like every method, one function of
+//!   the state; a verdict on it is a statement about that function along the map as written
+//!   (for `along`, from the start to the counted crossing, before the reset).
 //! - `unchart(chart(u)) = u` where the orbit is sought, and `unchart` after `reset` reads the
 //!   unknowns of the next step; the proof is of the map as written, so a wrong chart proves a
 //!   different map, never a false theorem about the one written.
