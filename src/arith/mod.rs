@@ -3,6 +3,7 @@
 
 pub mod dual;
 pub mod interval;
+pub mod mp_float;
 pub mod mp_interval;
 pub mod scalar;
 pub mod tape;
