@@ -354,6 +354,12 @@ fn formula_conditions_are_inputs_that_verify_re_runs() {
             |v| v["formulas"]["conditions"][0]["weight"] = 1.into(),
             2,
         ),
+        // Inside `formulas` too (before the field table listed its keys, this verified).
+        (
+            "unknown formulas field",
+            |v| v["formulas"]["bogus"] = 1.into(),
+            2,
+        ),
         (
             "bad place",
             |v| v["formulas"]["conditions"][0]["at"] = "end".into(),
