@@ -138,12 +138,8 @@ pub fn certify_if_model(
         Ok(f) => f,
         Err(c) => return Some(c),
     };
-    let names: Vec<String> = file
-        .tapes()
-        .conditions
-        .iter()
-        .map(|c| c.name.clone())
-        .collect();
+    let tapes = file.tapes();
+    let names: Vec<String> = tapes.conditions.iter().map(|c| c.name.clone()).collect();
     if let Some(unknown) = require.iter().find(|r| !names.contains(r)) {
         eprintln!(
             "error: --require `{unknown}`: the {} model's conditions are: {}",
@@ -186,7 +182,6 @@ pub fn certify_if_model(
         }
     }
     let p = &run.proof;
-    let tapes = file.tapes();
     let admissible = model_conditions::admissible(&tapes, &cert.claims.conditions);
     let unmet: Vec<&str> = (cert.claims.conditions.iter())
         .filter(|k| require.contains(&k.name) && k.verdict != Verdict::Holds)

@@ -399,3 +399,52 @@ fn bad_condition_tables_exit_2_naming_the_condition() {
         assert!(stderr(&o).contains(named), "{line}: {}", stderr(&o));
     }
 }
+
+/// Over a wide set of initial states the bounds must cover every orbit from it, not only the
+/// centre's. From `(0, y0)` the circle's orbit is `x = r(t) sin t` with
+/// `r(t)² = 1 / (1 + (1/y0² − 1) e^{−2t})`, increasing for `|y0| < 1`. Over
+/// `y0 ∈ [−1.05, −0.93]`, with `q = 2 − x`:
+/// - the orbit from `−1.05` has `q = 2 − r(π/2) < 1` at `t = π/2`, so the lower bound is below it;
+/// - the orbit from `−0.93` has its least `q` near `t = π/2`, about 1.0033; the upper bound of the
+///   least minimum holds for every orbit, so it is at least that (with the set's spread left out
+///   it came out 1.0014).
+#[test]
+fn the_bounds_along_hold_every_orbit_from_a_wide_set() {
+    use walker_prove::models::model_file::ModelFile;
+    let dir = scratch("conditions-wide");
+    let text = CIRCLE
+        .split("[conditions]")
+        .next()
+        .unwrap()
+        .to_string()
+        + "[conditions]\nleft = { along = \"2 - x\" }\nhalf = { along = \"x + 0.5\" }\n[guess]\npoint = [0, -1.01]\n";
+    let path = write(&dir, "circle.toml", &text);
+    let file = ModelFile::read(&path).unwrap();
+    let tapes = file.tapes();
+    let map = mc::map_of(&file, &tapes).unwrap();
+    let set = [I::new(-1e-9, 1e-9).unwrap(), I::new(-1.05, -0.93).unwrap()];
+    let e = map.enclose(&set, true).unwrap();
+    let r = |y0: f64, t: f64| (1.0 / (1.0 + (1.0 / (y0 * y0) - 1.0) * (-2.0 * t).exp())).sqrt();
+    let pi = std::f64::consts::PI;
+    let deepest = 2.0 - r(-1.05, 0.5 * pi);
+    // The orbit's largest x, sampled every 1e-4 (its error below 1e-8 = max |ẍ| dt²/8 with
+    // margin), so 2 − (sampled max + 1e-8) is below the orbit's least q.
+    let x_max_shallow = (0..=40_000)
+        .map(|k| {
+            let t = k as f64 * 1e-4;
+            r(-0.93, t) * t.sin()
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    let shallowest = 2.0 - (x_max_shallow + 1e-8);
+    let b = &e.along[0];
+    assert!(
+        b.lo <= deepest,
+        "lo {} above the deepest orbit's {deepest}",
+        b.lo
+    );
+    assert!(b.lo > deepest - 0.05, "lo {} far below {deepest}", b.lo);
+    assert!(b.hi >= shallowest, "hi {} below {shallowest}", b.hi);
+    // x + 0.5 reaches about −0.5 on every orbit: a failure proved for the whole set.
+    let (_, v) = e.along[1].negative.expect("x + 0.5 < 0 on every orbit");
+    assert!(v.sup() < 0.0);
+}
