@@ -48,9 +48,10 @@ pub enum ContinueCommand {
         /// Segments tried per piece before the rest of the piece is reported as not attempted.
         #[arg(long, default_value_t = 50)]
         max_segments: usize,
-        /// Bisect a certified segment whose paper's conditions or unilateral contact is
-        /// undecided until its parts are decided or narrower than this (0: never); a verdict
-        /// boundary is then located to a few times this width.
+        /// Bisect a certified segment whose paper's conditions or unilateral contact (a model
+        /// file: its conditions) is undecided until its parts are decided or narrower than this
+        /// (0: never; for a model, also once halving no longer narrows the undecided bounds); a
+        /// verdict boundary is then located to a few times this width.
         #[arg(long, default_value_t = 5e-8)]
         refine_width: f64,
         /// Pieces certified in parallel (default: all cores).
@@ -118,6 +119,7 @@ pub fn run(c: ContinueCommand) -> ExitCode {
                 &from,
                 &to,
                 (width, min_width, max_width),
+                refine_width,
                 outputs.out.as_deref(),
                 outputs.json,
             ) {

@@ -308,6 +308,7 @@ pub fn continue_if_model(
     from: &str,
     to: &str,
     widths: (f64, f64, f64),
+    refine_width: f64,
     out: Option<&str>,
     json_out: bool,
 ) -> Option<ExitCode> {
@@ -325,8 +326,16 @@ pub fn continue_if_model(
         return Some(ExitCode::from(BAD_INPUT));
     }
     let (w, min_w, max_w) = widths;
-    if !(min_w > 0.0 && min_w <= w && w <= max_w && max_w.is_finite()) {
-        eprintln!("error: widths must satisfy 0 < --min-width ≤ --width ≤ --max-width");
+    if !(min_w > 0.0
+        && min_w <= w
+        && w <= max_w
+        && max_w.is_finite()
+        && refine_width.is_finite()
+        && refine_width >= 0.0)
+    {
+        eprintln!(
+            "error: widths must satisfy 0 < --min-width ≤ --width ≤ --max-width and --refine-width ≥ 0"
+        );
         return Some(ExitCode::from(BAD_INPUT));
     }
     let pb = crate::cli::progress_bar(1000, "{spinner} {msg} [{bar:40}] {elapsed_precise}");
@@ -340,7 +349,7 @@ pub fn continue_if_model(
             pb.set_position((1000.0 * (x - lo) / (hi - lo)).clamp(0.0, 1000.0) as u64);
         }
     };
-    let doc = mcont::run(&file, param, from, to, widths, &mut progress);
+    let doc = mcont::run(&file, param, from, to, widths, refine_width, &mut progress);
     if let Some(pb) = &pb {
         pb.finish_and_clear();
     }
@@ -377,7 +386,7 @@ pub fn continue_if_model(
             doc.seconds
         );
     }
-    Some(if doc.junctions_proved {
+    Some(if doc.junctions_proved && doc.admissible != Some(false) {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(NEGATIVE)
@@ -579,7 +588,7 @@ pub fn merge_if_model(inputs: &[String], out: Option<&str>) -> Option<ExitCode> 
         }
         println!("wrote {path}");
     }
-    Some(if doc.junctions_proved {
+    Some(if doc.junctions_proved && doc.admissible != Some(false) {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(NEGATIVE)

@@ -10,16 +10,26 @@
 //! `c`) shows that both tubes hold the same fixed point there, so the segments are one branch.
 //! Where stability is undecided the segment is halved, down to a smallest width; the undecided
 //! stretch between a stable and an unstable segment is the **boundary interval** of the
-//! stability change. Steering (the predictor, the widths, the tube's centre and slope) is
-//! doubles; every claim is recomputed by `verify`.
+//! stability change.
+//!
+//! A model's conditions ([`crate::models::model::Model::conditions`]) are claimed per segment
+//! too, over every parameter value in it at once: from a C¹ run over the box
+//! `m + v (Γ − γ̂) + (K(Y) ∩ Y)` (which holds every one of the segment's fixed points, by the
+//! Krawczyk test) with the parameter interval `Γ` carried in the Lohner set. Where a condition is
+//! undecided the segment is halved down to a refinement width, so that the stretch where a
+//! condition changes from holding to failing is located as a **condition boundary**; the range
+//! is admissible when every required condition holds on every segment. Steering (the predictor,
+//! the widths, the tube's centre and slope) is doubles; every claim is recomputed by `verify`.
 
 use crate::arith::interval::Interval as I;
 use crate::flow::poincare::{MapFailure, MapSettings, PoincareMap, Stepping};
 use crate::models::model::ModelTapes;
 use crate::models::model_file::{second_order_tapes_of, ModelFile, ORDERS};
+use crate::prove::certify::Verdict;
 use crate::prove::continuation::{select_by, Selection};
 use crate::prove::document::{check_fields, Check};
 use crate::prove::fixed_point::{self, Stability};
+use crate::prove::model_conditions::{self, ConditionClaim};
 use crate::prove::tube::{TubeMaps, TubeProof};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -68,8 +78,23 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("segments[].determinant", Kind::Claim, "must contain the recomputed determinant of DP"),
         field("segments[].char_at_minus_one", Kind::Claim, "must contain the recomputed 1 + tr + det"),
         field("segments[].stability", Kind::Claim, "must equal the recomputed verdict"),
+        field("segments[].conditions", Kind::Claim, "the model's conditions over every fixed point of the segment (absent: the model has none), each recomputed; they must be the model's, in its order"),
+        field("segments[].conditions[].name", Kind::Claim, "must be the model's name of the condition"),
+        field("segments[].conditions[].at", Kind::Claim, "must be the model's: start or along"),
+        field("segments[].conditions[].bound", Kind::Claim, "must contain the recomputed enclosure (start: of the quantity; along: of its minimum), over the segment's parameters and fixed points"),
+        field("segments[].conditions[].verdict", Kind::Claim, "must equal the recomputed holds, violated or undecided, and follow from the stored bound or witness"),
+        field("segments[].conditions[].witness", Kind::Claim, "along, when violated (and only then): where the quantity is certainly negative"),
+        field("segments[].conditions[].witness.time", Kind::Claim, "must contain the recomputed time interval"),
+        field("segments[].conditions[].witness.value", Kind::Claim, "must contain the recomputed value there (and be certainly negative)"),
         field("junctions_proved", Kind::Claim, "must equal: every junction re-proved (the same fixed point in both boxes)"),
         field("boundaries", Kind::Claim, "must equal the boundary intervals computed from the verified segments"),
+        field("condition_boundaries", Kind::Claim, "must equal the intervals where a condition's verdict changes, computed from the verified segments (absent: none)"),
+        field("condition_boundaries[].name", Kind::Claim, "the condition"),
+        field("condition_boundaries[].below", Kind::Claim, "its verdict up to `lo`"),
+        field("condition_boundaries[].above", Kind::Claim, "its verdict from `hi`"),
+        field("condition_boundaries[].lo", Kind::Claim, "where the stretch without a verdict begins"),
+        field("condition_boundaries[].hi", Kind::Claim, "where it ends"),
+        field("admissible", Kind::Claim, "with conditions: must equal whether every required condition holds on every segment"),
         field("statement", Kind::Claim, "must be the statement generated from the verified claims"),
         field("tool_version", Kind::Record, "kept"),
         field("seconds", Kind::Record, "kept"),
@@ -102,6 +127,20 @@ pub struct Segment {
     pub determinant: Stored,
     pub char_at_minus_one: Stored,
     pub stability: Stability,
+    /// The model's conditions over every parameter value and fixed point of the segment.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditions: Vec<ConditionClaim>,
+}
+
+/// Where a condition's verdict changes: `below` on `[.., lo]`, `above` on `[hi, ..]`, nothing
+/// claimed inside.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ConditionBoundary {
+    pub name: String,
+    pub below: Verdict,
+    pub above: Verdict,
+    pub lo: f64,
+    pub hi: f64,
 }
 
 /// Where the stability verdict changes: `below` holds on `[.., lo]`, `above` on `[hi, ..]`,
@@ -134,6 +173,11 @@ pub struct ModelContinuation {
     pub segments: Vec<Segment>,
     pub junctions_proved: bool,
     pub boundaries: Vec<Boundary>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub condition_boundaries: Vec<ConditionBoundary>,
+    /// With conditions: every required condition holds on every segment.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub admissible: Option<bool>,
     pub statement: String,
     pub tool_version: String,
     pub seconds: f64,
@@ -196,7 +240,82 @@ pub fn boundaries(segments: &[Segment]) -> Vec<Boundary> {
     out
 }
 
-fn segment_of(lo: f64, hi: f64, p: &TubeProof) -> Segment {
+/// The intervals where a condition's verdict changes between holding and failing (undecided
+/// segments skipped), condition by condition, in the segments' order of conditions.
+pub fn condition_boundaries(segments: &[Segment]) -> Vec<ConditionBoundary> {
+    let count = segments.first().map_or(0, |s| s.conditions.len());
+    let mut out = Vec::new();
+    for i in 0..count {
+        let mut last: Option<(Verdict, f64)> = None;
+        for s in segments {
+            let Some(c) = s.conditions.get(i) else {
+                continue;
+            };
+            if c.verdict == Verdict::Undecided {
+                continue;
+            }
+            if let Some((v, end)) = last {
+                if v != c.verdict {
+                    out.push(ConditionBoundary {
+                        name: c.name.clone(),
+                        below: v,
+                        above: c.verdict,
+                        lo: end,
+                        hi: s.lo,
+                    });
+                }
+            }
+            last = Some((c.verdict, s.hi));
+        }
+    }
+    out
+}
+
+/// The width of the widest undecided condition bound (0 when every condition is decided).
+fn open_width(claims: &[ConditionClaim]) -> f64 {
+    claims
+        .iter()
+        .filter(|c| c.verdict == Verdict::Undecided)
+        .fold(0.0, |a, c| a.max(c.bound[1] - c.bound[0]))
+}
+
+/// With conditions: whether every required condition holds on every segment.
+pub fn admissible(tapes: &ModelTapes, segments: &[Segment]) -> Option<bool> {
+    (!tapes.conditions.is_empty()).then(|| {
+        segments
+            .iter()
+            .all(|s| model_conditions::admissible(tapes, &s.conditions))
+    })
+}
+
+/// The conditions over a proved segment `[lo, hi]`: a C¹ run over `m + v (Γ − γ̂) + (K(Y) ∩ Y)`,
+/// which holds every fixed point of the segment, with `Γ = [lo, hi]` carried in the Lohner set.
+///
+/// # Errors
+/// The run fails, or a condition's enclosure is unbounded.
+fn segment_conditions(
+    maps: &TubeMaps,
+    (lo, hi): (f64, f64),
+    p: &TubeProof,
+) -> Result<Vec<ConditionClaim>, MapFailure> {
+    if maps.base.conditions.is_empty() || !p.unique {
+        return Ok(Vec::new());
+    }
+    let range = I::new(lo, hi).ok_or_else(|| MapFailure("not an interval".into()))?;
+    let delta = range - I::point(p.centre);
+    let x: Vec<I> = (0..p.m.len())
+        .map(|l| {
+            let k = p.k[l].intersect(p.y[l]).unwrap_or(p.y[l]);
+            I::point(p.m[l]) + I::point(p.v[l]) * delta + k
+        })
+        .collect();
+    let params = params_with(&maps.params, maps.index, range);
+    let map = PoincareMap::new(maps.base, params.clone(), maps.settings).continuing(maps.index);
+    let e = map.enclose(&x, true)?;
+    model_conditions::claims(maps.base, &params, &x, &e).map_err(MapFailure)
+}
+
+fn segment_of(lo: f64, hi: f64, p: &TubeProof, conditions: Vec<ConditionClaim>) -> Segment {
     Segment {
         lo,
         hi,
@@ -210,6 +329,7 @@ fn segment_of(lo: f64, hi: f64, p: &TubeProof) -> Segment {
         determinant: st(p.stability.determinant),
         char_at_minus_one: st(p.stability.char_at_minus_one),
         stability: p.stability.verdict,
+        conditions,
     }
 }
 
@@ -308,7 +428,51 @@ pub fn statement(doc: &ModelContinuation) -> String {
             b.hi - b.lo
         );
     }
-    s + "."
+    s + &conditions_phrase(doc) + "."
+}
+
+/// The statement's part on the conditions: each one's runs of verdicts, where they change, and
+/// the range's admissibility.
+fn conditions_phrase(doc: &ModelContinuation) -> String {
+    let count = doc.segments.first().map_or(0, |s| s.conditions.len());
+    let mut s = String::new();
+    for i in 0..count {
+        let Some(name) = doc.segments[0].conditions.get(i).map(|c| c.name.clone()) else {
+            continue;
+        };
+        let mut runs: Vec<(Verdict, f64, f64)> = Vec::new();
+        for seg in &doc.segments {
+            let Some(v) = seg.conditions.get(i).map(|c| c.verdict) else {
+                continue;
+            };
+            match runs.last_mut() {
+                Some((w, _, hi)) if *w == v => *hi = seg.hi,
+                _ => runs.push((v, seg.lo, seg.hi)),
+            }
+        }
+        let parts: Vec<String> = runs
+            .iter()
+            .map(|(v, lo, hi)| format!("{v} for {} in [{lo:e}, {hi:e}]", doc.param))
+            .collect();
+        s += &format!("; the condition `{name}` {}", parts.join(", "));
+    }
+    for b in &doc.condition_boundaries {
+        s += &format!(
+            "; `{}` changes from {} to {} within [{:e}, {:e}] (width {:.1e})",
+            b.name,
+            b.below,
+            b.above,
+            b.lo,
+            b.hi,
+            b.hi - b.lo
+        );
+    }
+    match doc.admissible {
+        Some(true) => s += "; every required condition holds on every segment: admissible over the whole range",
+        Some(false) => s += "; a required condition is not proved to hold on every segment: the range is not proved admissible",
+        None => {}
+    }
+    s
 }
 
 /// Progress of a continuation: the parameter reached.
@@ -326,6 +490,7 @@ pub fn run(
     from: &str,
     to: &str,
     (width, min_width, max_width): (f64, f64, f64),
+    refine_width: f64,
     progress: Progress,
 ) -> Result<ModelContinuation, MapFailure> {
     let start = std::time::Instant::now();
@@ -366,6 +531,9 @@ pub fn run(
     let mut junctions = true;
     // The last offset radius and width, to start the next segment's radius near its need.
     let mut last_r: Option<(f64, f64)> = None;
+    // The widest undecided condition bound of the last attempt at this segment's start.
+    let mut last_open: Option<f64> = None;
+    let mut stalled: Option<f64> = None;
     while lo < b.sup() {
         let hi = (lo + w).min(b.sup());
         let hi = if b.sup() - hi < 0.25 * w { b.sup() } else { hi };
@@ -373,11 +541,28 @@ pub fn run(
         let r0 = last_r.map_or(1e-12 * scale, |(r, wr)| {
             (0.5 * r * ((hi - lo) / wr).powi(2)).max(1e-15 * scale)
         });
-        let attempt = prove_tube(&maps, (lo, hi), &guess, r0);
-        let decided = matches!(&attempt, Ok(p) if p.stability.verdict != Stability::Undecided);
+        let attempt = prove_tube(&maps, (lo, hi), &guess, r0)
+            .and_then(|p| Ok((segment_conditions(&maps, (lo, hi), &p)?, p)));
+        let stability_decided =
+            matches!(&attempt, Ok((_, p)) if p.stability.verdict != Stability::Undecided);
+        let conditions_decided = matches!(&attempt, Ok((c, _))
+            if c.iter().all(|c| c.verdict != Verdict::Undecided));
+        let open = attempt.as_ref().map_or(0.0, |(c, _)| open_width(c));
+        // Refinement stops at the refinement width, or once halving no longer narrows the
+        // undecided bounds by a tenth (their width is then the enclosure's, not the segment's);
+        // the width where it stalled then serves the rest of the undecided stretch.
+        let refined = refine_width == 0.0
+            || w <= refine_width
+            || stalled.is_some_and(|s| w <= s)
+            || last_open.is_some_and(|prev| open > 0.9 * prev);
+        let decided = stability_decided && conditions_decided;
         match attempt {
-            Ok(p) if decided || w <= min_width => {
-                let seg = segment_of(lo, hi, &p);
+            Ok((c, p))
+                if (stability_decided || w <= min_width) && (conditions_decided || refined) =>
+            {
+                last_open = None;
+                stalled = (!conditions_decided).then_some(w);
+                let seg = segment_of(lo, hi, &p, c);
                 if let Some(prev) = segments.last() {
                     junctions &= junction(&tapes, &base, index, s, prev, &seg);
                 }
@@ -390,7 +575,12 @@ pub fn run(
                     w = (1.5 * w).min(max_width);
                 }
             }
-            Ok(_) => w *= 0.5,
+            Ok(_) => {
+                if !conditions_decided {
+                    last_open = Some(open);
+                }
+                w *= 0.5;
+            }
             Err(e) if w <= min_width => {
                 return Err(MapFailure(format!(
                     "stopped at {param} = {lo:e}: the segment of width {w:.1e} is not proved: {e}"
@@ -417,6 +607,8 @@ pub fn run(
         integrator: Some(s.stepping.revision()),
         formulas: file.formulas.clone(),
         boundaries: boundaries(&segments),
+        condition_boundaries: condition_boundaries(&segments),
+        admissible: admissible(&tapes, &segments),
         segments,
         junctions_proved: junctions,
         statement: String::new(),
@@ -558,7 +750,14 @@ pub fn verify(
     let pick = select_by(
         d.segments.len(),
         &|_| true,
-        &|i| d.segments[i].stability,
+        // A sample always re-proves where a stability or condition verdict changes.
+        &|i| {
+            let seg = &d.segments[i];
+            (
+                seg.stability,
+                seg.conditions.iter().map(|c| c.verdict).collect::<Vec<_>>(),
+            )
+        },
         selection,
     );
     let total = pick.iter().filter(|&&p| p).count();
@@ -591,6 +790,23 @@ pub fn verify(
         };
         match maps.krawczyk((seg.lo, seg.hi), seg.centre, &seg.m, &seg.v, &y) {
             Ok(p) => {
+                match segment_conditions(&maps, (seg.lo, seg.hi), &p) {
+                    Ok(fresh) if p.unique => {
+                        for c in model_conditions::checks(&seg.conditions, &fresh) {
+                            checks.push(Check::new(
+                                format!("{label} {}", c.claim),
+                                c.holds,
+                                c.detail,
+                            ));
+                        }
+                    }
+                    Ok(_) => {}
+                    Err(e) => checks.push(Check::new(
+                        format!("{label} conditions"),
+                        false,
+                        format!("not recomputed: {e}"),
+                    )),
+                }
                 let st = &p.stability;
                 let ok = p.unique
                     && seg.x.iter().zip(&p.hull).all(|(b, h)| contains(b, *h))
@@ -628,6 +844,22 @@ pub fn verify(
         "boundaries",
         d.boundaries == boundaries(&d.segments),
         "must follow from the segments' verdicts",
+    ));
+    if !tapes.conditions.is_empty() || !d.condition_boundaries.is_empty() {
+        checks.push(Check::new(
+            "condition_boundaries",
+            d.condition_boundaries == condition_boundaries(&d.segments),
+            "must follow from the segments' condition verdicts",
+        ));
+    }
+    let fresh_admissible = admissible(&tapes, &d.segments);
+    checks.push(Check::new(
+        "admissible",
+        d.admissible == fresh_admissible,
+        format!(
+            "recomputed from the segments' required conditions: {}",
+            fresh_admissible.map_or("no conditions".to_string(), |a| a.to_string())
+        ),
     ));
     checks.push(Check::new(
         "statement",
@@ -669,6 +901,7 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
         }
     }
     let (tapes, _, base, index) = recorded(&first)?;
+    let admissible_of = |segments: &[Segment]| admissible(&tapes, segments);
     let s = settings(
         first.order,
         first.min_time,
@@ -694,6 +927,8 @@ pub fn merge(mut docs: Vec<ModelContinuation>) -> Result<ModelContinuation, Stri
         from: first.from.clone(),
         to: last.to.clone(),
         boundaries: boundaries(&segments),
+        condition_boundaries: condition_boundaries(&segments),
+        admissible: admissible_of(&segments),
         segments,
         junctions_proved: junctions,
         statement: String::new(),

@@ -448,3 +448,206 @@ fn the_bounds_along_hold_every_orbit_from_a_wide_set() {
     let (_, v) = e.along[1].negative.expect("x + 0.5 < 0 on every orbit");
     assert!(v.sup() < 0.0);
 }
+
+/// A ring of radius `r` (the attracting cycle `x² + y² = r²`, period 2π, met on `x = 0` at
+/// `y = −r`), with a condition along it, `x + 1` (its minimum is `1 − r`), and one at the start,
+/// `−y − 1 = r − 1`: both change sign at `r = 1`.
+const RING: &str = r#"
+[model]
+kind = "ode"
+variables = ["x", "y"]
+parameters = { r = 1 }
+field = ["x*(r^2 - x^2 - y^2) - y", "y*(r^2 - x^2 - y^2) + x"]
+[section]
+function = "x"
+direction = "increasing"
+[conditions]
+left_of = { along = "x + 1", required = true }
+deep = { start = "-y - 1" }
+[guess]
+point = [0, -1.01]
+"#;
+
+fn continue_ring(dir: &std::path::Path, from: &str, to: &str, name: &str) -> (i32, String) {
+    let file = write(dir, "ring.toml", RING);
+    let out = dir.join(name).to_string_lossy().into_owned();
+    let o = run(&[
+        "continue",
+        &file,
+        "--param",
+        "r",
+        "--from",
+        from,
+        "--to",
+        to,
+        "--width",
+        "1e-4",
+        "--max-width",
+        "2e-4",
+        "--refine-width",
+        "2e-5",
+        "-o",
+        &out,
+    ]);
+    (code(&o), out)
+}
+
+fn read_json(path: &str) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// `continue` on a model with conditions claims them on every segment, for every parameter
+/// value in it at once (each bound contains the closed form's values over the segment), locates
+/// where each changes sign around `r = 1`, and exits 1 because the required one fails above it;
+/// the document verifies.
+#[test]
+fn model_continuations_claim_conditions_and_locate_where_they_change() {
+    let dir = scratch("conditions-continuation");
+    let (c, path) = continue_ring(&dir, "0.9998", "1.0002", "ring.json");
+    assert_eq!(c, 1, "the required condition fails above r = 1");
+    let doc = read_json(&path);
+    assert_eq!(doc["admissible"], false);
+    let segments = doc["segments"].as_array().unwrap();
+    for s in segments {
+        let (lo, hi) = (s["lo"].as_f64().unwrap(), s["hi"].as_f64().unwrap());
+        let range = I::new(lo, hi).unwrap();
+        let one = I::point(1.0);
+        let left = interval(&s["conditions"][0]["bound"]);
+        let deep = interval(&s["conditions"][1]["bound"]);
+        assert!(
+            (one - range).subset(left),
+            "min x + 1 over [{lo}, {hi}]: {left}"
+        );
+        assert!(
+            (range - one).subset(deep),
+            "−y − 1 over [{lo}, {hi}]: {deep}"
+        );
+        assert!(
+            (-range).subset(interval(&s["box"][1])),
+            "y* = −r: {}",
+            s["box"]
+        );
+        let v = &s["conditions"][0]["verdict"];
+        assert!(
+            (v != "holds" || lo < 1.0) && (v != "violated" || hi > 1.0),
+            "[{lo}, {hi}]: {v}"
+        );
+    }
+    let b = doc["condition_boundaries"].as_array().unwrap();
+    assert_eq!(b.len(), 2, "{b:?}");
+    for (k, name, below, above, width) in [
+        (0, "left_of", "holds", "violated", 2e-4),
+        (1, "deep", "violated", "holds", 5e-5),
+    ] {
+        let (lo, hi) = (b[k]["lo"].as_f64().unwrap(), b[k]["hi"].as_f64().unwrap());
+        assert_eq!(b[k]["name"], name);
+        assert_eq!(
+            (&b[k]["below"], &b[k]["above"]),
+            (&below.into(), &above.into())
+        );
+        assert!(
+            lo <= 1.0 && 1.0 <= hi && hi - lo < width,
+            "{name}: [{lo}, {hi}]"
+        );
+    }
+    let statement = doc["statement"].as_str().unwrap();
+    assert!(
+        statement.contains("`left_of` changes from holds to violated"),
+        "{statement}"
+    );
+    assert!(statement.contains("not proved admissible"), "{statement}");
+    let o = run(&["verify", &path]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stdout));
+    // Where the required condition holds, the range is admissible: exit 0.
+    let (c, path) = continue_ring(&dir, "0.9996", "0.9997", "inside.json");
+    assert_eq!(c, 0);
+    assert_eq!(read_json(&path)["admissible"], true);
+}
+
+/// Forged condition claims of a model continuation, each with the statement regenerated as a
+/// forger would, so that only the targeted check can fail; unknown keys inside them exit 2.
+#[test]
+fn forged_continuation_conditions_are_refused() {
+    use walker_prove::prove::model_continuation::{self as mcont, ModelContinuation};
+    let dir = scratch("conditions-continuation-forgery");
+    let (c, path) = continue_ring(&dir, "0.9996", "0.9997", "short.json");
+    assert_eq!(c, 0);
+    let doc = read_json(&path);
+    let verify = |d: &Value, name: &str| -> (i32, Vec<String>) {
+        let mut d = d.clone();
+        if let Ok(m) = serde_json::from_value::<ModelContinuation>(d.clone()) {
+            d["statement"] = mcont::statement(&m).into();
+        }
+        let p = write(
+            &dir,
+            &format!("{name}.json"),
+            &serde_json::to_string(&d).unwrap(),
+        );
+        let o = run(&["verify", &p, "--json"]);
+        let failing = serde_json::from_slice::<Value>(&o.stdout)
+            .ok()
+            .and_then(|j| j["checks"].as_array().cloned())
+            .unwrap_or_default()
+            .iter()
+            .filter(|c| c["holds"] == false)
+            .map(|c| c["claim"].as_str().unwrap().to_string())
+            .collect();
+        (code(&o), failing)
+    };
+    let (c, failing) = verify(&doc, "genuine");
+    assert_eq!((c, failing.len()), (0, 0), "{failing:?}");
+    type Forge = fn(&mut Value);
+    let forgeries: [(&str, Forge, &str); 6] = [
+        (
+            "bound narrowed",
+            |d| d["segments"][0]["conditions"][0]["bound"][0] = 0.00035.into(),
+            "conditions.left_of.bound",
+        ),
+        (
+            "start bound narrowed",
+            |d| d["segments"][0]["conditions"][1]["bound"][1] = (-0.00035).into(),
+            "conditions.deep.bound",
+        ),
+        (
+            "verdict undecided",
+            |d| d["segments"][0]["conditions"][0]["verdict"] = "undecided".into(),
+            "conditions.left_of.verdict",
+        ),
+        (
+            "conditions dropped",
+            |d| {
+                d["segments"][0]
+                    .as_object_mut()
+                    .unwrap()
+                    .remove("conditions");
+            },
+            "conditions",
+        ),
+        (
+            "a boundary invented",
+            |d| {
+                d["condition_boundaries"] = serde_json::json!([{"name": "left_of",
+                    "below": "holds", "above": "violated", "lo": 0.99965, "hi": 0.99966}])
+            },
+            "condition_boundaries",
+        ),
+        (
+            "admissibility denied",
+            |d| d["admissible"] = false.into(),
+            "admissible",
+        ),
+    ];
+    for (what, forge, target) in forgeries {
+        let mut d = doc.clone();
+        forge(&mut d);
+        let (c, failing) = verify(&d, what);
+        assert_eq!(c, 1, "{what}: {failing:?}");
+        assert!(
+            failing.iter().any(|f| f.ends_with(target)),
+            "{what}: {failing:?}"
+        );
+    }
+    let mut d = doc.clone();
+    d["segments"][0]["conditions"][0]["margin"] = 1.0.into();
+    assert_eq!(verify(&d, "unknown key").0, 2);
+}
