@@ -96,6 +96,18 @@ pub struct Outputs {
     json: bool,
 }
 
+impl Outputs {
+    /// The same outputs for a model continuation.
+    fn for_models(&self) -> crate::cli::models::ModelOutputs<'_> {
+        crate::cli::models::ModelOutputs {
+            out: self.out.as_deref(),
+            csv: self.csv.as_deref(),
+            plot: self.plot.as_deref(),
+            json: self.json,
+        }
+    }
+}
+
 pub fn run(c: ContinueCommand) -> ExitCode {
     match c {
         ContinueCommand::Continue {
@@ -113,6 +125,16 @@ pub fn run(c: ContinueCommand) -> ExitCode {
             survey,
             outputs,
         } => {
+            // Options of the walker engine's continuation that a model's does not take.
+            let walker_only: Vec<&str> = [
+                (survey > 0, "--survey"),
+                (shard.is_some(), "--shard"),
+                (threads.is_some(), "--threads"),
+                (max_segments != 50, "--max-segments"),
+            ]
+            .into_iter()
+            .filter_map(|(given, name)| given.then_some(name))
+            .collect();
             if let Some(code) = crate::cli::models::continue_if_model(
                 &file,
                 &param,
@@ -120,8 +142,8 @@ pub fn run(c: ContinueCommand) -> ExitCode {
                 &to,
                 (width, min_width, max_width),
                 refine_width,
-                outputs.out.as_deref(),
-                outputs.json,
+                &walker_only,
+                &outputs.for_models(),
             ) {
                 return code;
             }
@@ -145,8 +167,7 @@ pub fn run(c: ContinueCommand) -> ExitCode {
             }
         }
         ContinueCommand::ContinueMerge { inputs, outputs } => {
-            if let Some(code) = crate::cli::models::merge_if_model(&inputs, outputs.out.as_deref())
-            {
+            if let Some(code) = crate::cli::models::merge_if_model(&inputs, &outputs.for_models()) {
                 return code;
             }
             let mut docs = Vec::new();

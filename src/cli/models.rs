@@ -309,13 +309,21 @@ pub fn continue_if_model(
     to: &str,
     widths: (f64, f64, f64),
     refine_width: f64,
-    out: Option<&str>,
-    json_out: bool,
+    walker_only: &[&str],
+    outputs: &ModelOutputs,
 ) -> Option<ExitCode> {
     let file = match model_file(path)? {
         Ok(f) => f,
         Err(c) => return Some(c),
     };
+    if let Some(option) = walker_only.first() {
+        eprintln!(
+            "error: {path}: {option} applies to the walker's own file only (a model's \
+             continuation runs one piece, in order); use continue-merge to join pieces"
+        );
+        return Some(ExitCode::from(BAD_INPUT));
+    }
+    let json_out = outputs.json;
     if file.tapes().symmetric {
         eprintln!(
             "error: {path}: the {} model is shot over half a symmetric orbit; its continuation \
@@ -368,15 +376,46 @@ pub fn continue_if_model(
             return Some(ExitCode::from(code));
         }
     };
-    if let Some(o) = out {
-        let text = serde_json::to_string_pretty(&doc).expect("serialisable") + "\n";
-        if let Err(e) = std::fs::write(o, text) {
-            eprintln!("error: cannot write {o}: {e}");
-            return Some(ExitCode::from(BAD_INPUT));
+    Some(finish_model_continuation(&doc, outputs))
+}
+
+/// Where a model continuation goes: `-o` (the document), `--csv` (the segment table),
+/// `--plot` (the branch figure), `--json` (the document on stdout instead of the statement).
+pub struct ModelOutputs<'a> {
+    pub out: Option<&'a str>,
+    pub csv: Option<&'a str>,
+    pub plot: Option<&'a str>,
+    pub json: bool,
+}
+
+/// Write a model continuation's outputs and print it; exit 0 when the branch is one (every
+/// junction proved) and, with conditions, admissible over the whole range, else 1; a file that
+/// cannot be written is exit 2.
+fn finish_model_continuation(doc: &mcont::ModelContinuation, o: &ModelOutputs) -> ExitCode {
+    let document = || serde_json::to_string_pretty(doc).expect("serialisable") + "\n";
+    for (path, text) in [
+        (o.out, o.out.map(|_| document())),
+        (o.csv, o.csv.map(|_| model_csv_table(doc))),
+    ] {
+        if let (Some(path), Some(text)) = (path, text) {
+            if let Err(e) = std::fs::write(path, text) {
+                eprintln!("error: cannot write {path}: {e}");
+                return ExitCode::from(BAD_INPUT);
+            }
         }
     }
-    if json_out {
-        println!("{}", serde_json::to_string(&doc).expect("serialisable"));
+    if let Some(path) = o.plot {
+        let figure = walker_prove::pictures::model_plot::model_branch_figure(
+            doc,
+            std::path::Path::new(path),
+        );
+        if let Err(e) = figure {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    }
+    if o.json {
+        println!("{}", serde_json::to_string(doc).expect("serialisable"));
     } else {
         println!("{}", doc.statement);
         println!(
@@ -385,12 +424,58 @@ pub fn continue_if_model(
             doc.junctions_proved,
             doc.seconds
         );
+        for path in [o.out, o.csv, o.plot].into_iter().flatten() {
+            println!("wrote {path}");
+        }
     }
-    Some(if doc.junctions_proved && doc.admissible != Some(false) {
+    if doc.junctions_proved && doc.admissible != Some(false) {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(NEGATIVE)
-    })
+    }
+}
+
+/// The segment table of a model continuation: one row per segment with its parameter interval,
+/// box, return time, stability quantities and verdict, and each condition's bound and verdict.
+fn model_csv_table(doc: &mcont::ModelContinuation) -> String {
+    let Some(first) = doc.segments.first() else {
+        return String::new();
+    };
+    let mut head = vec!["lo".to_string(), "hi".to_string()];
+    for k in 0..first.x.len() {
+        head.extend([format!("box{k}_lo"), format!("box{k}_hi")]);
+    }
+    for q in ["return_time", "trace", "determinant", "char_at_minus_one"] {
+        head.extend([format!("{q}_lo"), format!("{q}_hi")]);
+    }
+    head.push("stability".into());
+    for c in &first.conditions {
+        let n = &c.name;
+        head.extend([format!("{n}_lo"), format!("{n}_hi"), format!("{n}_verdict")]);
+    }
+    let mut out = head.join(",") + "\n";
+    for s in &doc.segments {
+        let mut row = vec![format!("{:e}", s.lo), format!("{:e}", s.hi)];
+        let pair = |v: &[f64; 2]| [format!("{:e}", v[0]), format!("{:e}", v[1])];
+        for b in &s.x {
+            row.extend(pair(b));
+        }
+        for q in [
+            &s.return_time,
+            &s.trace,
+            &s.determinant,
+            &s.char_at_minus_one,
+        ] {
+            row.extend(pair(q));
+        }
+        row.push(s.stability.to_string());
+        for c in &s.conditions {
+            row.extend(pair(&c.bound));
+            row.push(c.verdict.to_string());
+        }
+        out += &(row.join(",") + "\n");
+    }
+    out
 }
 
 /// `verify` on a model continuation; `None` if the document is not one.
@@ -544,7 +629,7 @@ pub fn plot_model_branch(file: &str, out: &str) -> Option<ExitCode> {
 }
 
 /// `continue-merge` on model continuations; `None` if the first document is not one.
-pub fn merge_if_model(inputs: &[String], out: Option<&str>) -> Option<ExitCode> {
+pub fn merge_if_model(inputs: &[String], outputs: &ModelOutputs) -> Option<ExitCode> {
     let text = std::fs::read_to_string(inputs.first()?).ok()?;
     let value: Value = serde_json::from_str(&text).ok()?;
     if !mcont::is_model_continuation(&value) {
@@ -574,25 +659,7 @@ pub fn merge_if_model(inputs: &[String], out: Option<&str>) -> Option<ExitCode> 
             return Some(ExitCode::from(BAD_INPUT));
         }
     };
-    println!(
-        "{}\n  ({} segments, junctions proved: {})",
-        doc.statement,
-        doc.segments.len(),
-        doc.junctions_proved
-    );
-    if let Some(path) = out {
-        let text = serde_json::to_string_pretty(&doc).expect("serialisable");
-        if let Err(e) = std::fs::write(path, text + "\n") {
-            eprintln!("error: cannot write {path}: {e}");
-            return Some(ExitCode::from(BAD_INPUT));
-        }
-        println!("wrote {path}");
-    }
-    Some(if doc.junctions_proved && doc.admissible != Some(false) {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(NEGATIVE)
-    })
+    Some(finish_model_continuation(&doc, outputs))
 }
 
 /// `simulate` on a model file; `None` if the file is the walker's. One application of the map

@@ -307,7 +307,9 @@ pub fn simplest_walker_animation(
 
 /// A model continuation's branch: the enclosure of `1 + tr + det` (the characteristic polynomial
 /// at −1) over each segment, and below it the largest multiplier modulus from the enclosures'
-/// midpoints (a reading aid, not a claim); the boundary intervals shaded.
+/// midpoints (a reading aid, not a claim); the boundary intervals shaded. Below them, one panel
+/// per condition: its bound over each segment, coloured by verdict, with the intervals where the
+/// verdict changes.
 pub fn model_branch_figure(
     doc: &crate::prove::model_continuation::ModelContinuation,
     path: &Path,
@@ -325,23 +327,28 @@ fn draw_model_branch(
         return Err("no segment to draw".into());
     };
     let (x0, x1) = (first.lo, last.hi);
-    let root = SVGBackend::new(path, (1000, 720)).into_drawing_area();
+    let conditions = first.conditions.len();
+    let height = 720 + 330 * conditions as u32;
+    let root = SVGBackend::new(path, (1000, height)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(
         &format!("{}: the certified branch in {}", doc.kind, doc.param),
         (FONT, 18),
     )?;
-    let (top, bottom) = root.split_vertically(360);
+    let (top, rest) = root.split_vertically(360);
+    let (bottom, below) = rest.split_vertically(340);
     let colour = |s: Stability| match s {
         Stability::AsymptoticallyStable => STANCE,
         Stability::Unstable => SWING,
         Stability::Undecided => GREY,
     };
     let (y0, y1) = range(segs.iter().flat_map(|s| s.char_at_minus_one));
+    let stability_shading: Vec<(f64, f64)> = doc.boundaries.iter().map(|b| (b.lo, b.hi)).collect();
     let mut chart = branch_panel(
         &top,
         "1 + tr DP + det DP, enclosed over each segment (blue: stable, orange: unstable, grey: undecided)",
         doc,
+        &stability_shading,
         (x0, x1, y0, y1),
     )?;
     chart.draw_series(segs.iter().map(|s| {
@@ -381,6 +388,7 @@ fn draw_model_branch(
         &bottom,
         "largest multiplier modulus (from the enclosures' midpoints; the verdicts above are the proof)",
         doc,
+        &stability_shading,
         (x0, x1, m0, m1),
     )?;
     chart.draw_series(LineSeries::new([(x0, 1.0), (x1, 1.0)], BLACK))?;
@@ -392,7 +400,72 @@ fn draw_model_branch(
         let m = modulus(s);
         Circle::new((0.5 * (s.lo + s.hi), m), 2, colour(s.stability).filled())
     }))?;
+    if conditions > 0 {
+        for (i, area) in below.split_evenly((conditions, 1)).iter().enumerate() {
+            draw_condition_panel(area, doc, i, (x0, x1))?;
+        }
+    }
     root.present()?;
+    Ok(())
+}
+
+/// Condition `i`'s bound over each segment (blue: holds, orange: violated, grey: undecided),
+/// zero, and the intervals where its verdict changes.
+fn draw_condition_panel(
+    area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    doc: &crate::prove::model_continuation::ModelContinuation,
+    i: usize,
+    (x0, x1): (f64, f64),
+) -> DrawResult {
+    use crate::prove::certify::Verdict;
+    let segs = &doc.segments;
+    let name = segs[0].conditions[i].name.clone();
+    let bound =
+        |s: &crate::prove::model_continuation::Segment| s.conditions.get(i).map(|c| c.bound);
+    let (y0, y1) = range(segs.iter().filter_map(bound).flatten().chain([0.0]));
+    let changes: Vec<_> = doc
+        .condition_boundaries
+        .iter()
+        .filter(|b| b.name == name)
+        .collect();
+    let shading: Vec<(f64, f64)> = changes.iter().map(|b| (b.lo, b.hi)).collect();
+    let what = if segs[0].conditions[i].at == "start" {
+        "at the start"
+    } else {
+        "its minimum along the orbit"
+    };
+    let mut chart = branch_panel(
+        area,
+        &format!(
+            "condition `{name}`, {what}, enclosed over each segment (blue: holds, orange: violated, grey: undecided)"
+        ),
+        doc,
+        &shading,
+        (x0, x1, y0, y1),
+    )?;
+    chart.draw_series(segs.iter().filter_map(|s| {
+        let c = s.conditions.get(i)?;
+        let colour = match c.verdict {
+            Verdict::Holds => STANCE,
+            Verdict::Violated => SWING,
+            Verdict::Undecided => GREY,
+        };
+        Some(Rectangle::new(
+            [(s.lo, c.bound[0]), (s.hi, c.bound[1])],
+            colour.filled(),
+        ))
+    }))?;
+    chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK))?;
+    for (k, b) in changes.iter().enumerate() {
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{} → {} in [{:.12}, {:.12}]", b.below, b.above, b.lo, b.hi),
+            (
+                x0 + 0.02 * (x1 - x0),
+                y1 - (0.08 + 0.08 * k as f64) * (y1 - y0),
+            ),
+            (FONT, 13).into_font().color(&RED),
+        )))?;
+    }
     Ok(())
 }
 
@@ -403,14 +476,16 @@ type BranchChart<'a> = ChartContext<
 >;
 
 /// One panel of the model branch figure: axes in plain decimals (as many digits as the range
-/// needs), the boundary intervals shaded.
+/// needs), the `shaded` intervals (where a verdict changes) shaded.
 fn branch_panel<'a>(
     area: &DrawingArea<SVGBackend<'a>, plotters::coord::Shift>,
     caption: &str,
     doc: &crate::prove::model_continuation::ModelContinuation,
+    shaded: &[(f64, f64)],
     (x0, x1, y0, y1): (f64, f64, f64, f64),
 ) -> Result<BranchChart<'a>, Box<dyn std::error::Error>> {
     let digits = (-(x1 - x0).log10()).ceil().max(0.0) as usize + 2;
+    let y_digits = ((-(y1 - y0).log10()).ceil().max(0.0) as usize + 1).clamp(2, 12);
     let mut chart = ChartBuilder::on(area)
         .margin(15)
         .x_label_area_size(40)
@@ -422,11 +497,11 @@ fn branch_panel<'a>(
         .x_labels(6)
         .x_desc(doc.param.as_str())
         .x_label_formatter(&|v| format!("{v:.digits$}"))
-        .y_label_formatter(&|v| format!("{v:.4}"))
+        .y_label_formatter(&|v| format!("{v:.y_digits$}"))
         .draw()?;
-    for b in &doc.boundaries {
+    for &(lo, hi) in shaded {
         chart.draw_series(std::iter::once(Rectangle::new(
-            [(b.lo, y0), (b.hi, y1)],
+            [(lo, y0), (hi, y1)],
             RGBColor(250, 220, 120).filled(),
         )))?;
     }

@@ -488,6 +488,10 @@ fn continue_ring(dir: &std::path::Path, from: &str, to: &str, name: &str) -> (i3
         "2e-5",
         "-o",
         &out,
+        "--csv",
+        &format!("{out}.csv"),
+        "--plot",
+        &format!("{out}.svg"),
     ]);
     (code(&o), out)
 }
@@ -548,6 +552,18 @@ fn model_continuations_claim_conditions_and_locate_where_they_change() {
         assert!(
             lo <= 1.0 && 1.0 <= hi && hi - lo < width,
             "{name}: [{lo}, {hi}]"
+        );
+    }
+    // The segment table and the figure, with a column triple and a panel per condition.
+    let csv = std::fs::read_to_string(format!("{path}.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.ends_with("left_of_lo,left_of_hi,left_of_verdict,deep_lo,deep_hi,deep_verdict"));
+    assert_eq!(csv.lines().count(), segments.len() + 1);
+    let svg = std::fs::read_to_string(format!("{path}.svg")).unwrap();
+    for name in ["left_of", "deep"] {
+        assert!(
+            svg.contains(&format!("condition `{name}`")),
+            "no panel for {name}"
         );
     }
     let statement = doc["statement"].as_str().unwrap();

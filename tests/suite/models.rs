@@ -1090,6 +1090,21 @@ fn formula_files_continue_in_pieces_that_merge_and_verify() {
         "continue", &vdp, "--param", "#0", "--from", "1", "--to", "1.1",
     ]);
     assert_eq!(code(&o), 2, "{}", stderr(&o));
+    // Options of the walker engine's continuation are refused, never silently ignored.
+    for extra in [
+        &["--survey", "3"][..],
+        &["--shard", "0/2"],
+        &["--threads", "2"],
+        &["--max-segments", "7"],
+    ] {
+        let mut args = vec![
+            "continue", &vdp, "--param", "mu", "--from", "1", "--to", "1.00001",
+        ];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert_eq!(code(&o), 2, "{extra:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(extra[0]), "{}", stderr(&o));
+    }
 }
 
 /// The C¹ enclosure over a box of radius 1e-6 around a fixed point: the crossing time's
