@@ -10,6 +10,7 @@ mod beyond;
 mod continuation;
 mod models;
 mod proof;
+mod theorem;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::json;
@@ -69,7 +70,7 @@ enum Command {
     /// Theorems about the whole model family, proved by interval branch-and-bound.
     Theorem {
         #[command(subcommand)]
-        which: walker_prove::prove::theorem::cli::TheoremCommand,
+        which: crate::cli::theorem::TheoremCommand,
     },
     /// Newton on the shooting map H from the guess (f64, approximate).
     Search {
@@ -162,7 +163,7 @@ pub fn run() -> ExitCode {
         Command::Proof(c) => crate::cli::proof::run(c),
         Command::Beyond(c) => crate::cli::beyond::run(c),
         Command::Continue(c) => crate::cli::continuation::run(c),
-        Command::Theorem { which } => walker_prove::prove::theorem::cli::run(which),
+        Command::Theorem { which } => crate::cli::theorem::run(which),
         Command::Search {
             file,
             method,

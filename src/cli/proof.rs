@@ -831,7 +831,7 @@ fn model_weight(pf: &walker_prove::models::gomes_ruina::params::ParamFile) -> f6
 }
 
 fn cmd_verify(path: &str, json_out: bool, selection: &Selection) -> ExitCode {
-    if let Some(code) = walker_prove::prove::theorem::cli::verify_if_theorem(path, json_out) {
+    if let Some(code) = crate::cli::theorem::verify_if_theorem(path, json_out) {
         return code;
     }
     if let Some(code) = crate::cli::continuation::verify_if_continuation(path, json_out, selection)
