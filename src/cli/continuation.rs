@@ -19,6 +19,8 @@ use walker_prove::prove::continuation::{
 
 const NEGATIVE: u8 = 1;
 const BAD_INPUT: u8 = 2;
+/// `--max-segments` when not given (the engine's continuation only).
+const DEFAULT_MAX_SEGMENTS: usize = 50;
 
 #[derive(Subcommand)]
 pub enum ContinueCommand {
@@ -46,7 +48,7 @@ pub enum ContinueCommand {
         #[arg(long, default_value_t = 1e-3)]
         max_width: f64,
         /// Segments tried per piece before the rest of the piece is reported as not attempted.
-        #[arg(long, default_value_t = 50)]
+        #[arg(long, default_value_t = DEFAULT_MAX_SEGMENTS)]
         max_segments: usize,
         /// Bisect a certified segment whose paper's conditions or unilateral contact (a model
         /// file: its conditions) is undecided until its parts are decided or narrower than this
@@ -130,7 +132,7 @@ pub fn run(c: ContinueCommand) -> ExitCode {
                 (survey > 0, "--survey"),
                 (shard.is_some(), "--shard"),
                 (threads.is_some(), "--threads"),
-                (max_segments != 50, "--max-segments"),
+                (max_segments != DEFAULT_MAX_SEGMENTS, "--max-segments"),
             ]
             .into_iter()
             .filter_map(|(given, name)| given.then_some(name))
