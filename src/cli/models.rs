@@ -208,12 +208,14 @@ pub fn certify_if_model(
                 "determinant": c.determinant,
                 "multipliers": c.multipliers,
                 "stability": c.stability,
+                "full_step": c.full_step,
                 "conditions": c.conditions,
                 "admissible": p.unique && admissible,
                 "steps": p.over_box.steps,
                 "order": file.order,
                 "jacobian_order": cert.jacobian_order.unwrap_or(file.order),
                 "seconds": cert.seconds,
+                "existence_seconds": run.existence_seconds,
             })
         );
     } else {
@@ -232,8 +234,13 @@ pub fn certify_if_model(
             );
         }
         println!(
-            "  (search: {} Newton iterations; Krawczyk contraction {:.2e}; {} steps; {:.2} s)",
-            run.search.iterations, p.contraction, p.over_box.steps, cert.seconds
+            "  (search: {} Newton iterations; Krawczyk contraction {:.2e}; {} steps; {:.2} s, \
+             {:.2} s to the fixed point's proof)",
+            run.search.iterations,
+            p.contraction,
+            p.over_box.steps,
+            cert.seconds,
+            run.existence_seconds
         );
     }
     Some(if !p.unique {

@@ -88,6 +88,8 @@ struct Span {
     remainder: Vec<I>,
     /// `J(span) B r`.
     spread: Vec<I>,
+    /// The set over the whole span.
+    set: Vec<I>,
     /// The quantities over the whole span.
     direct: Vec<I>,
 }
@@ -212,10 +214,22 @@ impl Along {
             centre: centre.to_vec(),
             remainder: remainder.to_vec(),
             spread,
+            set: Vec::new(),
             direct: Vec::new(),
         };
-        span.direct = q.values(&q.state(&span, whole));
+        span.set = q.state(&span, whole);
+        span.direct = q.values(&span.set);
         self.spans.push(span);
+    }
+
+    /// The set over each span with the span's times, in time order: together they enclose
+    /// the orbit from every initial state over the whole segment (and past the crossing up to
+    /// the crossing time's upper end).
+    pub(crate) fn sets(&self) -> Vec<(I, Vec<I>)> {
+        self.spans
+            .iter()
+            .map(|s| (s.start + I::new(s.from, s.to).expect("span"), s.set.clone()))
+            .collect()
     }
 
     /// Each quantity's bounds, refined where it matters (module documentation).

@@ -164,6 +164,10 @@ pub struct MapEnclosure {
     /// The model's condition quantities ([`crate::models::model::Model::conditions`]) along the
     /// segment from the start to the counted crossing, one entry per condition.
     pub along: Vec<AlongBounds>,
+    /// The state over each step's span of times, in time order ([`crate::flow::along`]): an
+    /// enclosure of the orbit from every initial state over the whole segment, from the C¹ runs
+    /// of a model with conditions (empty otherwise, and for an iterated map).
+    pub along_sets: Vec<(I, Vec<I>)>,
 }
 
 /// The remainder coefficient `x_p(U)` over the a-priori box `U`, and (where `W_U` is needed)
@@ -793,6 +797,7 @@ impl<'a> PoincareMap<'a> {
                 along: (e.along.iter().zip(&next.along))
                     .map(|(a, b)| a.then(b, e.time))
                     .collect(),
+                along_sets: Vec::new(),
                 rule: e
                     .rule
                     .iter()
@@ -1310,6 +1315,7 @@ impl<'a> PoincareMap<'a> {
             along.point(time + tt, values);
         }
         Ok(MapEnclosure {
+            along_sets: along.as_ref().map(Along::sets).unwrap_or_default(),
             along: along
                 .map(|a| a.bounds(&self.quantities()))
                 .unwrap_or_default(),

@@ -6,6 +6,7 @@ pub mod certify;
 pub mod continuation;
 pub mod document;
 pub mod fixed_point;
+pub mod full_step;
 pub mod krawczyk;
 pub mod model_certificate;
 pub mod model_conditions;

@@ -9,6 +9,7 @@ use crate::models::model::ModelTapes;
 use crate::models::model_file::{jacobian_orders, tapes_of, ModelFile, ORDERS};
 use crate::prove::document::{check_fields, Check};
 use crate::prove::fixed_point::{self, FixedPointProof, Multipliers, Search, Stability};
+use crate::prove::full_step::{self, FullStepClaim};
 use crate::prove::model_conditions::{self, ConditionClaim};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -68,6 +69,25 @@ pub const FIELDS: &[crate::prove::document::Field] = {
         field("claims.conditions[].witness", Kind::Claim, "along, when violated (and only then): where the quantity is certainly negative"),
         field("claims.conditions[].witness.time", Kind::Claim, "must contain the recomputed time interval"),
         field("claims.conditions[].witness.value", Kind::Claim, "must contain the recomputed value there (and be certainly negative)"),
+        field("claims.full_step", Kind::Claim, "kind gomes-ruina: the full step's stability (prove::full_step), recomputed over the re-proved box (absent: not claimed, and the stability is the half map's)"),
+        field("claims.full_step.touchdown_time", Kind::Claim, "must contain the recomputed 2t*"),
+        field("claims.full_step.touchdown_acceleration", Kind::Claim, "must contain the recomputed vertical acceleration of the swing foot at touchdown"),
+        field("claims.full_step.tangential", Kind::Claim, "must equal the recomputed verdict: tangential, and the first touchdown"),
+        field("claims.full_step.c0", Kind::Claim, "per perturbation direction (below), for the same directions as recomputed"),
+        field("claims.full_step.c0.torso_rate", Kind::Claim, "must contain the recomputed c0 = −∂(min h)/∂δ along the torso rate"),
+        field("claims.full_step.c0.half_phi", Kind::Claim, "the same, along half_phi"),
+        field("claims.full_step.c0.leg_rates", Kind::Claim, "the same, along both leg rates"),
+        field("claims.full_step.c0.stance_rate", Kind::Claim, "the same, along the stance leg's rate"),
+        field("claims.full_step.k", Kind::Claim, "per direction, as c0"),
+        field("claims.full_step.k.torso_rate", Kind::Claim, "must contain the recomputed square-root coefficient k (impact speed k √|δ|)"),
+        field("claims.full_step.k.half_phi", Kind::Claim, "the same, along half_phi"),
+        field("claims.full_step.k.leg_rates", Kind::Claim, "the same, along both leg rates"),
+        field("claims.full_step.k.stance_rate", Kind::Claim, "the same, along the stance leg's rate"),
+        field("claims.full_step.landing_delay", Kind::Claim, "must contain the recomputed landing time after the tangency"),
+        field("claims.full_step.impact_speed", Kind::Claim, "must contain the recomputed impact speed there"),
+        field("claims.full_step.distance_lower", Kind::Claim, "must be at most the recomputed lower bound of the jump's distance"),
+        field("claims.full_step.verdict", Kind::Claim, "must equal the recomputed verdict (unstable or undecided); claims.stability must equal it"),
+        field("claims.full_step.reason", Kind::Record, "why undecided: kept, never a claim"),
         field("statement", Kind::Claim, "must be the statement generated from the verified claims"),
         field("tool_version", Kind::Record, "kept"),
         field("seconds", Kind::Record, "kept"),
@@ -120,6 +140,9 @@ pub struct Claims {
     /// The model's conditions ([`crate::models::model::Model::conditions`]), in its order.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub conditions: Vec<ConditionClaim>,
+    /// Kind `gomes-ruina`: the full step's stability ([`full_step`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub full_step: Option<FullStepClaim>,
 }
 
 /// A model certificate.
@@ -319,12 +342,16 @@ pub fn statement(
     let (bx, time) = (bx.join(", "), show(&c.return_time));
     let conditions = model_conditions::sentence(tapes, &c.conditions);
     if tapes.symmetric {
+        let (stab, full) = match &c.full_step {
+            Some(f) => (String::new(), full_step::sentence(f)),
+            None => (format!("; {stab}"), String::new()),
+        };
         return format!(
             "For {model}{params}, the symmetric-shooting residual H (read at the first counting \
              crossing of the section{after}{reset}) has exactly one zero in the box {bx}: half of \
              a symmetric periodic orbit, fixed by the reversor at both ends; the half period lies \
-             in {time}; the crossing is transversal and satisfies the counting rule; {stab} \
-             (symmetric shooting does not give the orbit's multipliers).{conditions}"
+             in {time}; the crossing is transversal and satisfies the counting rule{stab} \
+             (symmetric shooting does not give the orbit's multipliers).{full}{conditions}"
         );
     }
     let what = match c.excludes_period_one {
@@ -345,14 +372,24 @@ pub struct ModelRun {
     pub search: Search,
     pub proof: FixedPointProof,
     pub certificate: ModelCertificate,
+    /// The time to the proof of the fixed point (the search, Krawczyk and what they need),
+    /// before the claims built on it.
+    pub existence_seconds: f64,
 }
 
+/// The claims of a proof; with `full_step` (kind gomes-ruina: the full step's stability
+/// argument's claim over this proof), its verdict is the stability's.
 fn claims_of(
     map: &PoincareMap,
     p: &FixedPointProof,
     lower: Option<&(Vec<I>, bool)>,
+    full_step: Option<FullStepClaim>,
 ) -> Result<Claims, MapFailure> {
     Ok(Claims {
+        stability: full_step
+            .as_ref()
+            .map_or(p.stability.verdict, |f| f.verdict),
+        full_step,
         conditions: model_conditions::claims(map.tapes(), map.params(), &p.x, &p.over_box)
             .map_err(MapFailure)?,
         first_image: lower.map(|(img, _)| img.iter().map(|&v| st(v)).collect()),
@@ -370,7 +407,6 @@ fn claims_of(
         trace: st(p.stability.trace),
         determinant: st(p.stability.determinant),
         multipliers: multipliers_json(&p.stability.multipliers),
-        stability: p.stability.verdict,
     })
 }
 
@@ -551,7 +587,11 @@ pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure>
         .iter()
         .map(|(k, n)| (k.clone(), n.text()))
         .collect();
-    let claims = claims_of(&map, &proof, lower.as_ref())?;
+    let existence_seconds = start.elapsed().as_secs_f64();
+    let full_step = (full_step::applies_to(&file.kind) && file.period == 1)
+        .then(|| full_step::claim(map.params(), file.order, &proof))
+        .flatten();
+    let claims = claims_of(&map, &proof, lower.as_ref(), full_step)?;
     let certificate = ModelCertificate {
         format: FORMAT.into(),
         format_version: FORMAT_VERSION,
@@ -589,6 +629,7 @@ pub fn certify_with(file: &ModelFile, bits: u32) -> Result<ModelRun, MapFailure>
         search,
         proof,
         certificate,
+        existence_seconds,
     })
 }
 
@@ -737,7 +778,17 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
     } else {
         None
     };
-    let re = match claims_of(&map, &proof, lower.as_ref()) {
+    if c.full_step.is_some() && !(full_step::applies_to(&cert.kind) && cert.period == 1) {
+        return Err(format!(
+            "`claims.full_step` goes with kind {} and period 1 only",
+            full_step::KIND
+        ));
+    }
+    let full_step = c
+        .full_step
+        .as_ref()
+        .and_then(|_| full_step::claim(map.params(), cert.order, &proof));
+    let re = match claims_of(&map, &proof, lower.as_ref(), full_step) {
         Ok(re) => re,
         Err(e) => {
             checks.push(Check::new(
@@ -840,6 +891,15 @@ pub fn verify(doc: &Value) -> Result<ModelVerification, String> {
         format!("recomputed: {}", re.stability),
     ));
     checks.extend(model_conditions::checks(&c.conditions, &re.conditions));
+    match (&c.full_step, &re.full_step) {
+        (Some(stored), Some(fresh)) => checks.extend(full_step::checks(stored, fresh)),
+        (Some(_), None) => checks.push(Check::new(
+            "full_step",
+            false,
+            "the box has no unique zero to build on",
+        )),
+        _ => {}
+    }
     let expected_statement = statement(
         &cert.kind,
         &tapes,

@@ -90,7 +90,7 @@
 use crate::arith::interval::Interval as I;
 use crate::arith::scalar::Scalar;
 use crate::flow::dynamics::Explicit;
-use crate::flow::enclose::{EncloseError, EncloseSettings, FlowEncloser, IVec, MapEnclosure};
+use crate::flow::enclose::{EncloseError, EncloseSettings, FlowEncloser, IVec};
 use crate::flow::taylor::{Rec, WalkerSeries};
 use crate::models::gomes_ruina::params::ParamFile;
 use crate::models::gomes_ruina::{self as model, Params, State};
@@ -138,14 +138,43 @@ pub fn unique_box(c: &Certification) -> Option<[I; 2]> {
     }
 }
 
+/// What the touchdown argument takes from a proof of the half step, by either route (the
+/// walker's engine or the library's generic pipeline).
+#[derive(Clone, Debug)]
+pub struct HalfStep {
+    /// The box `X` of `(half_phi, torso_rate)` with exactly one zero of `H`.
+    pub root_box: [I; 2],
+    /// The half period `t*` over `X`.
+    pub half_period: I,
+    /// The orbit from every state of `X` over the half step, as sets with their times in time
+    /// order (from 0; any validated enclosure of the same flow).
+    pub sets: Vec<(I, IVec)>,
+}
+
+impl HalfStep {
+    /// The engine's certification, when its box has a unique root.
+    pub fn of_certification(c: &Certification) -> Option<HalfStep> {
+        Some(HalfStep {
+            root_box: unique_box(c)?,
+            half_period: c.conditions.half_period,
+            sets: c
+                .box_enclosure
+                .steps
+                .iter()
+                .map(|s| (s.t + I::new(0.0, s.h).unwrap_or_else(I::entire), s.apriori))
+                .collect(),
+        })
+    }
+}
+
 /// Prove that the certified gait's touchdown is tangential and the first one (see the module
 /// documentation for the argument).
 pub fn certify_touchdown(
     params: &Params<I>,
-    cert: &Certification,
+    half: &HalfStep,
     min_foot_ahead: f64,
-) -> Option<CertifiedTouchdown> {
-    let x = unique_box(cert)?;
+) -> CertifiedTouchdown {
+    let x = half.root_box;
     let x0 = model::symmetric_initial_state(x[0], x[1]);
     let rx0 = hybrid::reflect(&x0);
     let foot_height = model::swing_foot_height(params, &rx0);
@@ -155,12 +184,19 @@ pub fn certify_touchdown(
     let alpha = model::swing_foot_acceleration_with(params, &rx0, &acc);
     // Both enclose the same number (the model is odd in q at rest): intersect. Disjoint ones
     // (which no correct computation gives) leave the touchdown unproved.
-    let lift = cert.conditions.lift_off_acceleration;
-    let vertical = alpha[1].intersect(lift)?;
+    let lift = model::lift_off_acceleration(params, x[0], x[1]);
+    let vertical = alpha[1].intersect(lift);
+    let ahead_min = params.leg_length * I::of_shortest_decimal(min_foot_ahead);
+    let first_touchdown = match vertical {
+        Some(_) => first_touchdown(params, &half.sets, ahead_min),
+        None => Err(format!(
+            "the vertical accelerations at touchdown {} and at lift-off {lift} are disjoint",
+            alpha[1]
+        )),
+    };
+    let vertical = vertical.unwrap_or(alpha[1]);
     let quadratic = vertical / I::from_exact(2.0);
     let acceleration_norm = (alpha[0].sqr() + vertical.sqr()).sqrt();
-    let ahead_min = params.leg_length * I::of_shortest_decimal(min_foot_ahead);
-    let first_touchdown = first_touchdown(params, &cert.box_enclosure, ahead_min);
     let zero = |v: I| v.inf() == 0.0 && v.sup() == 0.0;
     let tangential = zero(foot_velocity[0])
         && zero(foot_velocity[1])
@@ -168,9 +204,9 @@ pub fn certify_touchdown(
         && (foot_ahead - ahead_min).is_certainly_positive()
         && foot_height.contains(0.0)
         && first_touchdown.is_ok();
-    Some(CertifiedTouchdown {
+    CertifiedTouchdown {
         root_box: x,
-        touchdown_time: cert.conditions.half_period * I::from_exact(2.0),
+        touchdown_time: half.half_period * I::from_exact(2.0),
         foot_height,
         foot_velocity,
         foot_ahead,
@@ -180,17 +216,19 @@ pub fn certify_touchdown(
         acceleration_norm,
         first_touchdown,
         tangential,
-    })
+    }
 }
 
-/// On every step box of the half step, `h > 0` or `|x_f| < ahead_min`, except on the first
-/// boxes from the lift-off, where `h(0) = ḣ(0) = 0` and `ḧ > 0` over each box (so `h` is convex
-/// and positive after 0 there). By the mirror relations this excludes a touchdown with the foot
+/// On every set of the half step, `h > 0` or `|x_f| < ahead_min`, except on the first sets
+/// from the lift-off, where `h(0) = ḣ(0) = 0` and `ḧ > 0` over each set (so `h` is convex and
+/// positive after 0 there). By the mirror relations this excludes a touchdown with the foot
 /// `ahead_min` in front during `(0, 2t*)`.
-fn first_touchdown(params: &Params<I>, e: &MapEnclosure, ahead_min: I) -> Result<(), String> {
+fn first_touchdown(params: &Params<I>, sets: &[(I, IVec)], ahead_min: I) -> Result<(), String> {
+    if sets.is_empty() {
+        return Err("no enclosure of the half step's orbit".into());
+    }
     let mut convex = true;
-    for (k, s) in e.steps.iter().enumerate() {
-        let y = &s.apriori;
+    for (k, (t, y)) in sets.iter().enumerate() {
         if convex {
             let acc = model::swing_foot_vertical_acceleration(params, y);
             if acc.is_certainly_positive() {
@@ -209,8 +247,7 @@ fn first_touchdown(params: &Params<I>, e: &MapEnclosure, ahead_min: I) -> Result
             (ahead_min - xf).is_certainly_positive() && (xf + ahead_min).is_certainly_positive();
         if !(h.is_certainly_positive() || near) {
             return Err(format!(
-                "step {k} (t ∈ {}): foot height {h} and position {xf} do not exclude a touchdown",
-                s.t + I::new(0.0, s.h).unwrap_or_else(I::entire)
+                "step {k} (t ∈ {t}): foot height {h} and position {xf} do not exclude a touchdown"
             ));
         }
     }
@@ -542,32 +579,49 @@ pub fn certified_part(
     cert: &Certification,
     hs: &HybridSettings,
 ) -> Result<CertifiedPart, String> {
-    let params = pf.params_interval();
+    let half = HalfStep::of_certification(cert)
+        .ok_or_else(|| "no box with a unique root: nothing to build on".to_string())?;
+    Ok(certified_part_of(
+        &pf.params_interval(),
+        pf.certify.order,
+        &half,
+        hs,
+    ))
+}
+
+/// Run the certified part over a proved half step, with the engine's validated integrator at
+/// Taylor order `order` for the runs it adds (the sensitivities and the continuation through
+/// the tangency).
+pub fn certified_part_of(
+    params: &Params<I>,
+    order: usize,
+    half: &HalfStep,
+    hs: &HybridSettings,
+) -> CertifiedPart {
     // The flow's Jacobian to the full Taylor order: the derivatives here are the results, not
     // only a preconditioner, and a lower order widens `c0` several-fold.
-    let base = crate::prove::certify::settings_from(pf);
+    let base = crate::prove::certify::settings_for_order(order);
     let settings = EncloseSettings {
         jacobian_order: base.order,
         ..base
     };
-    let touchdown = certify_touchdown(&params, cert, hs.min_foot_ahead)
-        .ok_or_else(|| "no box with a unique root: nothing to build on".to_string())?;
+    let touchdown = certify_touchdown(params, half, hs.min_foot_ahead);
     let x = touchdown.root_box;
     let (sqrt, jump) = std::thread::scope(|s| {
-        let j = s.spawn(|| certify_jump(&params, &settings, x, hs.min_foot_ahead, hs.hip_min));
-        let q = certify_sqrt_law(&params, &settings, x, &touchdown);
+        let j = s.spawn(|| certify_jump(params, &settings, x, hs.min_foot_ahead, hs.hip_min));
+        let q = certify_sqrt_law(params, &settings, x, &touchdown);
         (q, j.join().expect("the enclosure thread does not panic"))
     });
     let (sqrt_law, df) = match sqrt {
         Ok((v, df)) => (Ok(v), Some(df)),
         Err(e) => (Err(e.to_string()), None),
     };
-    Ok(CertifiedPart {
+    CertifiedPart {
         touchdown,
         sqrt_law,
         df,
         jump,
-    })
+    }
 }
 
 impl CertifiedPart {

@@ -3,6 +3,7 @@
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use walker_prove::prove::model_certificate as mc;
 
 /// Run the real binary.
 pub fn run(args: &[&str]) -> Output {
@@ -50,4 +51,31 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
 /// A path under the project root.
 pub fn project(rel: &str) -> String {
     format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Write `doc` with its statement generated anew from its (edited) claims, as a forger would,
+/// and verify it: the exit code and the output.
+pub fn verify_restated(mut doc: Value, name: &str) -> (i32, String) {
+    if let Ok(cert) = serde_json::from_value::<mc::ModelCertificate>(doc.clone()) {
+        if let Ok((tapes, _, _)) =
+            mc::recorded_model(&cert.kind, cert.formulas.as_ref(), &cert.parameters)
+        {
+            doc["statement"] = mc::statement(
+                &cert.kind,
+                &tapes,
+                &cert.parameters,
+                cert.min_time,
+                cert.formulas.as_ref(),
+                &cert.claims,
+            )
+            .into();
+        }
+    }
+    let d = scratch(&format!("restated-{name}"));
+    let p = write(&d, "cert.json", &serde_json::to_string(&doc).unwrap());
+    let o = run(&["verify", &p]);
+    (
+        code(&o),
+        format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o)),
+    )
 }

@@ -2,10 +2,10 @@
 //! enclosures against closed forms, the walker model's against the walker engine's, the exit
 //! codes, and forged condition claims, which `verify` must refuse.
 
-use crate::common::{code, json, project, run, scratch, stderr, write};
+use crate::common::{code, json, project, run, scratch, stderr, verify_restated, write};
 use serde_json::Value;
 use walker_prove::arith::interval::Interval as I;
-use walker_prove::prove::model_certificate::{self as mc, ModelCertificate};
+use walker_prove::prove::model_certificate as mc;
 
 /// The unit circle, an attracting cycle `x = sin t, y = −cos t` from `(0, −1)` with period 2π,
 /// with conditions whose extrema over the cycle are known: `min (x + 2) = 1`,
@@ -183,37 +183,18 @@ fn the_walker_model_proves_the_papers_conditions_as_the_engine_does() {
     }
 }
 
-/// Write `doc` with its statement generated anew from its (edited) claims, as a forger would,
-/// and verify it: the exit code and the output.
-fn verify_restated(mut doc: Value, name: &str) -> (i32, String) {
-    if let Ok(cert) = serde_json::from_value::<ModelCertificate>(doc.clone()) {
-        if let Ok((tapes, _, _)) =
-            mc::recorded_model(&cert.kind, cert.formulas.as_ref(), &cert.parameters)
-        {
-            doc["statement"] = mc::statement(
-                &cert.kind,
-                &tapes,
-                &cert.parameters,
-                cert.min_time,
-                cert.formulas.as_ref(),
-                &cert.claims,
-            )
-            .into();
-        }
-    }
-    let d = scratch(&format!("conditions-forgery-{name}"));
-    let p = write(&d, "cert.json", &serde_json::to_string(&doc).unwrap());
-    let o = run(&["verify", &p]);
-    (
-        code(&o),
-        format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o)),
-    )
-}
-
 #[test]
 fn forged_condition_claims_are_refused() {
     let text = std::fs::read_to_string(project(WALKER_MODEL_CERT)).unwrap();
-    let honest: Value = serde_json::from_str(&text).unwrap();
+    let mut honest: Value = serde_json::from_str(&text).unwrap();
+    // The conditions' claims without the full step's (tests/suite/full_step.rs forges those):
+    // the document then claims less, and each verify skips that argument's runs.
+    honest["claims"]
+        .as_object_mut()
+        .unwrap()
+        .remove("full_step")
+        .expect("the shipped certificate claims the full step");
+    honest["claims"]["stability"] = "undecided".into();
     let (c, out) = verify_restated(honest.clone(), "honest");
     assert_eq!(c, 0, "{out}");
     type Edit = fn(&mut Value);

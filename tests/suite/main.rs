@@ -15,6 +15,7 @@ mod continuation;
 mod energy;
 mod extended_precision;
 mod forgeries;
+mod full_step;
 mod hybrid;
 mod interval_jets;
 mod interval_props;

@@ -18,9 +18,10 @@
 //!   the swing foot's height (zero at lift-off, so it is never proved positive; a certainly
 //!   negative value proves scuffing).
 //!
-//! The stability of the full step, the theorems and the continuation are the walker engine's;
-//! through this model the library proves the gait's existence, its uniqueness in the box, its
-//! half period and the conditions above.
+//! Through this model the library proves the gait's existence, its uniqueness in the box, its
+//! half period and the conditions above; its certificates also claim the full step's
+//! instability ([`crate::prove::full_step`]: the walker's tangential-touchdown argument over
+//! this proof). The theorems and the continuation are the walker engine's.
 
 use super::{
     accelerations, ground_reaction_with, mass_matrix_and_rhs, swing_foot_acceleration_with,
