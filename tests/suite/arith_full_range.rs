@@ -75,7 +75,7 @@ impl SplitMix64 {
 }
 
 /// The underflow threshold `2⁻¹⁰²²` and the fast kernel's product guard (`1e-290`, see
-/// `PRODUCT_UNDERFLOW_GUARD` in src/arith/interval.rs).
+/// `PRODUCT_UNDERFLOW_GUARD` in src/arith/interval/mod.rs).
 const GUARD: f64 = 1e-290;
 
 /// Targets for products: around the guard band and around the underflow threshold.

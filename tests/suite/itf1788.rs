@@ -10,7 +10,7 @@
 //!   comment of `Div for Interval`: a possibly undefined quotient never takes part in a proof),
 //!   where IEEE 1788 gives a half-line, the line or the empty set (for `Y = [0, 0]`).
 //! * **empty from non-empty** — the crate never returns the empty set from non-empty arguments
-//!   (module doc of src/arith/interval.rs); `sqrt` of an interval of negative numbers is the whole
+//!   (module doc of src/arith/interval/mod.rs); `sqrt` of an interval of negative numbers is the whole
 //!   line where IEEE 1788 gives the empty set.
 //! * **sin at a zero endpoint** — for a non-point interval with a bound ±0, e.g. `sin [0, π/2]`,
 //!   the crate's bound next to 0 is `∓6·10⁻³²³` (12 subnormal ulps) instead of 0: `sin_cos`

@@ -2,6 +2,7 @@
 //! the sample `verify` re-proves, `verify` itself, the verdict boundaries and the field table.
 
 use super::segment::*;
+use super::*;
 use crate::arith::interval::Interval as I;
 use crate::flow::enclose::EncloseSettings;
 use crate::models::gomes_ruina::Params;

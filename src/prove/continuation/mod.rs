@@ -38,8 +38,14 @@
 //! endpoints (exact), every other parameter is the exact enclosure of the decimal written, and
 //! every number of a claim is computed in outward-rounded interval arithmetic.
 
+pub mod branch;
+pub mod coverage;
 pub mod document;
 pub mod segment;
+pub mod width;
 
+pub use branch::*;
+pub use coverage::*;
 pub use document::*;
 pub use segment::*;
+pub use width::*;

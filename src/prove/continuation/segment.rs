@@ -2,16 +2,17 @@
 //! by the parametric Krawczyk test with its conditions, the width controller, the pieces and
 //! their coverage, and the re-proof of one stored segment (module [`super`] for the theorem).
 
+use super::{branch::*, width::*};
 use crate::arith::interval::Interval as I;
 use crate::flow::enclose::{
     EncloseSettings, FlowEncloser, LohnerSet, MapEnclosure, ParameterDirection,
 };
 use crate::flow::taylor::WalkerSeries;
-use crate::models::gomes_ruina::{self as model, Params, PARAM_NAMES};
+use crate::models::gomes_ruina::{self as model, Params};
 use crate::prove::certify::{self, Verdict};
 pub use crate::prove::document::Check;
 use crate::prove::krawczyk::{self, inverse2, KrawczykOutcome};
-use crate::studies::search::{self, SearchError, TaylorControl};
+use crate::studies::search::{self, TaylorControl};
 use serde::{Deserialize, Serialize};
 
 /// `E`: the initial state's Jacobian with respect to `(half_phi, torso_rate)`.
@@ -23,130 +24,6 @@ pub const EMBEDDING: [[f64; 2]; 6] = [
     [0.0, 0.0],
     [0.0, 1.0],
 ];
-
-/// The index of a model parameter by its parameter-file name.
-pub fn parameter_index(name: &str) -> Option<usize> {
-    PARAM_NAMES.iter().position(|n| *n == name)
-}
-
-/// An f64 point of the branch: the root at `kappa`, the branch's tangent `dx/dκ` there, and
-/// `DH` (steering only).
-#[derive(Clone, Debug)]
-pub struct BranchPoint {
-    pub kappa: f64,
-    pub root: [f64; 2],
-    pub tangent: [f64; 2],
-    pub dh: [[f64; 2]; 2],
-}
-
-/// The f64 parameters with parameter `index` set to `kappa`.
-fn with_parameter(p: &Params<f64>, index: usize, kappa: f64) -> Params<f64> {
-    let mut a = p.to_array();
-    a[index] = kappa;
-    Params::from_array(a)
-}
-
-/// Newton at `kappa` from `guess`, and the tangent `x′ = −DH⁻¹ ∂H/∂κ` (central differences in
-/// `κ`; steering only).
-pub fn branch_point(
-    ws: &WalkerSeries,
-    p: &Params<f64>,
-    index: usize,
-    kappa: f64,
-    guess: [f64; 2],
-    tolerance: f64,
-) -> Result<BranchPoint, SearchError> {
-    let ctl = TaylorControl::default();
-    let pk = with_parameter(p, index, kappa);
-    let root = search::newton(guess, 30, tolerance, &|aw| {
-        search::shooting_map_taylor(ws, &pk, aw, &ctl)
-    })?;
-    let dh = root.map.dh.expect("the Taylor map has a Jacobian");
-    let eps = 1e-6 * kappa.abs().max(1.0);
-    let h_at =
-        |k: f64| search::shooting_map_taylor(ws, &with_parameter(p, index, k), root.aw, &ctl);
-    let (hp, hm) = (h_at(kappa + eps)?, h_at(kappa - eps)?);
-    let hk = [
-        (hp.h[0] - hm.h[0]) / (2.0 * eps),
-        (hp.h[1] - hm.h[1]) / (2.0 * eps),
-    ];
-    let c = inverse2(dh).ok_or(SearchError::SingularJacobian {
-        a: root.aw[0],
-        w: root.aw[1],
-    })?;
-    let tangent = [
-        -(c[0][0] * hk[0] + c[0][1] * hk[1]),
-        -(c[1][0] * hk[0] + c[1][1] * hk[1]),
-    ];
-    Ok(BranchPoint {
-        kappa,
-        root: root.aw,
-        tangent,
-        dh,
-    })
-}
-
-/// The longest step [`track_branch`] takes.
-const MAX_TRACKING_STEP: f64 = 0.1;
-
-/// Follow the f64 branch from `from` (a branch point) to `kappa` with the tangent as predictor,
-/// in steps that grow by 1.5 up to [`MAX_TRACKING_STEP`] while Newton lands within a tenth of
-/// the predicted move from the prediction (so that a long step cannot jump to another branch),
-/// and halve otherwise. Fails where Newton does (a fold or the end of the branch), or with
-/// [`SearchError::OffTheBranch`] when even a step of 1e-7 lands off the prediction.
-pub fn track_branch(
-    ws: &WalkerSeries,
-    p: &Params<f64>,
-    index: usize,
-    from: &BranchPoint,
-    kappa: f64,
-    tolerance: f64,
-) -> Result<BranchPoint, SearchError> {
-    let mut bp = from.clone();
-    let mut step: f64 = 2e-3;
-    while bp.kappa != kappa {
-        let next = if kappa > bp.kappa {
-            (bp.kappa + step).min(kappa)
-        } else {
-            (bp.kappa - step).max(kappa)
-        };
-        let guess = predict(&bp, next);
-        // The predicted move, counted as at least |Δκ| so that a flat branch (x′ ≈ 0) still
-        // allows for its curvature.
-        let moved = (next - bp.kappa).abs() * bp.tangent[0].abs().max(bp.tangent[1].abs()).max(1.0);
-        let found = branch_point(ws, p, index, next, guess, tolerance);
-        let distance = found.as_ref().map_or(f64::INFINITY, |b| {
-            (b.root[0] - guess[0])
-                .abs()
-                .max((b.root[1] - guess[1]).abs())
-        });
-        match found {
-            Ok(b) if distance <= 0.1 * moved + 1e-9 => {
-                bp = b;
-                step = (step * 1.5).min(MAX_TRACKING_STEP);
-            }
-            Err(e) if step < 1e-7 => return Err(e),
-            Ok(_) if step < 1e-7 => {
-                return Err(SearchError::OffTheBranch {
-                    kappa: next,
-                    distance,
-                    step,
-                })
-            }
-            _ => step *= 0.5,
-        }
-    }
-    Ok(bp)
-}
-
-/// The tangent predictor at `kappa`.
-fn predict(bp: &BranchPoint, kappa: f64) -> [f64; 2] {
-    let d = kappa - bp.kappa;
-    [
-        bp.root[0] + bp.tangent[0] * d,
-        bp.root[1] + bp.tangent[1] * d,
-    ]
-}
 
 /// What happened to a segment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -251,12 +128,16 @@ impl Segment {
     }
 }
 
-fn pair(x: I) -> [f64; 2] {
+pub(super) fn pair(x: I) -> [f64; 2] {
     [x.inf(), x.sup()]
 }
 
 /// `Ok` when the claimed `[a, b]` contains the recomputed `[lo, hi]`.
-fn inside_pair(name: &str, got: [f64; 2], claimed: Option<[f64; 2]>) -> Result<(), String> {
+pub(super) fn inside_pair(
+    name: &str,
+    got: [f64; 2],
+    claimed: Option<[f64; 2]>,
+) -> Result<(), String> {
     match claimed {
         Some([a, b]) if a <= got[0] && got[1] <= b => Ok(()),
         _ => Err(format!(
@@ -267,14 +148,19 @@ fn inside_pair(name: &str, got: [f64; 2], claimed: Option<[f64; 2]>) -> Result<(
 }
 
 /// The interval parameters of a segment: `params` with parameter `index` = `[lo, hi]`.
-fn segment_params(params: &Params<I>, index: usize, lo: f64, hi: f64) -> Option<Params<I>> {
+pub(super) fn segment_params(
+    params: &Params<I>,
+    index: usize,
+    lo: f64,
+    hi: f64,
+) -> Option<Params<I>> {
     let mut a = params.to_array();
     a[index] = I::new(lo, hi)?;
     Some(Params::from_array(a))
 }
 
 /// What the C¹ run over a tube proved.
-struct TubeProof {
+pub(super) struct TubeProof {
     krawczyk: KrawczykOutcome,
     contraction: f64,
     /// The contraction in `Y`'s own scale (steering).
@@ -284,7 +170,7 @@ struct TubeProof {
 }
 
 /// The encloser of a segment's tube, and its parameter offset `Δ ∋ κ − κ0`.
-struct Tube<'a> {
+pub(super) struct Tube<'a> {
     enc: FlowEncloser<'a>,
     offset: I,
     /// The generator `E x′` in state space.
@@ -552,488 +438,6 @@ pub fn certify_segment_near(
     (fail(last), measured(&g0, steering))
 }
 
-/// What a segment's attempt measured, to steer the next one.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Steering {
-    /// The radii `2 |C·G(0, [κ])|` (plus rounding), when `G(0, [κ])` was enclosed.
-    pub needed: Option<[f64; 2]>,
-    /// The last C¹ run's contraction in `Y`'s own scale ([`krawczyk::scaled_contraction`]).
-    pub scaled_contraction: Option<f64>,
-}
-
-/// A guess at `Y`'s radii for a segment of width `width`, from the radii `2 |C·G(0, [κ])|`
-/// (`needed`) of a segment of width `previous`: where segments are widest `|Y|` grows like
-/// `w^2.8`, so the guess scales by the cube when growing and by `w^2.5` when shrinking (both a
-/// little generous). Only for widths from half to 1.25 times `previous` (further out, near the
-/// rounding floor `|Y|` grows more slowly and a guess would be far off): `None` otherwise.
-pub fn scaled_radius(needed: [f64; 2], previous: f64, width: f64) -> Option<[f64; 2]> {
-    let ratio = width / previous;
-    let scale = if ratio >= 1.0 {
-        ratio.powi(3)
-    } else {
-        ratio.powf(2.5)
-    };
-    (ratio.is_finite() && (0.5..=1.25).contains(&ratio)).then(|| needed.map(|r| r * scale))
-}
-
-/// The integrator's settings for continuation segments: Taylor order 14, the C¹ run's at 8, and
-/// a step tolerance of 1e-13. A segment's enclosures are about 1e-7 wide, so the single gait's
-/// 1e-18 tolerance and order 20 only cost time: measured on one segment of width 1.6e-4 at
-/// spring 1.3, these take 0.51 s against 0.67 s, with a slightly smaller `‖I − C·D_yG‖` (more,
-/// shorter steps wrap less). The Jacobian's split `J0 + J1 Δ` to order 4 only (above it, the
-/// coefficients over the hull): the segment's C¹ run a fifth cheaper, its contraction 2 to 5%
-/// larger at the same width. Recorded in every document and re-run by `verify`.
-pub fn segment_settings() -> EncloseSettings {
-    EncloseSettings {
-        order: 14,
-        jacobian_order: 8,
-        point_jacobian_order: 4,
-        split_jacobian_order: Some(4),
-        step_tolerance: 1e-13,
-        ..EncloseSettings::default()
-    }
-}
-
-/// How a run covers its range.
-#[derive(Clone, Debug)]
-pub struct ContinuationSettings {
-    pub index: usize,
-    /// The range, as doubles enclosing the decimals asked for.
-    pub from: f64,
-    pub to: f64,
-    /// First segment width, and the bounds of the adaptive width.
-    pub initial_width: f64,
-    pub min_width: f64,
-    pub max_width: f64,
-    /// Segments tried per piece before giving up on the rest of it.
-    pub max_segments: usize,
-    /// Pieces run in parallel.
-    pub threads: usize,
-    pub enclose: EncloseSettings,
-    pub tolerance: f64,
-    /// A certified segment whose paper's conditions or unilateral contact is undecided is
-    /// bisected until its parts are decided or narrower than this (0: never), so that a verdict
-    /// boundary is located to a few times this width.
-    pub refine_width: f64,
-}
-
-/// The segment width, steered by the contraction measured in `Y`'s own scale (steering only:
-/// any widths give valid segments).
-///
-/// With `Y = 2 |C·G(0, [κ])|`, `K(Y) ⊂ int Y` needs the scaled contraction
-/// `s = ‖D⁻¹ |I − C·DH| D‖∞` (`D = diag(Y)`, [`krawczyk::scaled_contraction`]) below about ½, and
-/// along a branch `s` grows like a power of the width (about `w^3.3` on the walker's, above a
-/// rounding floor near 1e-3). So every next width is the one predicted to reach
-/// [`TARGET_SCALED_CONTRACTION`], with the exponent fitted from the last two measurements above
-/// the floor (certified or failed; 3 until then, and within 2 to 4), growing by 8 at most
-/// (and by 8 from below the floor).
-/// A failure with a measured `s` steps back to the width predicted from it (at most 0.9 of the
-/// failed one), and lowers the target if the failure came below it; without one, a failure
-/// takes 0.7 of the width (0.25 before any success).
-struct WidthControl {
-    width: f64,
-    min: f64,
-    max: f64,
-    target: f64,
-    exponent: f64,
-    /// The last certified segment's width and `s`.
-    last: Option<(f64, f64)>,
-}
-
-/// The scaled contraction the width controller aims at: `K(Y)` then fills about 0.9 of `Y`.
-const TARGET_SCALED_CONTRACTION: f64 = 0.4;
-
-/// Below this, `s` is mostly rounding and says little about how it grows with the width.
-const SCALED_CONTRACTION_FLOOR: f64 = 0.02;
-
-impl WidthControl {
-    fn new(width: f64, min: f64, max: f64) -> Self {
-        WidthControl {
-            width: width.clamp(min, max),
-            min,
-            max,
-            target: TARGET_SCALED_CONTRACTION,
-            exponent: 3.0,
-            last: None,
-        }
-    }
-
-    /// Refit the exponent from the last certified segment and a new measurement.
-    fn fit(&mut self, width: f64, s: f64) {
-        if let Some((w0, s0)) = self.last {
-            let ratio = width / w0;
-            if (ratio - 1.0).abs() > 0.05 && s0.min(s) >= SCALED_CONTRACTION_FLOOR {
-                let e = (s / s0).ln() / ratio.ln();
-                if e.is_finite() {
-                    self.exponent = e.clamp(2.0, 4.0);
-                }
-            }
-        }
-    }
-
-    /// The width predicted to reach the target from a segment of width `w` with `s` (8 times
-    /// `w` from below the floor, where `s` grows slowly).
-    fn aim(&self, w: f64, s: f64) -> f64 {
-        if s < SCALED_CONTRACTION_FLOOR {
-            return 8.0 * w;
-        }
-        w * (self.target / s).powf(1.0 / self.exponent).clamp(0.5, 8.0)
-    }
-
-    fn certified(&mut self, width: f64, scaled: Option<f64>) {
-        let Some(s) = scaled.filter(|s| s.is_finite() && *s > 0.0) else {
-            self.width = (width * 1.5).clamp(self.min, self.max);
-            return;
-        };
-        self.fit(width, s);
-        self.last = Some((width, s));
-        self.width = self.aim(width, s).clamp(self.min, self.max);
-    }
-
-    /// A segment of width `width` (at most the controller's) failed, with the scaled contraction
-    /// of its last attempt when its C¹ run got that far.
-    fn failed(&mut self, width: f64, scaled: Option<f64>) {
-        // Before any success the first width was a guess: step down faster.
-        let shrunk = width.min(self.width) * if self.last.is_none() { 0.25 } else { 0.7 };
-        let next = match scaled.filter(|s| s.is_finite() && *s > 0.0) {
-            Some(s) => {
-                if self.last.is_some_and(|(w0, _)| w0 < width) {
-                    self.fit(width, s);
-                }
-                if s < self.target {
-                    self.target = (0.9 * s).max(0.25 * TARGET_SCALED_CONTRACTION);
-                }
-                self.aim(width, s).min(0.9 * width)
-            }
-            None => shrunk,
-        };
-        self.width = next.clamp(self.min, self.max);
-    }
-}
-
-/// Certify one piece `[lo, hi]` sequentially, starting at the end `bp.kappa` (one of `lo`, `hi`)
-/// and moving away from it, with widths from [`WidthControl`].
-#[allow(clippy::too_many_arguments)]
-pub fn run_piece(
-    ws: &WalkerSeries,
-    params: &Params<I>,
-    p64: &Params<f64>,
-    start: &BranchPoint,
-    lo: f64,
-    hi: f64,
-    s: &ContinuationSettings,
-    mut progress: impl FnMut(f64),
-) -> Vec<Segment> {
-    let up = start.kappa <= lo;
-    let mut k = if up { lo } else { hi };
-    let end = if up { hi } else { lo };
-    let mut control = WidthControl::new(s.initial_width, s.min_width, s.max_width);
-    let mut bp = start.clone();
-    let mut out = Vec::new();
-    let mut tried = 0usize;
-    let mut failures_in_a_row = 0;
-    // The last certified segment's width and `2 |C·G(0, [κ])|` (steering the next `Y`).
-    let mut last_needed: Option<(f64, [f64; 2])> = None;
-    while k != end {
-        if tried >= s.max_segments {
-            let (a, b) = if up { (k, end) } else { (end, k) };
-            out.push(Segment::unproved(
-                a,
-                b,
-                &bp,
-                SegmentOutcome::NotAttempted,
-                format!("segment budget ({}) exhausted", s.max_segments),
-            ));
-            break;
-        }
-        tried += 1;
-        let width = control.width;
-        // Never wider than the controller's width, and no sliver left at the end: the rest of
-        // the piece when it fits, half of it when it fits in two.
-        let rest = (end - k).abs();
-        let step = if rest <= 2.0 * width && rest > width {
-            0.5 * rest
-        } else {
-            width
-        };
-        let next = if rest <= width {
-            end
-        } else if up {
-            k + step
-        } else {
-            k - step
-        };
-        let (a, b) = if up { (k, next) } else { (next, k) };
-        let centre = a + 0.5 * (b - a);
-        let centre_bp = match branch_point(
-            ws,
-            p64,
-            s.index,
-            centre,
-            predict(&bp, centre),
-            s.tolerance,
-        ) {
-            Ok(c) => c,
-            Err(e) => {
-                let (a2, b2) = if up { (k, end) } else { (end, k) };
-                out.push(Segment::unproved(
-                    a2,
-                    b2,
-                    &bp,
-                    SegmentOutcome::NotAttempted,
-                    format!("the f64 branch was lost at κ = {centre} (a fold or the end of the branch?): {e}"),
-                ));
-                break;
-            }
-        };
-        let guess = last_needed.and_then(|(w, needed)| scaled_radius(needed, w, b - a));
-        let (seg, steering) =
-            certify_segment_near(params, s.index, a, b, &centre_bp, &s.enclose, guess);
-        if seg.outcome == SegmentOutcome::Certified {
-            failures_in_a_row = 0;
-            control.certified(b - a, steering.scaled_contraction);
-            last_needed = steering.needed.map(|n| (b - a, n));
-        } else if width > s.min_width {
-            control.failed(b - a, steering.scaled_contraction);
-            continue;
-        } else {
-            failures_in_a_row += 1;
-        }
-        let mut budget = REFINEMENTS_PER_SEGMENT;
-        let parts = refine(ws, params, p64, &centre_bp, seg, s, &mut budget);
-        if up {
-            out.extend(parts);
-        } else {
-            out.extend(parts.into_iter().rev());
-        }
-        k = next;
-        bp = centre_bp;
-        progress(k);
-        if failures_in_a_row >= 3 {
-            let (a2, b2) = if up { (k, end) } else { (end, k) };
-            if a2 < b2 {
-                out.push(Segment::unproved(
-                    a2,
-                    b2,
-                    &bp,
-                    SegmentOutcome::NotAttempted,
-                    "three segments in a row failed at the smallest width".into(),
-                ));
-            }
-            break;
-        }
-    }
-    out
-}
-
-/// The most segments certified while refining one segment.
-const REFINEMENTS_PER_SEGMENT: usize = 400;
-
-/// Whether a verdict that bisection can decide (the paper's conditions, unilateral contact) is
-/// undecided on a certified segment.
-pub(crate) fn undecided(seg: &Segment) -> bool {
-    seg.outcome == SegmentOutcome::Certified
-        && (seg.admissible == Some(Verdict::Undecided)
-            || seg.unilateral == Some(Verdict::Undecided))
-}
-
-/// Bisect a certified segment with an undecided verdict until every part is decided or narrower
-/// than `s.refine_width`, each half certified afresh around its own branch point (found from
-/// `bp`, the segment's). A half that does not certify, or an exhausted `budget`, leaves its
-/// parent as it was. Returns the parts in increasing order of the parameter.
-fn refine(
-    ws: &WalkerSeries,
-    params: &Params<I>,
-    p64: &Params<f64>,
-    bp: &BranchPoint,
-    seg: Segment,
-    s: &ContinuationSettings,
-    budget: &mut usize,
-) -> Vec<Segment> {
-    let mid = seg.lo + 0.5 * (seg.hi - seg.lo);
-    if !undecided(&seg)
-        || seg.width() <= s.refine_width
-        || *budget < 2
-        || !(seg.lo < mid && mid < seg.hi)
-    {
-        return vec![seg];
-    }
-    *budget -= 2;
-    let mut halves = Vec::with_capacity(2);
-    for (a, b) in [(seg.lo, mid), (mid, seg.hi)] {
-        let centre = a + 0.5 * (b - a);
-        let Ok(at) = branch_point(ws, p64, s.index, centre, predict(bp, centre), s.tolerance)
-        else {
-            return vec![seg];
-        };
-        let half = certify_segment(params, s.index, a, b, &at, &s.enclose);
-        if half.outcome != SegmentOutcome::Certified {
-            return vec![seg];
-        }
-        halves.push((half, at));
-    }
-    halves
-        .into_iter()
-        .flat_map(|(half, at)| refine(ws, params, p64, &at, half, s, budget))
-        .collect()
-}
-
-/// Split `[from, to]` into pieces that each start next to `start` (the parameter value whose
-/// f64 root is known): `start` itself if inside, else the nearer end. Returns `(lo, hi, start)`.
-pub fn pieces(from: f64, to: f64, start: f64, n: usize) -> Vec<(f64, f64, f64)> {
-    let n = n.max(1);
-    let s = start.clamp(from, to);
-    let mut out = Vec::new();
-    let sides: Vec<(f64, f64)> = if s > from && s < to {
-        vec![(s, to), (from, s)]
-    } else {
-        vec![(from, to)]
-    };
-    let per_side = n.div_ceil(sides.len());
-    for (a, b) in sides {
-        for i in 0..per_side {
-            let lo = a + (b - a) * i as f64 / per_side as f64;
-            let hi = if i + 1 == per_side {
-                b
-            } else {
-                a + (b - a) * (i + 1) as f64 / per_side as f64
-            };
-            // Each piece starts at its end nearer to s.
-            let st = if (lo - s).abs() <= (hi - s).abs() {
-                lo
-            } else {
-                hi
-            };
-            out.push((lo, hi, st));
-        }
-    }
-    out
-}
-
-/// The spots of a survey: `n` parameter values at the centres of `n` equal cells of
-/// `[lo, hi]`, each with a segment of `width` around it (inside its cell). Returns
-/// `(κ_lo, κ_hi, centre)`.
-pub fn survey_spots(lo: f64, hi: f64, n: usize, width: f64) -> Vec<(f64, f64, f64)> {
-    let n = n.max(1);
-    let cell = (hi - lo) / n as f64;
-    let half = 0.5 * width.min(cell);
-    (0..n)
-        .map(|i| {
-            let centre = lo + cell * (i as f64 + 0.5);
-            ((centre - half).max(lo), (centre + half).min(hi), centre)
-        })
-        .collect()
-}
-
-/// Fill the gaps of `[lo, hi]` between `segments` with not-attempted segments giving `why`, so
-/// that the document accounts for the whole range.
-pub fn fill_gaps(
-    mut segments: Vec<Segment>,
-    lo: f64,
-    hi: f64,
-    anchor: &BranchPoint,
-    why: &str,
-) -> Vec<Segment> {
-    segments.sort_by(|a, b| a.lo.partial_cmp(&b.lo).unwrap_or(std::cmp::Ordering::Equal));
-    let mut out = Vec::with_capacity(2 * segments.len() + 1);
-    let mut at = lo;
-    let gap = |a: f64, b: f64| {
-        let mut g = Segment::unproved(a, b, anchor, SegmentOutcome::NotAttempted, why.into());
-        g.centre = g.centre.clamp(a, b);
-        g
-    };
-    for s in segments {
-        if s.lo > at {
-            out.push(gap(at, s.lo));
-        }
-        at = at.max(s.hi);
-        out.push(s);
-    }
-    if at < hi {
-        out.push(gap(at, hi));
-    }
-    out
-}
-
-/// The exact union of the parameter intervals of `segments` that satisfy `keep`, clipped to
-/// `[from, to]`: sorted, and adjacent intervals (sharing an endpoint as exact doubles) joined.
-/// Only comparisons of doubles: no rounding, no tolerance.
-pub fn union_of(
-    segments: &[Segment],
-    from: f64,
-    to: f64,
-    keep: impl Fn(&Segment) -> bool,
-) -> Vec<[f64; 2]> {
-    let mut parts: Vec<[f64; 2]> = segments
-        .iter()
-        .filter(|s| keep(s))
-        .map(|s| [s.lo.max(from), s.hi.min(to)])
-        .filter(|[a, b]| a < b)
-        .collect();
-    parts.sort_by(|a, b| a[0].total_cmp(&b[0]));
-    let mut out: Vec<[f64; 2]> = Vec::with_capacity(parts.len());
-    for p in parts {
-        match out.last_mut() {
-            Some(last) if p[0] <= last[1] => last[1] = last[1].max(p[1]),
-            _ => out.push(p),
-        }
-    }
-    out
-}
-
-/// The total length of disjoint intervals, in f64 (a summary for readers; the claim is the
-/// union itself).
-pub fn length_of(parts: &[[f64; 2]]) -> f64 {
-    parts.iter().map(|[a, b]| b - a).sum()
-}
-
-/// What a document covers, as exact unions of certified segments.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Coverage {
-    /// Where a unique gait is proved in its tube.
-    pub certified: Vec<[f64; 2]>,
-    /// Where, in addition, the paper's conditions are proved to hold.
-    pub admissible: Vec<[f64; 2]>,
-    /// Where, in addition, they are proved to fail.
-    pub inadmissible: Vec<[f64; 2]>,
-}
-
-impl Coverage {
-    /// The coverage of `[from, to]` by `segments` (taken as they claim).
-    pub fn of(segments: &[Segment], from: f64, to: f64) -> Self {
-        let certified = |s: &Segment| s.outcome == SegmentOutcome::Certified;
-        Coverage {
-            certified: union_of(segments, from, to, certified),
-            admissible: union_of(segments, from, to, Segment::counts),
-            inadmissible: union_of(segments, from, to, Segment::proved_inadmissible),
-        }
-    }
-
-    /// Whether the admissible part is all of `[from, to]`.
-    pub fn admissible_everywhere(&self, from: f64, to: f64) -> bool {
-        self.admissible == [[from, to]]
-    }
-
-    /// Whether the certified part (admissible or not) is all of `[from, to]`.
-    pub fn certified_everywhere(&self, from: f64, to: f64) -> bool {
-        self.certified == [[from, to]]
-    }
-}
-
-/// The fraction of `[from, to]` covered by segments that are certified and admissible.
-pub fn certified_fraction(segments: &[Segment], from: f64, to: f64) -> f64 {
-    fraction_of(&Coverage::of(segments, from, to).admissible, from, to)
-}
-
-pub(crate) fn fraction_of(parts: &[[f64; 2]], from: f64, to: f64) -> f64 {
-    if to > from {
-        length_of(parts) / (to - from)
-    } else {
-        0.0
-    }
-}
-
 /// Re-prove a certified segment from its stored data: the two enclosures, `K(Y) ⊂ int Y`, and
 /// the claimed verdicts. Returns a description of the first claim that fails.
 pub fn verify_segment(
@@ -1144,6 +548,7 @@ pub fn verify_segment(
 mod tests {
     use super::super::document::*;
     use super::*;
+    use crate::prove::continuation::*;
 
     /// A branch whose segments certify while the scaled contraction
     /// `s = 0.5 (w / w*)^3.3 + 0.001` stays below ½ (as the walker's at spring 1.3, with
