@@ -18,6 +18,7 @@ use std::process::ExitCode;
 use walker_prove::flow::taylor::WalkerSeries;
 use walker_prove::models::gomes_ruina as model;
 use walker_prove::models::gomes_ruina::params::ParamFile;
+use walker_prove::models::model_file::peek_kind;
 use walker_prove::pictures::animate;
 use walker_prove::pictures::plot;
 use walker_prove::studies::convergence::{self, ConvergenceSettings};
@@ -239,8 +240,17 @@ pub(crate) fn progress_bar(len: u64, template: &str) -> Option<indicatif::Progre
     Some(pb)
 }
 
+/// The walker's parameter file: a file without `kind`, or a model file of kind `gomes-ruina`
+/// for the engine's commands the generic pipeline does not run ([`ParamFile::parse_model_file`]).
 pub(crate) fn read_params(file: &str) -> Result<ParamFile, ExitCode> {
-    ParamFile::read(file).map_err(|e| {
+    let walker_model = std::fs::read_to_string(file)
+        .ok()
+        .filter(|text| peek_kind(text).as_deref() == Some(model::model::KIND));
+    match walker_model {
+        Some(text) => ParamFile::parse_model_file(file, &text),
+        None => ParamFile::read(file),
+    }
+    .map_err(|e| {
         eprintln!("error: {e}");
         ExitCode::from(BAD_INPUT)
     })

@@ -323,6 +323,11 @@ pub fn continue_if_model(
         Ok(f) => f,
         Err(c) => return Some(c),
     };
+    if file.kind == walker_prove::models::gomes_ruina::model::KIND {
+        // The walker model's continuation is the walker engine's tube argument, on the file's
+        // parameters and guess (cli::read_params).
+        return None;
+    }
     if let Some(option) = walker_only.first() {
         eprintln!(
             "error: {path}: {option} applies to the walker's own file only (a model's \

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// The model kind the argument belongs to.
-pub const KIND: &str = "gomes-ruina";
+pub use crate::models::gomes_ruina::model::KIND;
 
 /// An interval as stored: `[inf, sup]`.
 type Stored = [f64; 2];

@@ -147,12 +147,30 @@ fn the_walker_model_file_refuses_what_the_walker_engine_refuses() {
     let o = run(&["certify", &f, "--order", "10"]);
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(stderr(&o).contains("jacobian_order"), "{}", stderr(&o));
-    // Its continuation needs a stability that symmetric shooting does not give: refused.
-    let o = run(&[
-        "continue", MODEL_FILE, "--param", "spring", "--from", "1.5", "--to", "1.5001",
-    ]);
-    assert_eq!(code(&o), 2, "{}", stderr(&o));
-    assert!(stderr(&o).contains("symmetric"), "{}", stderr(&o));
+    // The engine's commands (its continuation, its stability study) read the same file and
+    // refuse a period the engine does not prove.
+    let f = write(
+        &d,
+        "period-2.toml",
+        &good.replace(
+            "wrapping = \"parallelepiped\"",
+            "wrapping = \"parallelepiped\"\nperiod = 2",
+        ),
+    );
+    for cmd in [
+        vec![
+            "continue", &f, "--param", "spring", "--from", "1.5", "--to", "1.5001",
+        ],
+        vec!["stability", &f],
+    ] {
+        let o = run(&cmd);
+        assert_eq!(code(&o), 2, "{cmd:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("certify.period"),
+            "{cmd:?}: {}",
+            stderr(&o)
+        );
+    }
     // The double-precision search through the binary: the half period, the published root.
     let o = run(&["search", MODEL_FILE, "--json"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
@@ -361,4 +379,46 @@ fn the_integrator_revision_is_an_input_that_verify_re_runs() {
         assert_eq!(code(&o), 1, "{name}: {out}");
         assert!(out.contains("FAILS"), "{name}: {out}");
     }
+}
+
+/// The walker model's continuation is the walker engine's tube argument on the file's parameters
+/// and guess: the same document as from the engine's own file, which `verify` re-proves.
+#[test]
+fn the_walker_models_continuation_is_the_engines() {
+    let d = scratch("walker-model-continuation");
+    let args = ["--param", "spring", "--from", "1.5", "--to", "1.50002"];
+    let mut docs = Vec::new();
+    for (name, file) in [
+        ("model", MODEL_FILE),
+        ("engine", "proofs/gomes-ruina-2005/params.toml"),
+    ] {
+        let out = d
+            .join(format!("{name}.json"))
+            .to_string_lossy()
+            .into_owned();
+        let file = project(file);
+        let mut cmd = vec!["continue", file.as_str()];
+        cmd.extend(args);
+        cmd.extend(["-o", out.as_str()]);
+        let o = run(&cmd);
+        assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert!(
+            !doc["segments"].as_array().unwrap().is_empty(),
+            "{name}: {doc}"
+        );
+        docs.push((out, doc));
+    }
+    // The same segments, record fields (timings) aside.
+    let claims = |doc: &serde_json::Value| -> Vec<serde_json::Value> {
+        let mut segments = doc["segments"].as_array().unwrap().clone();
+        for s in &mut segments {
+            s.as_object_mut().unwrap().remove("seconds");
+        }
+        segments
+    };
+    assert_eq!(claims(&docs[0].1), claims(&docs[1].1));
+    let o = run(&["verify", &docs[0].0]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stdout));
 }

@@ -21,7 +21,8 @@
 //! Through this model the library proves the gait's existence, its uniqueness in the box, its
 //! half period and the conditions above; its certificates also claim the full step's
 //! instability ([`crate::prove::full_step`]: the walker's tangential-touchdown argument over
-//! this proof). The theorems and the continuation are the walker engine's.
+//! this proof). Its continuation is the walker engine's (`continue` on a model file of this
+//! kind runs it, [`super::params::ParamFile::parse_model_file`]).
 
 use super::{
     accelerations, ground_reaction_with, mass_matrix_and_rhs, swing_foot_acceleration_with,
@@ -29,6 +30,9 @@ use super::{
 };
 use crate::arith::scalar::Scalar;
 use crate::models::model::{Condition, Model, Where};
+
+/// The model kind of parameter files that name this model (`[model] kind`).
+pub const KIND: &str = "gomes-ruina";
 
 /// The Gomes–Ruina walker in single stance, shot from the symmetric state to the section.
 #[derive(Clone, Copy, Debug, Default)]

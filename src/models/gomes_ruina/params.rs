@@ -159,6 +159,58 @@ impl ParamFile {
         Self::parse(path, &source)
     }
 
+    /// The walker's parameter file of a model file of kind `gomes-ruina` (`[model] kind`), for
+    /// the engine's commands the generic pipeline does not run (`continue`, `stability`): the
+    /// same parameters and guess, and `[certify]`'s order and precision. The generic
+    /// pipeline's own keys (`kind`, `[certify] wrapping` and `jacobian_order`, steering of its
+    /// certify, and `period = 1`) are blanked in place, so that every line keeps its number;
+    /// any other period is refused.
+    ///
+    /// # Errors
+    /// Malformed TOML, another kind, a period other than 1, and everything [`ParamFile::parse`]
+    /// refuses.
+    pub fn parse_model_file(path: &str, source: &str) -> Result<Self, InputError> {
+        let err = |message: String| InputError::Invalid {
+            path: path.to_string(),
+            message,
+        };
+        let doc = toml_document(source, &err)?;
+        let root = doc.as_table();
+        let mut blanks: Vec<std::ops::Range<usize>> = Vec::new();
+        let mut take = |table: &str, key: &str| -> Option<String> {
+            let t = root.get(table)?.as_table()?;
+            let (k, item) = t.get_key_value(key)?;
+            let (from, to) = (k.span()?.start, item.span()?.end);
+            blanks.push(from..to);
+            Some(item.as_value()?.to_string().trim().to_string())
+        };
+        let kind = take("model", "kind");
+        if kind.as_deref() != Some("\"gomes-ruina\"") {
+            return Err(err(format!(
+                "not a model file of kind gomes-ruina (kind {})",
+                kind.unwrap_or_else(|| "absent".into())
+            )));
+        }
+        if let Some(period) = take("certify", "period") {
+            if period != "1" {
+                return Err(err(format!(
+                    "certify.period = {period}: the walker's engine proves period-one gaits only"
+                )));
+            }
+        }
+        take("certify", "wrapping");
+        take("certify", "jacobian_order");
+        let mut text = source.to_string();
+        for r in blanks {
+            let spaces: String = text[r.clone()]
+                .chars()
+                .map(|c| if c == '\n' { '\n' } else { ' ' })
+                .collect();
+            text.replace_range(r, &spaces);
+        }
+        Self::parse(path, &text)
+    }
+
     /// Parse and validate parameter-file text.
     ///
     /// # Errors
