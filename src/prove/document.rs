@@ -54,6 +54,24 @@ pub const fn field(path: &'static str, kind: Kind, meaning: &'static str) -> Fie
     }
 }
 
+/// An interval as documents store it: `[inf, sup]`.
+pub type Stored = [f64; 2];
+
+/// `x` as stored.
+pub fn stored(x: crate::arith::interval::Interval) -> Stored {
+    [x.inf(), x.sup()]
+}
+
+/// The stored interval, if it is one (`inf ≤ sup`, no NaN).
+pub fn interval(s: &Stored) -> Option<crate::arith::interval::Interval> {
+    crate::arith::interval::Interval::new(s[0], s[1])
+}
+
+/// Whether a stored interval contains `x` (a recomputed enclosure): the check of a claim.
+pub fn contains(s: &Stored, x: crate::arith::interval::Interval) -> bool {
+    interval(s).is_some_and(|v| x.subset(v))
+}
+
 /// One checked claim.
 #[derive(Clone, Debug, Serialize)]
 pub struct Check {

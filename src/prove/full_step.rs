@@ -22,16 +22,7 @@ use std::collections::BTreeMap;
 /// The model kind the argument belongs to.
 pub use crate::models::gomes_ruina::model::KIND;
 
-/// An interval as stored: `[inf, sup]`.
-type Stored = [f64; 2];
-
-fn st(x: I) -> Stored {
-    [x.inf(), x.sup()]
-}
-
-fn contains(stored: &Stored, x: I) -> bool {
-    I::new(stored[0], stored[1]).is_some_and(|s| x.subset(s))
-}
+use crate::prove::document::{contains, stored as st, Stored};
 
 /// The full step's claim: the facts the instability rests on, and the verdict.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -213,8 +204,9 @@ pub fn checks(stored: &FullStepClaim, fresh: &FullStepClaim) -> Vec<Check> {
     out
 }
 
+/// A recomputed claim's interval (always one: it was stored from an interval).
 fn iv(s: Stored) -> I {
-    I::new(s[0], s[1]).unwrap_or_else(I::entire)
+    crate::prove::document::interval(&s).unwrap_or_else(I::entire)
 }
 
 /// The sentence a statement ends with, from the (verified) claim.

@@ -18,16 +18,8 @@ use crate::prove::certify::Verdict;
 use crate::prove::document::Check;
 use serde::{Deserialize, Serialize};
 
-/// An interval as stored: `[inf, sup]`.
-pub type Stored = [f64; 2];
-
-fn st(x: I) -> Stored {
-    [x.inf(), x.sup()]
-}
-
-fn iv(s: &Stored) -> Option<I> {
-    I::new(s[0], s[1])
-}
+pub use crate::prove::document::Stored;
+use crate::prove::document::{interval as iv, stored as st};
 
 fn show(s: &Stored) -> String {
     format!("[{:e}, {:e}]", s[0], s[1])

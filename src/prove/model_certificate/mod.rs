@@ -98,16 +98,8 @@ pub const FIELDS: &[crate::prove::document::Field] = {
     ]
 };
 
-/// An interval as stored: `[inf, sup]`.
-pub type Stored = [f64; 2];
-
-fn st(x: I) -> Stored {
-    [x.inf(), x.sup()]
-}
-
-fn iv(s: &Stored) -> Option<I> {
-    I::new(s[0], s[1])
-}
+pub use crate::prove::document::Stored;
+use crate::prove::document::{interval as iv, stored as st};
 
 /// The claims of a model certificate.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

@@ -27,9 +27,7 @@ impl ModelVerification {
     }
 }
 
-fn contains(stored: &Stored, x: I) -> bool {
-    iv(stored).is_some_and(|s| x.subset(s))
-}
+use crate::prove::document::contains;
 
 /// Whether `doc` is a model certificate (by its `format`).
 pub fn is_model_certificate(doc: &Value) -> bool {

@@ -98,15 +98,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
     ]
 };
 
-type Stored = [f64; 2];
-
-fn st(x: I) -> Stored {
-    [x.inf(), x.sup()]
-}
-
-fn contains(s: &Stored, x: I) -> bool {
-    I::new(s[0], s[1]).is_some_and(|v| x.subset(v))
-}
+use crate::prove::document::{contains, stored as st, Stored};
 
 /// One certified segment.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
