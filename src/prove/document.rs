@@ -67,6 +67,12 @@ pub fn interval(s: &Stored) -> Option<crate::arith::interval::Interval> {
     crate::arith::interval::Interval::new(s[0], s[1])
 }
 
+/// A stored interval as statements and checks print it: `[lo, hi]` in shortest round-trip
+/// exponent form (the stored doubles exactly).
+pub fn show(s: &Stored) -> String {
+    format!("[{:e}, {:e}]", s[0], s[1])
+}
+
 /// Whether a stored interval contains `x` (a recomputed enclosure): the check of a claim.
 pub fn contains(s: &Stored, x: crate::arith::interval::Interval) -> bool {
     interval(s).is_some_and(|v| x.subset(v))

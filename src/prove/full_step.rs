@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 /// The model kind the argument belongs to.
 pub use crate::models::gomes_ruina::model::KIND;
 
-use crate::prove::document::{contains, stored as st, Stored};
+use crate::prove::document::{contains, show, stored as st, Stored};
 
 /// The full step's claim: the facts the instability rests on, and the verdict.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -133,8 +133,7 @@ fn claim_of(part: &CertifiedPart) -> FullStepClaim {
 /// The checks of a stored claim against the recomputed one, labelled `full_step.FIELD`.
 pub fn checks(stored: &FullStepClaim, fresh: &FullStepClaim) -> Vec<Check> {
     let label = |f: &str| format!("full_step.{f}");
-    let show =
-        |v: Option<Stored>| v.map_or("none".to_string(), |s| format!("[{:e}, {:e}]", s[0], s[1]));
+    let show = |v: Option<Stored>| v.as_ref().map_or("none".to_string(), show);
     let mut out = vec![
         Check::new(
             label("touchdown_time"),
@@ -211,7 +210,6 @@ fn iv(s: Stored) -> I {
 
 /// The sentence a statement ends with, from the (verified) claim.
 pub fn sentence(c: &FullStepClaim) -> String {
-    let show = |s: &Stored| format!("[{:e}, {:e}]", s[0], s[1]);
     if c.verdict != Stability::Unstable {
         return " The full step's stability is not decided.".into();
     }

@@ -19,11 +19,7 @@ use crate::prove::document::Check;
 use serde::{Deserialize, Serialize};
 
 pub use crate::prove::document::Stored;
-use crate::prove::document::{interval as iv, stored as st};
-
-fn show(s: &Stored) -> String {
-    format!("[{:e}, {:e}]", s[0], s[1])
-}
+use crate::prove::document::{interval as iv, show, stored as st};
 
 /// Where a condition was proved to fail.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

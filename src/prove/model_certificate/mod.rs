@@ -99,7 +99,7 @@ pub const FIELDS: &[crate::prove::document::Field] = {
 };
 
 pub use crate::prove::document::Stored;
-use crate::prove::document::{interval as iv, stored as st};
+use crate::prove::document::{interval as iv, show, stored as st};
 
 /// The claims of a model certificate.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -243,10 +243,6 @@ fn multipliers_json(m: &Multipliers) -> Value {
         Multipliers::ComplexPair { re, im } => json!({"complex": {"re": st(*re), "im": st(*im)}}),
         Multipliers::Unresolved => json!("unresolved"),
     }
-}
-
-fn show(s: &Stored) -> String {
-    format!("[{:e}, {:e}]", s[0], s[1])
 }
 
 /// The parameters of a statement, from their recorded texts: " with a = 1 and every
